@@ -1,0 +1,55 @@
+# sphfem: Riemann-SPH / deal.II FEM hybrid code for high-velocity impact.
+cmake_minimum_required(VERSION 3.16)
+
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/share/cmake/deal.II)
+if(NOT DEAL_II_WITH_MPI)
+  message(FATAL_ERROR "sphfem needs a deal.II built with MPI")
+endif()
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+project(sphfem LANGUAGES C CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(GTest REQUIRED)
+find_package(benchmark QUIET)
+
+# deal.II's imported targets (deal.ii, deal.ii.g) with their link interface.
+include(${DEAL_II_TARGET_CONFIG})
+# deal.II's interface target, picked Release/Debug to match our build type.
+add_library(sphfem_dealii INTERFACE)
+target_include_directories(sphfem_dealii SYSTEM INTERFACE ${DEAL_II_INCLUDE_DIRS})
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  target_link_libraries(sphfem_dealii INTERFACE ${DEAL_II_TARGET_DEBUG} MPI::MPI_CXX)
+  target_compile_definitions(sphfem_dealii INTERFACE DEBUG)
+else()
+  target_link_libraries(sphfem_dealii INTERFACE ${DEAL_II_TARGET_RELEASE} MPI::MPI_CXX)
+endif()
+
+add_compile_options(-Wall -Wextra)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3 -march=x86-64-v2)
+endif()
+
+# One library per folder; folder = target = namespace = include prefix.
+include_directories(${CMAKE_SOURCE_DIR})
+add_subdirectory(base)
+add_subdirectory(materials)
+add_subdirectory(analytic)
+add_subdirectory(sph)
+add_subdirectory(fem)
+add_subdirectory(coupling)
+add_subdirectory(app)
+
+enable_testing()
+add_subdirectory(tests)
+if(benchmark_FOUND)
+  add_subdirectory(bench)
+endif()

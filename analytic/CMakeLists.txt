@@ -1,0 +1,1 @@
+add_library(sphfem_analytic riemann_exact.cc)

@@ -1,0 +1,145 @@
+#include <analytic/riemann_exact.h>
+#include <app/case_analysis.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace sphfem::app
+{
+  namespace
+  {
+    /// The density along x: the particles themselves in 1D, means over bins of x otherwise.
+    struct Curve
+    {
+      std::vector<double> x, density;
+    };
+
+    Curve density_curve(const Profile &p)
+    {
+      std::vector<unsigned int> order(p.x.size());
+      std::iota(order.begin(), order.end(), 0u);
+      std::sort(order.begin(), order.end(), [&](auto a, auto b) { return p.x[a] < p.x[b]; });
+      Curve c;
+      if (p.bin_width <= 0.0)
+        {
+          for (const auto i : order)
+            {
+              c.x.push_back(p.x[i]);
+              c.density.push_back(p.density[i]);
+            }
+          return c;
+        }
+      const double x0 = p.x[order.front()];
+      long         bin = -1;
+      double       sx = 0, sr = 0;
+      unsigned int n = 0;
+      for (const auto i : order)
+        {
+          const long b = static_cast<long>(std::floor((p.x[i] - x0) / p.bin_width));
+          if (b != bin && n > 0)
+            {
+              c.x.push_back(sx / n);
+              c.density.push_back(sr / n);
+              sx = sr = 0;
+              n       = 0;
+            }
+          bin = b;
+          sx += p.x[i];
+          sr += p.density[i];
+          ++n;
+        }
+      if (n > 0)
+        {
+          c.x.push_back(sx / n);
+          c.density.push_back(sr / n);
+        }
+      return c;
+    }
+
+    /// Scanning from the right (from index `start` down), the first x where the curve rises
+    /// through `level`, linearly interpolated.
+    double crossing_from_right(const Curve &c, const double level, long start)
+    {
+      for (long k = std::min<long>(start, c.x.size() - 1); k > 0; --k)
+        if (c.density[k] < level && c.density[k - 1] >= level)
+          {
+            const double f = (level - c.density[k - 1]) / (c.density[k] - c.density[k - 1]);
+            return c.x[k - 1] + f * (c.x[k] - c.x[k - 1]);
+          }
+      return std::nan("");
+    }
+
+    long index_below(const Curve &c, const double x)
+    {
+      const auto it = std::upper_bound(c.x.begin(), c.x.end(), x);
+      return static_cast<long>(it - c.x.begin()) - 1;
+    }
+  } // namespace
+
+  void analyse(const SceneParameters &scene, const Profile &p, const double t, base::Summary &summary)
+  {
+    const double x_min = scene.analysis.window[0], x_max = scene.analysis.window[1];
+    if (scene.analysis.reference == "riemann")
+      {
+        const auto &left  = scene.bodies[scene.body_index(scene.analysis.left_body)];
+        const auto &right = scene.bodies[scene.body_index(scene.analysis.right_body)];
+        const double gamma = scene.materials[scene.material_index(left.material)].gamma;
+        const double x0    = left.shape == "box" ? left.upper_corner[0] : left.center[0] + left.radius;
+        const analytic::ExactRiemannSolver exact({left.density, left.velocity[0], left.pressure},
+                                                 {right.density, right.velocity[0], right.pressure},
+                                                 gamma, x0);
+        double e_rho = 0, e_u = 0, e_p = 0, volume = 0;
+        for (unsigned int i = 0; i < p.x.size(); ++i)
+          if (p.x[i] >= x_min && p.x[i] <= x_max)
+            {
+              const auto s = exact.sample(p.x[i], t);
+              e_rho += p.volume[i] * std::abs(p.density[i] - s.density);
+              e_u += p.volume[i] * std::abs(p.velocity[i] - s.velocity);
+              e_p += p.volume[i] * std::abs(p.pressure[i] - s.pressure);
+              volume += p.volume[i];
+            }
+        summary.set("l1_density", e_rho / volume);
+        summary.set("l1_velocity", e_u / volume);
+        summary.set("l1_pressure", e_p / volume);
+
+        const Curve  c        = density_curve(p);
+        const double x_shock  = exact.right_wave_position(t);
+        const double x_contact = exact.contact_position(t);
+        // Shock: rising through the middle of the shock jump, searched from beyond the exact shock.
+        const double shock = crossing_from_right(
+          c, 0.5 * (exact.star_density_right() + right.density), index_below(c, x_shock + 0.5 * (x_shock - x_contact)));
+        // Contact: rising through the middle of the contact jump, searched from the midpoint of
+        // contact and shock.
+        const double contact = crossing_from_right(
+          c, 0.5 * (exact.star_density_left() + exact.star_density_right()),
+          index_below(c, 0.5 * (x_contact + x_shock)));
+        summary.set("shock_position", shock);
+        summary.set("shock_position_exact", x_shock);
+        summary.set("contact_position", contact);
+        summary.set("contact_position_exact", x_contact);
+      }
+    else if (scene.analysis.reference == "noh")
+      {
+        // Strong shock into cold gas at rest against the wall: speed (gamma - 1)/2 |u|, density
+        // rho0 (gamma + 1)/(gamma - 1) (4 for gamma = 5/3).
+        const auto & body    = scene.bodies.front();
+        const double gamma   = scene.materials[scene.material_index(body.material)].gamma;
+        const double x_wall  = scene.domain.lower_corner[0];
+        const double x_shock = x_wall + 0.5 * (gamma - 1.0) * std::abs(body.velocity[0]) * t;
+        const double rho_post = body.density * (gamma + 1.0) / (gamma - 1.0);
+        double       sum = 0, n = 0;
+        for (unsigned int i = 0; i < p.x.size(); ++i)
+          if (p.x[i] > x_wall + 0.25 * (x_shock - x_wall) && p.x[i] < x_wall + 0.75 * (x_shock - x_wall))
+            {
+              sum += p.density[i];
+              n += 1;
+            }
+        const Curve c = density_curve(p);
+        summary.set("post_shock_density", n > 0 ? sum / n : std::nan(""));
+        summary.set("post_shock_density_exact", rho_post);
+        summary.set("shock_position", crossing_from_right(c, 0.5 * (rho_post + body.density), index_below(c, x_wall + 2.0 * (x_shock - x_wall))));
+        summary.set("shock_position_exact", x_shock);
+      }
+  }
+} // namespace sphfem::app

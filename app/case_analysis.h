@@ -1,0 +1,30 @@
+#pragma once
+/**
+ * @file app/case_analysis.h
+ * Figures of a finished run against the scene's reference solution, added to `summary.json`.
+ *
+ * riemann: the exact solution of the shock tube (analytic/riemann_exact.h) between the left and
+ *   right bodies' states. `l1_density`, `l1_velocity`, `l1_pressure` are volume-weighted mean
+ *   absolute errors sum_i V_i |q_i - q(x_i)| / sum_i V_i over the particles in the window;
+ *   `shock_position` and `contact_position` are where the (x-binned) density crosses the middle
+ *   of the jump, with the exact values beside them.
+ * noh: planar Noh against a wall at the lower x face: `post_shock_density` is the mean density
+ *   between 25 % and 75 % of the exact shock position t/3 (away from the wall-heating layer),
+ *   `shock_position` where the density crosses the middle of the jump.
+ */
+#include <app/scene_parameters.h>
+#include <base/output.h>
+
+#include <vector>
+
+namespace sphfem::app
+{
+  /// The x-profile of the particles: one entry per real particle.
+  struct Profile
+  {
+    std::vector<double> x, density, velocity, pressure, volume;
+    double              bin_width = 0.0; ///< width of the bins for front positions (2D/3D), 0: none
+  };
+
+  void analyse(const SceneParameters &scene, const Profile &profile, double t, base::Summary &summary);
+} // namespace sphfem::app

@@ -1,0 +1,427 @@
+#include <app/bodies.h>
+#include <app/scene_parameters.h>
+#include <fem/fem.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+#include <sstream>
+
+namespace sphfem::app
+{
+  using dealii::Patterns::Anything;
+  using dealii::Patterns::Bool;
+  using dealii::Patterns::Double;
+  using dealii::Patterns::Integer;
+  using dealii::Patterns::List;
+  using dealii::Patterns::Selection;
+
+  namespace
+  {
+    const Double   non_negative(0.0);
+    const Double   any_double;
+    const List     coordinates(Double(), 1, 3, ",");
+    const List     boundary_list(Selection("free|wall|periodic"), 1, 3, ",");
+    const Anything any_text;
+  } // namespace
+
+  void MaterialParameters::declare(base::ParameterRegistry &r)
+  {
+    r.add("Equation of state", equation_of_state,
+          "Equation of state: ideal-gas (p = (gamma - 1) rho e) or mie-gruneisen "
+          "(linear-Hugoniot reference, DESIGN.md section 4).",
+          Selection("ideal-gas|mie-gruneisen"));
+    r.add("Gamma", gamma, "ideal-gas: ratio of specific heats gamma (-), > 1.", Double(1.0));
+    r.add("Reference density", reference_density,
+          "mie-gruneisen: reference density rho0 (kg/m^3), > 0.", non_negative);
+    r.add("Bulk sound speed", bulk_sound_speed,
+          "mie-gruneisen: c0 of the shock-velocity relation U_s = c0 + s u_p (m/s), > 0.",
+          non_negative);
+    r.add("Hugoniot slope", hugoniot_slope,
+          "mie-gruneisen: s of U_s = c0 + s u_p (-), >= 0.", non_negative);
+    r.add("Grueneisen coefficient", grueneisen,
+          "mie-gruneisen: Grueneisen coefficient Gamma0 (-), >= 0.", non_negative);
+  }
+
+  void BodyParameters::declare(base::ParameterRegistry &r)
+  {
+    r.add("Material", material, "Name of a subsection of 'Materials' (mandatory).", any_text,
+          true);
+    r.add("Shape", shape,
+          "Region filled with particles: box (Lower corner, Upper corner) or ball (Center, "
+          "Radius).",
+          Selection("box|ball"));
+    r.add("Lower corner", lower_corner, "box: lowest corner, one coordinate per dimension (m).",
+          coordinates);
+    r.add("Upper corner", upper_corner, "box: highest corner, one coordinate per dimension (m).",
+          coordinates);
+    r.add("Center", center, "ball: centre, one coordinate per dimension (m).", coordinates);
+    r.add("Radius", radius, "ball: radius (m), > 0.", non_negative);
+    r.add("Carve out", carve_out,
+          "Comma-separated names of other bodies whose regions are removed from this one "
+          "(for a body with an inclusion). Empty: none.",
+          List(Anything(), 0, 100, ","));
+    r.add("Spacing", spacing,
+          "Particle spacing of the cubic lattice (m), > 0 (mandatory). Particle mass = density * "
+          "spacing^dim.",
+          non_negative, true);
+    r.add("Lattice origin", lattice_origin,
+          "A lattice node is at origin + (k + 1/2) spacing in every direction (m).", coordinates);
+    r.add("Density", density, "Initial density (kg/m^3), > 0 (mandatory).", any_double, true);
+    r.add("Pressure", pressure,
+          "Initial pressure (Pa); the internal energy follows from the EOS.", any_double);
+    r.add("Velocity", velocity, "Initial velocity, one component per dimension (m/s).",
+          coordinates);
+  }
+
+  void DomainParameters::declare(base::ParameterRegistry &r)
+  {
+    r.add("Lower corner", lower_corner,
+          "Lowest corner of the domain box, one coordinate per dimension (m).", coordinates);
+    r.add("Upper corner", upper_corner,
+          "Highest corner of the domain box, one coordinate per dimension (m).", coordinates);
+    r.add("Lower boundary", lower_boundary,
+          "Boundary on the lower face of each direction: free (free surface), wall (free-slip "
+          "mirror wall) or periodic (both faces of that direction).",
+          boundary_list);
+    r.add("Upper boundary", upper_boundary, "As 'Lower boundary', for the upper faces.",
+          boundary_list);
+  }
+
+  void TimeParameters::declare(base::ParameterRegistry &r)
+  {
+    r.add("End time", end_time, "Simulated end time (s), > 0.", any_double);
+    r.add("Max steps", max_steps, "Stop with an error after this many steps (-).",
+          Integer(1));
+  }
+
+  void OutputParameters::declare(base::ParameterRegistry &r)
+  {
+    r.add("Snapshot interval", snapshot_interval,
+          "Simulated time between particle snapshots (s), >= 0; 0 writes the first and the "
+          "last state only.",
+          non_negative);
+    r.add("Write snapshots", write_snapshots, "Write ParaView snapshots (.pvd + .vtu).", Bool());
+    r.add("Progress interval", progress_interval,
+          "Wall-clock seconds between progress lines on the terminal (s), >= 0.", non_negative);
+  }
+
+  void SchemeEntries::declare(base::ParameterRegistry &r)
+  {
+    r.add("Reconstruction", reconstruction,
+          "first-order: particle values meet at the contact; second-order: p and U are "
+          "reconstructed linearly to the contact point with a limiter.",
+          Selection("first-order|second-order"));
+    r.add("Limiter", limiter, "Slope limiter of the second-order reconstruction.",
+          Selection("minmod|van-leer"));
+    r.add("Dissipation", dissipation,
+          "full: the Riemann solution's dissipation; low: the low-dissipation limiter of Zhang, "
+          "Hu & Adams (2017), dissipation only in compression.",
+          Selection("full|low"));
+    r.add("Impedance", impedance,
+          "acoustic: Z = rho c; shock: Z = rho W(du) from each EOS's shock speed (two-shock "
+          "approximation).",
+          Selection("acoustic|shock"));
+    r.add("Shock impedance passes", shock_passes,
+          "Fixed-point passes of the shock impedance (-), >= 1.", Integer(1, 20));
+    r.add("Shock switch", shock_switch,
+          "Pairs approaching faster than this many sound speeds use first order (-), >= 0; "
+          "0 switches it off.",
+          non_negative);
+    r.add("Smoothing factor", smoothing_factor,
+          "eta in h = eta (m/rho)^(1/dim) (-), > 0. 1.2 gives about 20 neighbours in 2D.",
+          any_double);
+    r.add("CFL number", cfl, "C in dt = C min h / (c + |v|) (-), in (0, 1].", any_double);
+    r.add("Density change", density_change,
+          "Largest relative density change allowed in one step (-), in (0, 0.5].", any_double);
+  }
+
+  sph::SchemeParameters SchemeEntries::to_scheme() const
+  {
+    sph::SchemeParameters s;
+    s.reconstruction   = reconstruction == "first-order" ? sph::Reconstruction::first_order :
+                                                           sph::Reconstruction::second_order;
+    s.limiter          = limiter == "minmod" ? sph::Limiter::minmod : sph::Limiter::van_leer;
+    s.dissipation      = dissipation == "low" ? sph::Dissipation::low : sph::Dissipation::full;
+    s.impedance        = impedance == "shock" ? sph::Impedance::shock : sph::Impedance::acoustic;
+    s.shock_passes     = shock_passes;
+    s.shock_switch     = shock_switch;
+    s.smoothing_factor = smoothing_factor;
+    s.cfl              = cfl;
+    s.density_change   = density_change;
+    return s;
+  }
+
+  std::string SchemeEntries::describe() const
+  {
+    std::string d = reconstruction;
+    if (reconstruction == "second-order")
+      d += "/" + limiter;
+    d += "/" + dissipation + "-dissipation/" + impedance + "-impedance";
+    return d;
+  }
+
+  void AnalysisParameters::declare(base::ParameterRegistry &r)
+  {
+    r.add("Reference", reference,
+          "Exact solution the result is compared with: none; riemann (shock tube: the exact "
+          "Riemann solution between 'Left body' and 'Right body'); noh (planar Noh problem "
+          "against a wall at the domain's lower x face).",
+          Selection("none|riemann|noh"));
+    r.add("Left body", left_body, "riemann: the body holding the left state.", any_text);
+    r.add("Right body", right_body, "riemann: the body holding the right state.", any_text);
+    r.add("Window", window,
+          "x-range over which errors are measured, 'x_min, x_max' (m).", List(Double(), 2, 2, ","));
+  }
+
+  void SceneParameters::declare(base::ParameterRegistry &r,
+                                const std::vector<std::string> &material_names,
+                                const std::vector<std::string> &body_names)
+  {
+    r.add("Dimension", dimension, "Space dimension (-): 1 or 2 (3 is accepted for SPH).",
+          Integer(1, 3));
+    r.add("Mode", mode,
+          "sph: everything in particles. fem and hybrid come with the FEM engine (issue 4) and "
+          "the coupling (issue 5).",
+          Selection("sph|fem|hybrid"));
+    r.enter_subsection("Time");
+    time.declare(r);
+    r.leave_subsection();
+    r.enter_subsection("Output");
+    output.declare(r);
+    r.leave_subsection();
+    r.enter_subsection("SPH");
+    scheme.declare(r);
+    r.leave_subsection();
+    r.enter_subsection("Domain");
+    domain.declare(r);
+    r.leave_subsection();
+    r.enter_subsection("Analysis");
+    analysis.declare(r);
+    r.leave_subsection();
+
+    materials.resize(material_names.size());
+    bodies.resize(body_names.size());
+    r.enter_subsection("Materials");
+    for (unsigned int k = 0; k < materials.size(); ++k)
+      {
+        materials[k].name = material_names[k];
+        r.enter_subsection(material_names[k]);
+        materials[k].declare(r);
+        r.leave_subsection();
+      }
+    r.leave_subsection();
+    r.enter_subsection("Bodies");
+    for (unsigned int k = 0; k < bodies.size(); ++k)
+      {
+        bodies[k].name = body_names[k];
+        r.enter_subsection(body_names[k]);
+        bodies[k].declare(r);
+        r.leave_subsection();
+      }
+    r.leave_subsection();
+  }
+
+  unsigned int SceneParameters::material_index(const std::string &name) const
+  {
+    for (unsigned int k = 0; k < materials.size(); ++k)
+      if (materials[k].name == name)
+        return k;
+    return static_cast<unsigned int>(-1);
+  }
+
+  unsigned int SceneParameters::body_index(const std::string &name) const
+  {
+    for (unsigned int k = 0; k < bodies.size(); ++k)
+      if (bodies[k].name == name)
+        return k;
+    return static_cast<unsigned int>(-1);
+  }
+
+  SceneParameters SceneParameters::read(const std::string &file,
+                                        const std::vector<std::string> &overrides)
+  {
+    base::SceneFile          scene(file);
+    dealii::ParameterHandler prm;
+    base::ParameterRegistry  registry(prm);
+    SceneParameters          params;
+    params.declare(registry, scene.subsections_of("Materials"), scene.subsections_of("Bodies"));
+    scene.apply(registry, overrides);
+    params.broadcast_defaults(scene);
+    params.scene_name = scene.scene_name();
+    params.scene_file = file;
+    params.validate(scene);
+    std::ostringstream used;
+    prm.print_parameters(used, dealii::ParameterHandler::PRM |
+                                 dealii::ParameterHandler::KeepDeclarationOrder);
+    params.used_parameters = used.str();
+    return params;
+  }
+
+  void SceneParameters::print_defaults(std::ostream &out)
+  {
+    dealii::ParameterHandler prm;
+    base::ParameterRegistry  registry(prm);
+    SceneParameters          params;
+    params.bodies.resize(1);
+    params.bodies[0].material = "gas";
+    params.bodies[0].pressure = 1.0;
+    params.declare(registry, {"gas"}, {"block"});
+    out << "# sphfem scene with every entry at its default value. SI units throughout.\n"
+        << "# 'Materials' and 'Bodies' hold one subsection per material / body; the names\n"
+        << "# ('gas', 'block') are the scene's own choice.\n";
+    prm.print_parameters(out, dealii::ParameterHandler::PRM |
+                                dealii::ParameterHandler::KeepDeclarationOrder);
+  }
+
+  void SceneParameters::broadcast_defaults(const base::SceneFile &scene)
+  {
+    // A vector entry left at its one-value default holds that value in every direction.
+    auto fill = [&](const std::string &path, auto &v) {
+      if (!scene.is_set(path) && v.size() == 1)
+        v.resize(dimension, v[0]);
+    };
+    fill("Domain/Lower corner", domain.lower_corner);
+    fill("Domain/Upper corner", domain.upper_corner);
+    fill("Domain/Lower boundary", domain.lower_boundary);
+    fill("Domain/Upper boundary", domain.upper_boundary);
+    for (auto &b : bodies)
+      {
+        const std::string p = "Bodies/" + b.name + "/";
+        fill(p + "Lower corner", b.lower_corner);
+        fill(p + "Upper corner", b.upper_corner);
+        fill(p + "Center", b.center);
+        fill(p + "Lattice origin", b.lattice_origin);
+        fill(p + "Velocity", b.velocity);
+      }
+  }
+
+  void SceneParameters::validate(const base::SceneFile &scene) const
+  {
+    const unsigned int d = dimension;
+    auto check_dim = [&](const std::string &path, const std::vector<double> &v) {
+      if (v.size() != d)
+        scene.fail(path, "expected " + std::to_string(d) + " comma-separated values for " +
+                           std::to_string(d) + "D, got " + std::to_string(v.size()));
+    };
+    auto positive = [&](const std::string &path, const double v) {
+      if (!(v > 0.0))
+        scene.fail(path, "must be > 0 (got " + std::to_string(v) + ")");
+    };
+
+    if (mode != "sph")
+      scene.fail("Mode", "mode '" + mode + "' is not available in this build yet (only 'sph'; "
+                                             "the FEM engine and the hybrid are issues 4 and 5)");
+    positive("Time/End time", time.end_time);
+    positive("SPH/Smoothing factor", scheme.smoothing_factor);
+    positive("SPH/CFL number", scheme.cfl);
+    if (scheme.cfl > 1.0)
+      scene.fail("SPH/CFL number", "must be <= 1 (got " + std::to_string(scheme.cfl) + ")");
+    positive("SPH/Density change", scheme.density_change);
+    if (scheme.density_change > 0.5)
+      scene.fail("SPH/Density change", "must be <= 0.5");
+
+    check_dim("Domain/Lower corner", domain.lower_corner);
+    check_dim("Domain/Upper corner", domain.upper_corner);
+    if (domain.lower_boundary.size() != d)
+      scene.fail("Domain/Lower boundary", "expected one boundary type per direction");
+    if (domain.upper_boundary.size() != d)
+      scene.fail("Domain/Upper boundary", "expected one boundary type per direction");
+    for (unsigned int k = 0; k < d; ++k)
+      {
+        if (!(domain.upper_corner[k] > domain.lower_corner[k]))
+          scene.fail("Domain/Upper corner", "must be above 'Lower corner' in every direction");
+        if ((domain.lower_boundary[k] == "periodic") != (domain.upper_boundary[k] == "periodic"))
+          scene.fail("Domain/Upper boundary",
+                     "direction " + std::to_string(k) + " is periodic on one face only");
+      }
+
+    if (materials.empty())
+      scene.fail("Materials", "the scene defines no material");
+    for (const auto &m : materials)
+      {
+        const std::string p = "Materials/" + m.name + "/";
+        if (m.equation_of_state == "ideal-gas" && !(m.gamma > 1.0))
+          scene.fail(p + "Gamma", "must be > 1");
+        if (m.equation_of_state == "mie-gruneisen")
+          {
+            positive(p + "Reference density", m.reference_density);
+            positive(p + "Bulk sound speed", m.bulk_sound_speed);
+          }
+      }
+
+    if (bodies.empty())
+      scene.fail("Bodies", "the scene defines no body");
+    for (const auto &b : bodies)
+      {
+        const std::string p = "Bodies/" + b.name + "/";
+        if (material_index(b.material) == static_cast<unsigned int>(-1))
+          scene.fail(p + "Material", "unknown material '" + b.material + "'");
+        positive(p + "Spacing", b.spacing);
+        positive(p + "Density", b.density);
+        check_dim(p + "Velocity", b.velocity);
+        check_dim(p + "Lattice origin", b.lattice_origin);
+        if (b.shape == "box")
+          {
+            check_dim(p + "Lower corner", b.lower_corner);
+            check_dim(p + "Upper corner", b.upper_corner);
+            for (unsigned int k = 0; k < d; ++k)
+              if (!(b.upper_corner[k] > b.lower_corner[k]))
+                scene.fail(p + "Upper corner", "must be above 'Lower corner' in every direction");
+          }
+        else
+          {
+            check_dim(p + "Center", b.center);
+            positive(p + "Radius", b.radius);
+          }
+        for (const auto &c : b.carve_out)
+          if (body_index(c) == static_cast<unsigned int>(-1) || c == b.name)
+            scene.fail(p + "Carve out", "'" + c + "' is not another body of the scene");
+        const auto &m = materials[material_index(b.material)];
+        if (m.equation_of_state == "ideal-gas" && !(b.pressure > 0.0))
+          scene.fail(p + "Pressure", "an ideal gas needs a pressure > 0");
+      }
+
+    // Bodies may not overlap (unless one carves the other out), and must fit inside walls and
+    // periodic faces.
+    std::vector<std::vector<Point3>> points(bodies.size());
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      {
+        points[b] = fill_body(*this, b);
+        if (points[b].empty())
+          scene.fail("Bodies/" + bodies[b].name + "/Spacing",
+                     "the body holds no lattice point (spacing larger than the body?)");
+        for (const auto &x : points[b])
+          for (unsigned int k = 0; k < d; ++k)
+            if ((domain.lower_boundary[k] != "free" && x[k] < domain.lower_corner[k]) ||
+                (domain.upper_boundary[k] != "free" && x[k] > domain.upper_corner[k]))
+              scene.fail("Bodies/" + bodies[b].name + "/Shape",
+                         "the body does not fit inside the domain's walls / periodic faces");
+      }
+    for (unsigned int a = 0; a < bodies.size(); ++a)
+      for (unsigned int b = 0; b < bodies.size(); ++b)
+        if (a != b)
+          for (const auto &x : points[b])
+            if (inside_body(*this, a, x))
+              scene.fail("Bodies/" + bodies[b].name + "/Shape",
+                         "body '" + bodies[b].name + "' overlaps body '" + bodies[a].name + "'");
+
+    if (analysis.reference == "riemann")
+      {
+        for (const auto *entry : {&analysis.left_body, &analysis.right_body})
+          if (body_index(*entry) == static_cast<unsigned int>(-1))
+            scene.fail(entry == &analysis.left_body ? "Analysis/Left body" : "Analysis/Right body",
+                       "unknown body '" + *entry + "'");
+        for (const auto *entry : {&analysis.left_body, &analysis.right_body})
+          {
+            const auto &b = bodies[body_index(*entry)];
+            if (materials[material_index(b.material)].equation_of_state != "ideal-gas")
+              scene.fail("Analysis/Reference", "riemann needs ideal-gas bodies");
+          }
+      }
+    if (!(analysis.window[1] > analysis.window[0]))
+      scene.fail("Analysis/Window", "x_max must be above x_min");
+  }
+} // namespace sphfem::app

@@ -1,0 +1,145 @@
+#pragma once
+/**
+ * @file app/scene_parameters.h
+ * Everything a scene file says, declared with its documentation (SI unit and allowed range),
+ * read from a SceneFile and checked. Each concern has its own small struct; materials and bodies
+ * are collections whose names the scene chooses:
+ *
+ *   subsection Materials
+ *     subsection gas          # any name
+ *       set Equation of state = ideal-gas
+ *       ...
+ *   subsection Bodies
+ *     subsection left         # any name
+ *       set Material = gas
+ *       ...
+ */
+#include <base/scene.h>
+#include <sph/riemann_hydro.h>
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace sphfem::app
+{
+  struct MaterialParameters
+  {
+    std::string name;
+    std::string equation_of_state = "ideal-gas";
+    double      gamma             = 1.4;
+    double      reference_density = 7900.0;
+    double      bulk_sound_speed  = 4570.0;
+    double      hugoniot_slope    = 1.49;
+    double      grueneisen        = 1.93;
+
+    void declare(base::ParameterRegistry &registry);
+  };
+
+  struct BodyParameters
+  {
+    std::string         name;
+    std::string         material;
+    std::string         shape = "box";
+    std::vector<double> lower_corner{0.0};
+    std::vector<double> upper_corner{1.0};
+    std::vector<double> center{0.0};
+    double              radius = 0.0;
+    std::vector<std::string> carve_out;
+    double              spacing = 0.01;
+    std::vector<double> lattice_origin{0.0};
+    double              density  = 1.0;
+    double              pressure = 0.0;
+    std::vector<double> velocity{0.0};
+
+    void declare(base::ParameterRegistry &registry);
+  };
+
+  struct DomainParameters
+  {
+    std::vector<double>      lower_corner{0.0};
+    std::vector<double>      upper_corner{1.0};
+    std::vector<std::string> lower_boundary{"free"};
+    std::vector<std::string> upper_boundary{"free"};
+
+    void declare(base::ParameterRegistry &registry);
+  };
+
+  struct TimeParameters
+  {
+    double       end_time  = 1.0;
+    unsigned int max_steps = 10000000;
+
+    void declare(base::ParameterRegistry &registry);
+  };
+
+  struct OutputParameters
+  {
+    double snapshot_interval = 0.0;
+    bool   write_snapshots   = true;
+    double progress_interval = 5.0;
+
+    void declare(base::ParameterRegistry &registry);
+  };
+
+  struct SchemeEntries
+  {
+    std::string  reconstruction   = "second-order";
+    std::string  limiter          = "van-leer";
+    std::string  dissipation      = "full";
+    std::string  impedance        = "acoustic";
+    unsigned int shock_passes     = 3;
+    double       shock_switch     = 0.0;
+    double       smoothing_factor = 1.2;
+    double       cfl              = 0.3;
+    double       density_change   = 0.05;
+
+    void                  declare(base::ParameterRegistry &registry);
+    sph::SchemeParameters to_scheme() const;
+    std::string           describe() const;
+  };
+
+  struct AnalysisParameters
+  {
+    std::string         reference  = "none";
+    std::string         left_body  = "left";
+    std::string         right_body = "right";
+    std::vector<double> window{0.0, 1.0};
+
+    void declare(base::ParameterRegistry &registry);
+  };
+
+  struct SceneParameters
+  {
+    unsigned int dimension = 1;
+    std::string  mode      = "sph";
+
+    TimeParameters                  time;
+    OutputParameters                output;
+    SchemeEntries                   scheme;
+    DomainParameters                domain;
+    AnalysisParameters              analysis;
+    std::vector<MaterialParameters> materials;
+    std::vector<BodyParameters>     bodies;
+
+    std::string scene_name;
+    std::string scene_file;
+
+    /// Reads and checks a scene; throws base::InputError with FILE:LINE: ENTRY: reason.
+    static SceneParameters read(const std::string &file, const std::vector<std::string> &overrides);
+    /// Writes a complete default scene, every entry documented.
+    static void print_defaults(std::ostream &out);
+    /// The parameters as used, in PRM format.
+    std::string used_parameters;
+
+    unsigned int material_index(const std::string &name) const;
+    unsigned int body_index(const std::string &name) const;
+
+  private:
+    void declare(base::ParameterRegistry &registry,
+                 const std::vector<std::string> &material_names,
+                 const std::vector<std::string> &body_names);
+    void broadcast_defaults(const base::SceneFile &scene);
+    void validate(const base::SceneFile &scene) const;
+  };
+} // namespace sphfem::app

@@ -1,0 +1,274 @@
+#include <app/bodies.h>
+#include <app/case_analysis.h>
+#include <app/sph_simulation.h>
+#include <sph/riemann_hydro.h>
+#include <sph/time_integrator.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace sphfem::app
+{
+  namespace
+  {
+    std::vector<materials::EquationOfState> make_materials(const SceneParameters &scene)
+    {
+      std::vector<materials::EquationOfState> eos;
+      for (const auto &m : scene.materials)
+        if (m.equation_of_state == "ideal-gas")
+          eos.emplace_back(materials::IdealGas{m.gamma});
+        else
+          eos.emplace_back(materials::MieGruneisen{m.reference_density, m.bulk_sound_speed,
+                                                   m.hugoniot_slope, m.grueneisen});
+      return eos;
+    }
+
+    template <int dim>
+    sph::Domain<dim> make_domain(const SceneParameters &scene)
+    {
+      sph::Domain<dim> domain;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          domain.lower[d]   = scene.domain.lower_corner[d];
+          domain.upper[d]   = scene.domain.upper_corner[d];
+          domain.type[d][0] = sph::boundary_type_from_string(scene.domain.lower_boundary[d]);
+          domain.type[d][1] = sph::boundary_type_from_string(scene.domain.upper_boundary[d]);
+        }
+      return domain;
+    }
+
+    /// Totals whose conservation the summary reports.
+    template <int dim>
+    struct Totals
+    {
+      double           mass = 0, energy = 0, momentum_scale = 0;
+      sph::Vector<dim> momentum;
+    };
+
+    template <int dim>
+    Totals<dim> totals(const sph::ParticleData<dim> &p)
+    {
+      Totals<dim> t;
+      for (unsigned int i = 0; i < p.n_real; ++i)
+        {
+          t.mass += p.mass[i];
+          t.energy += p.mass[i] * (p.internal_energy[i] + 0.5 * p.velocity[i].norm_square());
+          t.momentum += p.mass[i] * p.velocity[i];
+          t.momentum_scale += p.mass[i] * p.velocity[i].norm();
+        }
+      return t;
+    }
+
+    /// Stops the run with a diagnosis if the state is not physical.
+    template <int dim>
+    void check_state(const sph::ParticleData<dim> &p,
+                     const SceneParameters &       scene,
+                     const sph::Domain<dim> &      domain,
+                     const double                  t,
+                     const unsigned int            step)
+    {
+      double extent = 0;
+      for (unsigned int d = 0; d < dim; ++d)
+        extent = std::max(extent, domain.upper[d] - domain.lower[d]);
+      for (unsigned int i = 0; i < p.n_real; ++i)
+        {
+          std::string what;
+          bool        finite = std::isfinite(p.density[i]) && std::isfinite(p.internal_energy[i]);
+          for (unsigned int d = 0; d < dim; ++d)
+            finite = finite && std::isfinite(p.position[i][d]) && std::isfinite(p.velocity[i][d]);
+          if (!finite)
+            what = "a non-finite value (NaN or Inf)";
+          else if (!(p.density[i] > 0.0))
+            what = "density " + std::to_string(p.density[i]) + " <= 0";
+          else if (scene.materials[p.material[i]].equation_of_state == "ideal-gas" &&
+                   p.internal_energy[i] < 0.0)
+            what = "internal energy " + std::to_string(p.internal_energy[i]) + " < 0";
+          else
+            for (unsigned int d = 0; d < dim; ++d)
+              if (p.position[i][d] < domain.lower[d] - 10.0 * extent ||
+                  p.position[i][d] > domain.upper[d] + 10.0 * extent)
+                what = "escaped far outside the domain";
+          if (!what.empty())
+            {
+              std::ostringstream s;
+              s << "unstable at step " << step << ", t = " << t << ": particle " << p.id[i]
+                << " (body '" << scene.bodies[p.body[i]].name << "') at x = (" << p.position[i]
+                << ") has " << what;
+              throw InstabilityError(s.str());
+            }
+        }
+    }
+
+    template <int dim>
+    std::string snapshot_text(const sph::ParticleData<dim> &p)
+    {
+      const unsigned int  n = p.n_real;
+      std::vector<double> xyz(3 * n, 0.0);
+      base::PointField    rho{"density", 1, {}}, pres{"pressure", 1, {}}, e{"internal_energy", 1, {}},
+        h{"smoothing_length", 1, {}}, m{"mass", 1, {}}, id{"id", 1, {}}, body{"body", 1, {}},
+        vel{"velocity", 3, std::vector<double>(3 * n, 0.0)};
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              xyz[3 * i + d]       = p.position[i][d];
+              vel.values[3 * i + d] = p.velocity[i][d];
+            }
+          rho.values.push_back(p.density[i]);
+          pres.values.push_back(p.pressure[i]);
+          e.values.push_back(p.internal_energy[i]);
+          h.values.push_back(p.smoothing_length[i]);
+          m.values.push_back(p.mass[i]);
+          id.values.push_back(p.id[i]);
+          body.values.push_back(p.body[i]);
+        }
+      return base::vtu_points(xyz, {rho, pres, e, vel, h, m, id, body});
+    }
+
+    template <int dim>
+    base::Summary run_sph(const SceneParameters &scene, const std::string &out_dir, const bool quiet)
+    {
+      using clock      = std::chrono::steady_clock;
+      const auto start = clock::now();
+
+      // Particles from the bodies.
+      const auto              eos = make_materials(scene);
+      sph::ParticleData<dim>  particles;
+      for (unsigned int b = 0; b < scene.bodies.size(); ++b)
+        {
+          const auto &       body     = scene.bodies[b];
+          const unsigned int material = scene.material_index(body.material);
+          const double       mass     = body.density * std::pow(body.spacing, dim);
+          const double       e        = eos[material].internal_energy(body.density, body.pressure);
+          sph::Vector<dim>   v;
+          for (unsigned int d = 0; d < dim; ++d)
+            v[d] = body.velocity[d];
+          for (const auto &point : fill_body(scene, b))
+            {
+              sph::Vector<dim> x;
+              for (unsigned int d = 0; d < dim; ++d)
+                x[d] = point[d];
+              particles.add(x, v, mass, body.density, e, material, b);
+            }
+        }
+
+      const sph::Domain<dim>  domain = make_domain<dim>(scene);
+      sph::RiemannHydro<dim>  hydro(scene.scheme.to_scheme(), eos, domain);
+      sph::KickDriftKick<dim> integrator(hydro, domain);
+      integrator.initialize(particles);
+
+      base::SnapshotSeries snapshots(out_dir, "particles");
+      const bool           write = scene.output.write_snapshots;
+      if (write)
+        snapshots.write(0.0, snapshot_text(particles));
+
+      const Totals<dim> initial    = totals(particles);
+      const double      end_time   = scene.time.end_time;
+      const double      interval   = scene.output.snapshot_interval;
+      double            t          = 0.0, next_snapshot = interval;
+      unsigned int      n_steps    = 0;
+      std::string       last_reason;
+      auto              last_print = clock::now();
+
+      while (t < end_time * (1.0 - 1e-12))
+        {
+          sph::TimeStep step = integrator.stable_time_step(particles);
+          if (t + step.dt >= end_time)
+            step = {end_time - t, "end time"};
+          integrator.step(particles, step.dt);
+          t += step.dt;
+          ++n_steps;
+          last_reason = step.reason;
+          check_state(particles, scene, domain, t, n_steps);
+          if (n_steps >= scene.time.max_steps)
+            throw InstabilityError("stopped at step " + std::to_string(n_steps) + ", t = " +
+                                   std::to_string(t) + ": 'Time/Max steps' reached (dt = " +
+                                   std::to_string(step.dt) + ", set by " + step.reason + ")");
+          if (write && interval > 0.0 && t >= next_snapshot && t < end_time * (1.0 - 1e-12))
+            {
+              snapshots.write(t, snapshot_text(particles));
+              next_snapshot += interval;
+            }
+          const double since = std::chrono::duration<double>(clock::now() - last_print).count();
+          if (!quiet && scene.output.progress_interval > 0 && since > scene.output.progress_interval)
+            {
+              last_print = clock::now();
+              std::cout << "  t = " << std::setprecision(6) << t << "  step " << n_steps
+                        << "  dt = " << step.dt << " (" << step.reason << ")" << std::endl;
+            }
+        }
+      if (write)
+        snapshots.write(t, snapshot_text(particles));
+
+      const double      wall  = std::chrono::duration<double>(clock::now() - start).count();
+      const Totals<dim> final = totals(particles);
+
+      base::Summary summary;
+      summary.set("scene", scene.scene_name);
+      summary.set("mode", scene.mode);
+      summary.set("dimension", static_cast<double>(dim));
+      summary.set("scheme", scene.scheme.describe());
+      summary.set("git_revision", base::git_revision());
+      summary.set("end_time", t);
+      summary.set("wall_time_s", wall);
+      summary.set("n_steps", n_steps);
+      summary.set("n_particles", particles.n_real);
+      summary.set("n_pairs", static_cast<double>(hydro.n_pairs()));
+      summary.set("n_threads", 1.0);
+      summary.set("particle_steps_per_s", double(particles.n_real) * n_steps / wall);
+      summary.set("last_dt_reason", last_reason);
+      summary.set("mass_error", std::abs(final.mass - initial.mass) / initial.mass);
+      summary.set("momentum_error",
+                  (final.momentum - initial.momentum - integrator.wall_impulse()).norm() /
+                    std::max({initial.momentum_scale, final.momentum_scale, 1e-300}));
+      summary.set("energy_error", std::abs(final.energy - initial.energy) / std::abs(initial.energy));
+
+      Profile profile;
+      double  max_spacing = 0;
+      for (const auto &b : scene.bodies)
+        max_spacing = std::max(max_spacing, b.spacing);
+      profile.bin_width = dim == 1 ? 0.0 : 2.0 * max_spacing;
+      for (unsigned int i = 0; i < particles.n_real; ++i)
+        {
+          profile.x.push_back(particles.position[i][0]);
+          profile.density.push_back(particles.density[i]);
+          profile.velocity.push_back(particles.velocity[i][0]);
+          profile.pressure.push_back(particles.pressure[i]);
+          profile.volume.push_back(particles.mass[i] / particles.density[i]);
+        }
+      analyse(scene, profile, t, summary);
+      return summary;
+    }
+  } // namespace
+
+  base::Summary run_scene(const SceneParameters &scene, const RunOptions &options)
+  {
+    const std::string dir = options.output_directory.empty() ? "output/" + scene.scene_name :
+                                                               options.output_directory;
+    std::filesystem::create_directories(dir);
+    // A previous run's result must not pass for this one's.
+    std::filesystem::remove(dir + "/summary.json");
+    base::write_file_atomically(dir + "/used_parameters.prm", scene.used_parameters);
+    base::write_file_atomically(dir + "/git_revision.txt", base::git_revision() + "\n");
+
+    base::Summary summary;
+    switch (scene.dimension)
+      {
+        case 1:
+          summary = run_sph<1>(scene, dir, options.quiet);
+          break;
+        case 2:
+          summary = run_sph<2>(scene, dir, options.quiet);
+          break;
+        default:
+          summary = run_sph<3>(scene, dir, options.quiet);
+      }
+    summary.set("output_directory", dir);
+    base::write_file_atomically(dir + "/summary.json", summary.to_json());
+    return summary;
+  }
+} // namespace sphfem::app

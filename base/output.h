@@ -1,0 +1,63 @@
+#pragma once
+/**
+ * @file base/output.h
+ * What every run writes: `summary.json` (a flat JSON object of figures), ParaView particle
+ * snapshots (`.vtu` files indexed by a `.pvd`), and helpers that write a file under a temporary
+ * name and rename it, so that a crash never leaves a half-written result under the real name.
+ */
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sphfem::base
+{
+  /// Writes `text` to `path` atomically (write `path.tmp`, then rename).
+  void write_file_atomically(const std::string &path, const std::string &text);
+
+  /// An ordered flat JSON object of numbers and strings.
+  class Summary
+  {
+  public:
+    void set(const std::string &key, double value);
+    void set(const std::string &key, const std::string &value);
+    std::string to_json() const;
+    bool        has(const std::string &key) const;
+    double      number(const std::string &key) const;
+
+  private:
+    std::vector<std::pair<std::string, std::string>> items; ///< key, JSON-encoded value
+  };
+
+  /// Point data for a VTU snapshot: named scalar or vector (3-component) fields.
+  struct PointField
+  {
+    std::string         name;
+    unsigned int        n_components; ///< 1 or 3
+    std::vector<double> values;       ///< n_points * n_components
+  };
+
+  /// Writes a VTK unstructured grid of vertices (ASCII, ParaView-readable).
+  std::string vtu_points(const std::vector<double> &xyz, const std::vector<PointField> &fields);
+
+  /// A time series of snapshots: each write_* appends a file and rewrites the `.pvd` index.
+  class SnapshotSeries
+  {
+  public:
+    SnapshotSeries(const std::string &directory, const std::string &base_name);
+    /// Writes `base_name_NNNNN.vtu` for time t and updates `base_name.pvd`. Returns the file name.
+    std::string write(double t, const std::string &vtu_text);
+    unsigned int n_written() const
+    {
+      return static_cast<unsigned int>(entries.size());
+    }
+
+  private:
+    std::string                                 directory, base_name;
+    std::vector<std::pair<double, std::string>> entries;
+  };
+
+  /// The git revision of the source tree (with "-dirty" if it has uncommitted changes), or
+  /// "unknown".
+  std::string git_revision();
+} // namespace sphfem::base

@@ -1,0 +1,114 @@
+/**
+ * Micro-benchmarks of the SPH core, single thread: the neighbour search, the rate evaluation
+ * (pair loop, first and second order) and a full kick-drift-kick step, in 1D and 2D.
+ * items_per_second is particles per second: for the step benchmarks, particle-steps/s per core.
+ *
+ *   build/bin/sph_bench [--benchmark_filter=Step2D]
+ */
+#include <sph/riemann_hydro.h>
+#include <sph/time_integrator.h>
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+
+using namespace sphfem;
+
+namespace
+{
+  /// A periodic gas lattice (slightly jittered, with a smooth pressure wave) of about n particles.
+  template <int dim>
+  sph::ParticleData<dim> make_particles(const unsigned int n, sph::Domain<dim> &domain)
+  {
+    const auto   per_side = static_cast<unsigned int>(std::round(std::pow(n, 1.0 / dim)));
+    const double dx       = 1.0 / per_side;
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> jitter(-0.05 * dx, 0.05 * dx);
+    sph::ParticleData<dim>                 p;
+    const unsigned int                     total = std::pow(per_side, dim);
+    for (unsigned int k = 0; k < total; ++k)
+      {
+        sph::Vector<dim> x;
+        unsigned int     rest = k;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            x[d] = (rest % per_side + 0.5) * dx + jitter(rng);
+            rest /= per_side;
+          }
+        const double pressure = 1.0 + 0.1 * std::sin(2 * M_PI * x[0]);
+        p.add(x, sph::Vector<dim>(), std::pow(dx, dim), 1.0, pressure / 0.4, 0, 0);
+      }
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        domain.lower[d] = 0.0;
+        domain.upper[d] = 1.0;
+        domain.type[d]  = {sph::BoundaryType::periodic, sph::BoundaryType::periodic};
+      }
+    return p;
+  }
+
+  const std::vector<materials::EquationOfState> gas{materials::EquationOfState(materials::IdealGas{1.4})};
+
+  template <int dim>
+  void neighbour_search(benchmark::State &state)
+  {
+    sph::Domain<dim> domain;
+    auto             p = make_particles<dim>(state.range(0), domain);
+    std::vector<double> h(p.size(), 1.5 * std::pow(1.0 / p.size(), 1.0 / dim));
+    std::vector<sph::Pair> pairs;
+    sph::CellList<dim>     cells;
+    for (auto _ : state)
+      {
+        cells.find_pairs(p.position, h, p.size(), 2.0, domain.periodicity(), pairs);
+        benchmark::DoNotOptimize(pairs.data());
+      }
+    state.SetItemsProcessed(state.iterations() * p.size());
+    state.counters["pairs_per_particle"] = double(pairs.size()) / p.size();
+  }
+
+  template <int dim, sph::Reconstruction order>
+  void rates(benchmark::State &state)
+  {
+    sph::Domain<dim> domain;
+    auto             p = make_particles<dim>(state.range(0), domain);
+    sph::SchemeParameters scheme;
+    scheme.reconstruction = order;
+    scheme.smoothing_factor = 1.5;
+    sph::RiemannHydro<dim> hydro(scheme, gas, domain);
+    sph::Rates<dim>        r;
+    for (auto _ : state)
+      {
+        hydro.compute_rates(p, r);
+        benchmark::DoNotOptimize(r.force.data());
+      }
+    state.SetItemsProcessed(state.iterations() * p.size());
+  }
+
+  template <int dim, sph::Reconstruction order>
+  void step(benchmark::State &state)
+  {
+    sph::Domain<dim> domain;
+    auto             p = make_particles<dim>(state.range(0), domain);
+    sph::SchemeParameters scheme;
+    scheme.reconstruction = order;
+    scheme.smoothing_factor = 1.5;
+    sph::RiemannHydro<dim>    hydro(scheme, gas, domain);
+    sph::KickDriftKick<dim>   integrator(hydro, domain);
+    integrator.initialize(p);
+    const double dt = integrator.stable_time_step(p).dt;
+    for (auto _ : state)
+      integrator.step(p, dt);
+    state.SetItemsProcessed(state.iterations() * p.size());
+  }
+} // namespace
+
+BENCHMARK(neighbour_search<1>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(neighbour_search<2>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(rates<1, sph::Reconstruction::first_order>)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(rates<2, sph::Reconstruction::first_order>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(rates<2, sph::Reconstruction::second_order>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(step<1, sph::Reconstruction::second_order>)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(step<2, sph::Reconstruction::second_order>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,150 @@
+#include <sph/boundaries.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace sphfem::sph
+{
+  BoundaryType boundary_type_from_string(const std::string &name)
+  {
+    if (name == "free")
+      return BoundaryType::free;
+    if (name == "wall")
+      return BoundaryType::wall;
+    if (name == "periodic")
+      return BoundaryType::periodic;
+    throw std::invalid_argument("unknown boundary type '" + name + "'");
+  }
+
+  template <int dim>
+  Periodicity<dim> Domain<dim>::periodicity() const
+  {
+    Periodicity<dim> p;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        p.lower[d] = lower[d];
+        if (type[d][0] == BoundaryType::periodic)
+          p.period[d] = upper[d] - lower[d];
+      }
+    return p;
+  }
+
+  template <int dim>
+  bool Domain<dim>::has_walls() const
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      for (unsigned int s = 0; s < 2; ++s)
+        if (type[d][s] == BoundaryType::wall)
+          return true;
+    return false;
+  }
+
+  template <int dim>
+  unsigned int WallGhosts<dim>::create(ParticleData<dim> &particles, const double range)
+  {
+    ghost_images.clear();
+    if (!domain.has_walls())
+      return 0;
+    const unsigned int n = particles.n_real;
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        // Walls within range of this particle: at most one per direction.
+        std::array<int, dim> side;
+        unsigned int         near_mask = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            side[d]         = -1;
+            const double xd = particles.position[i][d];
+            if (domain.type[d][0] == BoundaryType::wall && xd - domain.lower[d] < range)
+              side[d] = 0;
+            else if (domain.type[d][1] == BoundaryType::wall && domain.upper[d] - xd < range)
+              side[d] = 1;
+            if (side[d] >= 0)
+              near_mask |= 1u << d;
+          }
+        // One image for every non-empty subset of those walls (faces, edges, corners).
+        for (unsigned int mask = near_mask; mask != 0; mask = (mask - 1) & near_mask)
+          {
+            const unsigned int g = particles.add_copy(i);
+            for (unsigned int d = 0; d < dim; ++d)
+              if (mask & (1u << d))
+                {
+                  const double wall        = side[d] == 0 ? domain.lower[d] : domain.upper[d];
+                  particles.position[g][d] = 2.0 * wall - particles.position[g][d];
+                  particles.velocity[g][d] = -particles.velocity[g][d];
+                }
+            ghost_images.push_back({i, mask});
+          }
+      }
+    return static_cast<unsigned int>(ghost_images.size());
+  }
+
+  template <int dim>
+  Vector<dim> WallGhosts<dim>::mirror(const Vector<dim> &v, const unsigned int mask)
+  {
+    Vector<dim> m = v;
+    for (unsigned int d = 0; d < dim; ++d)
+      if (mask & (1u << d))
+        m[d] = -m[d];
+    return m;
+  }
+
+  template <int dim>
+  Matrix<dim> WallGhosts<dim>::mirror(const Matrix<dim> &a, const unsigned int mask)
+  {
+    Matrix<dim> m = a;
+    for (unsigned int r = 0; r < dim; ++r)
+      for (unsigned int c = 0; c < dim; ++c)
+        if (((mask >> r) ^ (mask >> c)) & 1u)
+          m[r][c] = -m[r][c];
+    return m;
+  }
+
+  template <int dim>
+  Vector<dim> WallGhosts<dim>::enforce(ParticleData<dim> &particles) const
+  {
+    Vector<dim> momentum;
+    for (unsigned int i = 0; i < particles.n_real; ++i)
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          double &     x     = particles.position[i][d];
+          double &     v     = particles.velocity[i][d];
+          const double v_old = v;
+          if (domain.type[d][0] == BoundaryType::wall && x < domain.lower[d])
+            {
+              x = 2.0 * domain.lower[d] - x;
+              v = std::abs(v);
+            }
+          else if (domain.type[d][1] == BoundaryType::wall && x > domain.upper[d])
+            {
+              x = 2.0 * domain.upper[d] - x;
+              v = -std::abs(v);
+            }
+          momentum[d] += particles.mass[i] * (v - v_old);
+        }
+    return momentum;
+  }
+
+  template <int dim>
+  void WallGhosts<dim>::wrap(ParticleData<dim> &particles) const
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      if (domain.type[d][0] == BoundaryType::periodic)
+        {
+          const double L = domain.upper[d] - domain.lower[d];
+          for (unsigned int i = 0; i < particles.n_real; ++i)
+            {
+              double &x = particles.position[i][d];
+              if (x < domain.lower[d] || x >= domain.upper[d])
+                x -= L * std::floor((x - domain.lower[d]) / L);
+            }
+        }
+  }
+
+  template struct Domain<1>;
+  template struct Domain<2>;
+  template struct Domain<3>;
+  template class WallGhosts<1>;
+  template class WallGhosts<2>;
+  template class WallGhosts<3>;
+} // namespace sphfem::sph

@@ -1,0 +1,81 @@
+#pragma once
+/**
+ * @file sph/boundaries.h
+ * Boundaries of the particle domain, per face of an axis-aligned box:
+ *  - free:     nothing beyond the face (a free surface);
+ *  - wall:     a free-slip reflecting wall, modelled by mirror (ghost) particles: position and the
+ *              normal velocity component are reflected, all scalars copied. The Riemann contact
+ *              with a mirror image has U* = 0, so the wall does no work;
+ *  - periodic: both faces of the direction; handled by the neighbour search's minimum image.
+ */
+#include <sph/neighbour_search.h>
+#include <sph/particles.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace sphfem::sph
+{
+  enum class BoundaryType
+  {
+    free,
+    wall,
+    periodic
+  };
+
+  BoundaryType boundary_type_from_string(const std::string &name);
+
+  template <int dim>
+  struct Domain
+  {
+    Vector<dim>                              lower, upper;
+    std::array<std::array<BoundaryType, 2>, dim> type{}; ///< [direction][0 = lower, 1 = upper]
+
+    Periodicity<dim> periodicity() const;
+    bool             has_walls() const;
+  };
+
+  /// A ghost particle: which real particle it images, and which directions it is mirrored in.
+  struct GhostImage
+  {
+    unsigned int source;
+    unsigned int mirror_mask; ///< bit d set: reflected across a wall normal to direction d
+  };
+
+  template <int dim>
+  class WallGhosts
+  {
+  public:
+    explicit WallGhosts(const Domain<dim> &domain)
+      : domain(domain)
+    {}
+
+    /**
+     * Appends mirror images of every real particle closer than `range` to a wall (corner images
+     * included) and returns how many were made.
+     */
+    unsigned int create(ParticleData<dim> &particles, double range);
+
+    /// The images made by the last create(), in order (ghost k is particle n_real + k).
+    const std::vector<GhostImage> &images() const
+    {
+      return ghost_images;
+    }
+
+    /// Mirrors a vector or a gradient (row-vector) quantity as the image `mask` does.
+    static Vector<dim> mirror(const Vector<dim> &v, unsigned int mask);
+    /// Mirrors a rank-2 tensor: M A M with M the reflection.
+    static Matrix<dim> mirror(const Matrix<dim> &a, unsigned int mask);
+
+    /// Keeps real particles inside the walls: a particle that crossed one is reflected back.
+    /// Returns the momentum this gave the particles (part of the walls' impulse).
+    Vector<dim> enforce(ParticleData<dim> &particles) const;
+    /// Wraps positions into the periodic box.
+    void wrap(ParticleData<dim> &particles) const;
+
+  private:
+    Domain<dim>             domain;
+    std::vector<GhostImage> ghost_images;
+  };
+} // namespace sphfem::sph

@@ -1,0 +1,62 @@
+#pragma once
+/**
+ * @file sph/kernel.h
+ * The cubic B-spline kernel of the founding paper (eq. 4),
+ *
+ *   W(r, h) = (1 - 1.5 q^2 + 0.75 q^3) / beta      for 0 <= q < 1,
+ *             0.25 (2 - q)^3 / beta                for 1 <= q < 2,
+ *             0                                    otherwise,      q = r / h,
+ *
+ * with beta = 1.5 h (1D), 0.7 pi h^2 (2D), pi h^3 (3D). Support radius 2h.
+ */
+#include <cmath>
+
+namespace sphfem::sph
+{
+  template <int dim>
+  struct CubicSpline
+  {
+    static constexpr double support = 2.0; ///< support radius in units of h
+
+    /// The normalisation beta(h) of eq. (4).
+    static double beta(const double h)
+    {
+      if constexpr (dim == 1)
+        return 1.5 * h;
+      else if constexpr (dim == 2)
+        return 0.7 * M_PI * h * h;
+      else
+        return M_PI * h * h * h;
+    }
+
+    /// W(r, h).
+    static double value(const double r, const double h)
+    {
+      const double q = r / h;
+      double       f = 0.0;
+      if (q < 1.0)
+        f = 1.0 - 1.5 * q * q + 0.75 * q * q * q;
+      else if (q < 2.0)
+        {
+          const double t = 2.0 - q;
+          f              = 0.25 * t * t * t;
+        }
+      return f / beta(h);
+    }
+
+    /// dW/dr (<= 0). The gradient with respect to r_i is dW/dr (r_i - r_j)/r.
+    static double derivative(const double r, const double h)
+    {
+      const double q = r / h;
+      double       f = 0.0;
+      if (q < 1.0)
+        f = -3.0 * q + 2.25 * q * q;
+      else if (q < 2.0)
+        {
+          const double t = 2.0 - q;
+          f              = -0.75 * t * t;
+        }
+      return f / (beta(h) * h);
+    }
+  };
+} // namespace sphfem::sph

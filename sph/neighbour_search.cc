@@ -1,0 +1,177 @@
+#include <sph/neighbour_search.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace sphfem::sph
+{
+  template <int dim>
+  void CellList<dim>::find_pairs(const std::vector<Vector<dim>> &x,
+                                 const std::vector<double> &     h,
+                                 const unsigned int              n,
+                                 const double                    support_factor,
+                                 const Periodicity<dim> &        periodicity,
+                                 std::vector<Pair> &             pairs)
+  {
+    pairs.clear();
+    if (n == 0)
+      return;
+    const double h_max = *std::max_element(h.begin(), h.begin() + n);
+    const double width = support_factor * h_max; // >= every pair's interaction radius
+
+    // Grid over the particles' bounding box (or the period in periodic directions).
+    std::array<double, dim> lo, cell;
+    std::size_t             total = 1;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        if (periodicity.period[d] > 0.0)
+          {
+            if (periodicity.period[d] < 2.0 * width)
+              throw std::runtime_error("periodic length " + std::to_string(periodicity.period[d]) +
+                                       " is shorter than two interaction radii (" +
+                                       std::to_string(2.0 * width) + ")");
+            lo[d]      = periodicity.lower[d];
+            n_cells[d] = std::max(1u, static_cast<unsigned int>(periodicity.period[d] / width));
+            cell[d]    = periodicity.period[d] / n_cells[d];
+          }
+        else
+          {
+            double a = std::numeric_limits<double>::max(), b = -a;
+            for (unsigned int i = 0; i < n; ++i)
+              {
+                a = std::min(a, x[i][d]);
+                b = std::max(b, x[i][d]);
+              }
+            lo[d] = a;
+            // Cells no narrower than the interaction radius; at most about (8 n)^(1/dim) per
+            // direction, so a stray particle far away cannot make the grid huge.
+            const auto cap = static_cast<unsigned int>(std::pow(8.0 * n, 1.0 / dim)) + 1;
+            n_cells[d] = std::clamp(static_cast<unsigned int>(std::min((b - a) / width, 1e9)), 1u, cap);
+            cell[d]    = std::max((b - a) / n_cells[d], width);
+          }
+        total *= n_cells[d];
+      }
+
+    // Counting sort of the particles by cell.
+    cell_of.resize(n);
+    cell_start.assign(total + 1, 0);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        std::size_t c = 0;
+        for (int d = dim - 1; d >= 0; --d)
+          {
+            double s = (x[i][d] - lo[d]) / cell[d];
+            if (periodicity.period[d] > 0.0)
+              s -= n_cells[d] * std::floor(s / n_cells[d]);
+            const unsigned int k =
+              std::min(n_cells[d] - 1, static_cast<unsigned int>(std::max(s, 0.0)));
+            c = c * n_cells[d] + k;
+          }
+        cell_of[i] = static_cast<unsigned int>(c);
+        ++cell_start[c + 1];
+      }
+    for (std::size_t c = 0; c < total; ++c)
+      cell_start[c + 1] += cell_start[c];
+    sorted.resize(n);
+    {
+      std::vector<unsigned int> fill(cell_start.begin(), cell_start.end() - 1);
+      for (unsigned int i = 0; i < n; ++i)
+        sorted[fill[cell_of[i]]++] = i;
+    }
+
+    // Visit each unordered pair of neighbouring cells once (c' > c), and each cell with itself.
+    std::array<unsigned int, dim> index;
+    std::vector<std::size_t>      stencil;
+    stencil.reserve(27);
+    for (std::size_t c = 0; c < total; ++c)
+      {
+        if (cell_start[c] == cell_start[c + 1])
+          continue;
+        std::size_t rest = c;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            index[d] = rest % n_cells[d];
+            rest /= n_cells[d];
+          }
+        stencil.clear();
+        constexpr int n_offsets = dim == 1 ? 3 : (dim == 2 ? 9 : 27);
+        for (int o = 0; o < n_offsets; ++o)
+          {
+            int         code = o;
+            std::size_t nc = 0, stride = 1;
+            bool        inside = true;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                int k = static_cast<int>(index[d]) + (code % 3) - 1;
+                code /= 3;
+                if (k < 0 || k >= static_cast<int>(n_cells[d]))
+                  {
+                    if (periodicity.period[d] > 0.0)
+                      k = (k + n_cells[d]) % n_cells[d];
+                    else
+                      inside = false;
+                  }
+                nc += k * stride;
+                stride *= n_cells[d];
+              }
+            if (inside && nc >= c)
+              stencil.push_back(nc);
+          }
+        std::sort(stencil.begin(), stencil.end());
+        stencil.erase(std::unique(stencil.begin(), stencil.end()), stencil.end());
+
+        for (const std::size_t nc : stencil)
+          for (unsigned int a = cell_start[c]; a < cell_start[c + 1]; ++a)
+            {
+              const unsigned int i     = sorted[a];
+              const unsigned int first = (nc == c) ? a + 1 : cell_start[nc];
+              for (unsigned int b = first; b < cell_start[nc + 1]; ++b)
+                {
+                  const unsigned int j      = sorted[b];
+                  const double       radius = support_factor * 0.5 * (h[i] + h[j]);
+                  const Vector<dim>  r      = periodicity.separation(x[i], x[j]);
+                  const double       r2     = r.norm_square();
+                  if (r2 < radius * radius && r2 > 0.0)
+                    pairs.push_back({i, j});
+                }
+            }
+      }
+  }
+
+  template <int dim>
+  std::vector<Pair> brute_force_pairs(const std::vector<Vector<dim>> &x,
+                                      const std::vector<double> &     h,
+                                      const double                    support_factor,
+                                      const Periodicity<dim> &        periodicity)
+  {
+    std::vector<Pair> pairs;
+    for (unsigned int i = 0; i < x.size(); ++i)
+      for (unsigned int j = i + 1; j < x.size(); ++j)
+        {
+          const double radius = support_factor * 0.5 * (h[i] + h[j]);
+          const double r2     = periodicity.separation(x[i], x[j]).norm_square();
+          if (r2 < radius * radius && r2 > 0.0)
+            pairs.push_back({i, j});
+        }
+    return pairs;
+  }
+
+  template class CellList<1>;
+  template class CellList<2>;
+  template class CellList<3>;
+  template std::vector<Pair> brute_force_pairs<1>(const std::vector<Vector<1>> &,
+                                                  const std::vector<double> &,
+                                                  double,
+                                                  const Periodicity<1> &);
+  template std::vector<Pair> brute_force_pairs<2>(const std::vector<Vector<2>> &,
+                                                  const std::vector<double> &,
+                                                  double,
+                                                  const Periodicity<2> &);
+  template std::vector<Pair> brute_force_pairs<3>(const std::vector<Vector<3>> &,
+                                                  const std::vector<double> &,
+                                                  double,
+                                                  const Periodicity<3> &);
+} // namespace sphfem::sph

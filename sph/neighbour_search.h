@@ -1,0 +1,75 @@
+#pragma once
+/**
+ * @file sph/neighbour_search.h
+ * Cell-linked-list neighbour search, O(N). Particles are binned into cells at least as wide as
+ * the largest interaction radius 2 max(h); every unordered pair (i, j) with
+ * |r_ij| < 2 h_ij, h_ij = (h_i + h_j)/2, is reported exactly once. Periodic directions use the
+ * minimum image, so a periodic pair is a single pair and its forces are exactly antisymmetric.
+ */
+#include <sph/particles.h>
+
+#include <array>
+#include <vector>
+
+namespace sphfem::sph
+{
+  /// An interacting pair; the separation r_j - r_i (minimum image) is recomputed by the users.
+  struct Pair
+  {
+    unsigned int i, j;
+  };
+
+  /// Periodicity of the search domain: period[d] > 0 in a periodic direction, 0 otherwise.
+  template <int dim>
+  struct Periodicity
+  {
+    std::array<double, dim> lower{};
+    std::array<double, dim> period{};
+
+    /// The minimum-image separation x_j - x_i.
+    Vector<dim> separation(const Vector<dim> &xi, const Vector<dim> &xj) const
+    {
+      Vector<dim> r = xj - xi;
+      for (unsigned int d = 0; d < dim; ++d)
+        if (period[d] > 0.0)
+          r[d] -= period[d] * std::nearbyint(r[d] / period[d]);
+      return r;
+    }
+  };
+
+  template <int dim>
+  class CellList
+  {
+  public:
+    /**
+     * Finds all pairs among the first n particles. The kernel support is support_factor * h_ij.
+     * Throws std::runtime_error if a periodic period is shorter than two interaction radii (a
+     * particle would then interact with two images of one neighbour).
+     */
+    void find_pairs(const std::vector<Vector<dim>> &x,
+                    const std::vector<double> &     h,
+                    unsigned int                    n,
+                    double                          support_factor,
+                    const Periodicity<dim> &        periodicity,
+                    std::vector<Pair> &             pairs);
+
+    /// The cell-sorted order of the last search (for reordering particles for locality).
+    const std::vector<unsigned int> &sorted_order() const
+    {
+      return sorted;
+    }
+
+  private:
+    std::array<unsigned int, dim> n_cells{};
+    std::vector<unsigned int>     cell_start; ///< CSR offsets into `sorted`
+    std::vector<unsigned int>     sorted;     ///< particle indices sorted by cell
+    std::vector<unsigned int>     cell_of;    ///< cell of each particle
+  };
+
+  /// O(N^2) reference search, for tests.
+  template <int dim>
+  std::vector<Pair> brute_force_pairs(const std::vector<Vector<dim>> &x,
+                                      const std::vector<double> &     h,
+                                      double                          support_factor,
+                                      const Periodicity<dim> &        periodicity);
+} // namespace sphfem::sph

@@ -1,0 +1,131 @@
+#pragma once
+/**
+ * @file sph/particles.h
+ * Particle storage as a structure of arrays. Real particles occupy [0, n_real); ghost particles
+ * (mirror images across walls) are appended behind them for the duration of one rate evaluation
+ * and removed again by remove_ghosts(). Storage, neighbour search and physics are separate layers:
+ * this file knows nothing of either.
+ */
+#include <deal.II/base/tensor.h>
+
+#include <vector>
+
+namespace sphfem::sph
+{
+  template <int dim>
+  using Vector = dealii::Tensor<1, dim, double>;
+  template <int dim>
+  using Matrix = dealii::Tensor<2, dim, double>;
+
+  template <int dim>
+  struct ParticleData
+  {
+    // Primary state (integrated in time).
+    std::vector<Vector<dim>> position;
+    std::vector<Vector<dim>> velocity;
+    std::vector<double>      density;         ///< kg/m^3
+    std::vector<double>      internal_energy; ///< specific, J/kg
+    // Constants of each particle.
+    std::vector<double>       mass;     ///< kg (per unit length/area in 1D/2D plane)
+    std::vector<unsigned int> material; ///< index into the scene's material list
+    std::vector<unsigned int> body;     ///< index into the scene's body list
+    std::vector<unsigned int> id;       ///< stable identifier (ghosts carry their source's id)
+    // Derived each evaluation.
+    std::vector<double> smoothing_length; ///< h_i = eta (m_i / rho_i)^(1/dim)
+    std::vector<double> pressure;
+    std::vector<double> sound_speed;
+
+    unsigned int n_real = 0; ///< number of real (non-ghost) particles
+
+    unsigned int size() const
+    {
+      return static_cast<unsigned int>(position.size());
+    }
+
+    /// Appends a real particle (only while there are no ghosts).
+    void add(const Vector<dim> &x,
+             const Vector<dim> &v,
+             double             m,
+             double             rho,
+             double             e,
+             unsigned int       material_id,
+             unsigned int       body_id)
+    {
+      id.push_back(size());
+      position.push_back(x);
+      velocity.push_back(v);
+      mass.push_back(m);
+      density.push_back(rho);
+      internal_energy.push_back(e);
+      material.push_back(material_id);
+      body.push_back(body_id);
+      smoothing_length.push_back(0.0);
+      pressure.push_back(0.0);
+      sound_speed.push_back(0.0);
+      n_real = size();
+    }
+
+    /// Appends a copy of particle `source` (a ghost) and returns its index.
+    unsigned int add_copy(const unsigned int source)
+    {
+      position.push_back(position[source]);
+      velocity.push_back(velocity[source]);
+      mass.push_back(mass[source]);
+      density.push_back(density[source]);
+      internal_energy.push_back(internal_energy[source]);
+      material.push_back(material[source]);
+      body.push_back(body[source]);
+      id.push_back(id[source]);
+      smoothing_length.push_back(smoothing_length[source]);
+      pressure.push_back(pressure[source]);
+      sound_speed.push_back(sound_speed[source]);
+      return size() - 1;
+    }
+
+    void remove_ghosts()
+    {
+      resize(n_real);
+    }
+
+    /// Reorders the real particles: new particle k is old particle order[k].
+    void permute(const std::vector<unsigned int> &order)
+    {
+      apply(position, order);
+      apply(velocity, order);
+      apply(density, order);
+      apply(internal_energy, order);
+      apply(mass, order);
+      apply(material, order);
+      apply(body, order);
+      apply(id, order);
+      apply(smoothing_length, order);
+      apply(pressure, order);
+      apply(sound_speed, order);
+    }
+
+  private:
+    void resize(const unsigned int n)
+    {
+      position.resize(n);
+      velocity.resize(n);
+      density.resize(n);
+      internal_energy.resize(n);
+      mass.resize(n);
+      material.resize(n);
+      body.resize(n);
+      id.resize(n);
+      smoothing_length.resize(n);
+      pressure.resize(n);
+      sound_speed.resize(n);
+    }
+
+    template <typename T>
+    static void apply(std::vector<T> &v, const std::vector<unsigned int> &order)
+    {
+      std::vector<T> copy(order.size());
+      for (unsigned int k = 0; k < order.size(); ++k)
+        copy[k] = v[order[k]];
+      v.swap(copy);
+    }
+  };
+} // namespace sphfem::sph

@@ -1,0 +1,137 @@
+#pragma once
+/**
+ * @file sph/time_integrator.h
+ * Second-order kick-drift-kick (velocity Verlet with a predicted evaluation state), one rate
+ * evaluation per step:
+ *
+ *   v^{1/2} = v^n + dt/2 a^n                     (half kick)
+ *   x^{n+1} = x^n + dt v^{1/2}                   (drift)
+ *   evaluate a^{n+1} at x^{n+1} with v, rho, e predicted to t^{n+1} from the old rates
+ *   v^{n+1} = v^{1/2} + dt/2 a^{n+1}             (half kick)
+ *
+ * Density takes the Padé update of Parshikov (2002), rho <- rho (2 + tau)/(2 - tau),
+ * tau = (drho/dt) dt / rho, which stays positive for |tau| < 2. Internal energy is updated in each
+ * kick as m_i de_i = -dt_k (vbar_i . F_i - Q_i), vbar the mean of the velocities before and after
+ * that kick: the kinetic energy a kick adds is exactly what the internal energy loses, so total
+ * energy is conserved to round-off (see sph/riemann_hydro.h).
+ */
+#include <sph/boundaries.h>
+#include <sph/riemann_hydro.h>
+
+namespace sphfem::sph
+{
+  template <int dim>
+  class KickDriftKick
+  {
+  public:
+    KickDriftKick(RiemannHydro<dim> &hydro, const Domain<dim> &domain)
+      : hydro(hydro)
+      , boundaries(domain)
+    {}
+
+    /// Evaluates the rates of the initial state.
+    void initialize(ParticleData<dim> &particles)
+    {
+      hydro.compute_rates(particles, rates);
+    }
+
+    TimeStep stable_time_step(const ParticleData<dim> &particles) const
+    {
+      return hydro.stable_time_step(particles, rates);
+    }
+
+    void step(ParticleData<dim> &particles, const double dt)
+    {
+      const unsigned int n = particles.n_real;
+      if (n_steps++ % reorder_interval == 0)
+        reorder(particles, hydro.cell_order(n));
+      kick(particles, 0.5 * dt);
+      for (unsigned int i = 0; i < n; ++i)
+        particles.position[i] += dt * particles.velocity[i];
+      impulse += boundaries.enforce(particles);
+      boundaries.wrap(particles);
+
+      // Predict v, rho, e to the end of the step for the evaluation; keep the half-step values.
+      v_half   = particles.velocity;
+      rho_half = particles.density;
+      e_half   = particles.internal_energy;
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          particles.velocity[i] += (0.5 * dt / particles.mass[i]) * rates.force[i];
+          particles.density[i] = pade(particles.density[i], rates.density_rate[i], 0.5 * dt);
+          particles.internal_energy[i] += 0.5 * dt * rates.energy_rate[i];
+        }
+      hydro.compute_rates(particles, rates);
+      particles.velocity.swap(v_half);
+      particles.density.swap(rho_half);
+      particles.internal_energy.swap(e_half);
+
+      kick(particles, 0.5 * dt);
+      hydro.update_smoothing_lengths(particles);
+      hydro.update_thermodynamics(particles);
+    }
+
+    const Rates<dim> &current_rates() const
+    {
+      return rates;
+    }
+
+    /// The impulse the walls have given the particles so far (for the momentum balance).
+    const Vector<dim> &wall_impulse() const
+    {
+      return impulse;
+    }
+
+  private:
+    /// Sorts particles (and the rates that belong to them) into the order `order`.
+    void reorder(ParticleData<dim> &particles, const std::vector<unsigned int> &order)
+    {
+      if (order.size() != particles.n_real)
+        return;
+      particles.permute(order);
+      permute(rates.force, order);
+      permute(rates.work, order);
+      permute(rates.density_rate, order);
+      permute(rates.energy_rate, order);
+    }
+
+    template <typename T>
+    static void permute(std::vector<T> &v, const std::vector<unsigned int> &order)
+    {
+      std::vector<T> copy(order.size());
+      for (unsigned int k = 0; k < order.size(); ++k)
+        copy[k] = v[order[k]];
+      v.swap(copy);
+    }
+
+    static double pade(const double rho, const double rate, const double dt)
+    {
+      const double tau = rate * dt / rho;
+      return rho * (2.0 + tau) / (2.0 - tau);
+    }
+
+    void kick(ParticleData<dim> &particles, const double dt)
+    {
+      impulse += dt * rates.wall_force;
+      for (unsigned int i = 0; i < particles.n_real; ++i)
+        {
+          const Vector<dim> v_old = particles.velocity[i];
+          particles.velocity[i] += (dt / particles.mass[i]) * rates.force[i];
+          const Vector<dim> v_bar = 0.5 * (v_old + particles.velocity[i]);
+          particles.internal_energy[i] -=
+            dt * (v_bar * rates.force[i] - rates.work[i]) / particles.mass[i];
+          particles.density[i] = pade(particles.density[i], rates.density_rate[i], dt);
+        }
+    }
+
+    RiemannHydro<dim> &      hydro;
+    WallGhosts<dim>          boundaries;
+    Rates<dim>               rates;
+    std::vector<Vector<dim>> v_half;
+    std::vector<double>      rho_half, e_half;
+    Vector<dim>              impulse;
+    unsigned int             n_steps = 0;
+    /// Steps between reorderings of the particles by cell.
+    static constexpr unsigned int reorder_interval = 25;
+  };
+} // namespace sphfem::sph

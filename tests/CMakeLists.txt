@@ -1,0 +1,27 @@
+include(GoogleTest)
+
+# sphfem_test(NAME SOURCE LIBRARIES... [LABELS label...])
+function(sphfem_test name source)
+  cmake_parse_arguments(T "" "" "LIBRARIES;LABELS" ${ARGN})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${T_LIBRARIES} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    SPHFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SPHFEM_BINARY="$<TARGET_FILE:sphfem>")
+  set(labels unit)
+  if(T_LABELS)
+    set(labels ${T_LABELS})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+sphfem_test(kernel_test sph/kernel_test.cc LIBRARIES sphfem_sph)
+sphfem_test(neighbour_search_test sph/neighbour_search_test.cc LIBRARIES sphfem_sph)
+sphfem_test(riemann_contact_test sph/riemann_contact_test.cc LIBRARIES sphfem_sph)
+sphfem_test(conservation_test sph/conservation_test.cc LIBRARIES sphfem_app)
+sphfem_test(eos_test materials/eos_test.cc LIBRARIES sphfem_materials)
+sphfem_test(riemann_exact_test analytic/riemann_exact_test.cc LIBRARIES sphfem_analytic)
+sphfem_test(scene_test base/scene_test.cc LIBRARIES sphfem_base)
+sphfem_test(cli_test app/cli_test.cc LIBRARIES sphfem_base)
+add_dependencies(cli_test sphfem)
+sphfem_test(cases_test cases/cases_test.cc LIBRARIES sphfem_app LABELS regression)

@@ -1,0 +1,83 @@
+// Regression runs of the shipped verification scenes (label: regression).
+#include <app/scene_parameters.h>
+#include <app/sph_simulation.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+using namespace sphfem;
+
+namespace
+{
+  base::Summary run_case(const std::string &scene, const std::vector<std::string> &overrides,
+                         const std::string &tag)
+  {
+    const auto params = app::SceneParameters::read(std::string(SPHFEM_SOURCE_DIR) + "/cases/" + scene,
+                                                   overrides);
+    app::RunOptions options;
+    options.quiet            = true;
+    options.output_directory = testing::TempDir() + "case_" + tag;
+    return app::run_scene(params, options);
+  }
+} // namespace
+
+TEST(Sod1D, ShippedSceneReachesTheTargetAndErrorFallsWithResolution)
+{
+  std::vector<double> errors;
+  for (const int n : {100, 200, 400, 800})
+    {
+      const std::string dx = std::to_string(1.0 / n);
+      const auto        s  = run_case("sod/sod_1d.prm",
+                                      {"Bodies/left/Spacing=" + dx, "Bodies/right/Spacing=" + dx,
+                                       "Output/Write snapshots=false"},
+                                      "sod_" + std::to_string(n));
+      errors.push_back(s.number("l1_density"));
+      EXPECT_LT(s.number("energy_error"), 1e-10);
+      EXPECT_LT(s.number("momentum_error"), 1e-10);
+      if (n == 400)
+        {
+          EXPECT_LE(s.number("l1_density"), 0.008);
+          EXPECT_NEAR(s.number("shock_position"), 0.85043, 0.01);
+          EXPECT_NEAR(s.number("contact_position"), 0.68549, 0.01);
+        }
+    }
+  for (unsigned int k = 1; k < errors.size(); ++k)
+    EXPECT_LT(errors[k], errors[k - 1]) << "l1_density did not fall from N = " << (100 << (k - 1));
+}
+
+TEST(Sod1D, ShippedSceneAsIs)
+{
+  const auto s = run_case("sod/sod_1d.prm", {}, "sod_shipped");
+  EXPECT_NEAR(s.number("n_particles"), 400, 0.5);
+  EXPECT_LE(s.number("l1_density"), 0.008);
+  EXPECT_LE(s.number("l1_velocity"), 0.02);
+  EXPECT_LE(s.number("l1_pressure"), 0.01);
+}
+
+TEST(Sod2D, QuasiOneDimensionalStripAgreesWithTheExactSolution)
+{
+  const auto s = run_case("sod/sod_2d.prm", {"Output/Write snapshots=false"}, "sod2d");
+  EXPECT_LE(s.number("l1_density"), 0.01);
+  EXPECT_NEAR(s.number("shock_position"), 0.85043, 0.01);
+  EXPECT_LT(s.number("energy_error"), 1e-10);
+  EXPECT_LT(s.number("momentum_error"), 1e-10);
+}
+
+TEST(Noh1D, PostShockDensityAndShockPosition)
+{
+  const auto s = run_case("noh/noh_1d.prm", {"Output/Write snapshots=false"}, "noh");
+  EXPECT_NEAR(s.number("post_shock_density") / 4.0, 1.0, 0.05);
+  EXPECT_NEAR(s.number("shock_position") / 0.2, 1.0, 0.05);
+  EXPECT_LT(s.number("energy_error"), 1e-10);
+}
+
+TEST(Blast2D, PressureRatio1e5RunsToTheEnd)
+{
+  // run_scene throws InstabilityError on NaN, negative density or negative energy.
+  base::Summary s;
+  ASSERT_NO_THROW(s = run_case("blast/blast_2d.prm", {"Output/Write snapshots=false"}, "blast"));
+  EXPECT_NEAR(s.number("end_time"), 0.01, 1e-12);
+  EXPECT_LT(s.number("energy_error"), 1e-10);
+}

@@ -1,0 +1,105 @@
+// A closed or periodic Riemann-SPH run conserves mass, momentum and energy to 1e-10 relative
+// over 1000 steps, in every scheme variant.
+#include <sph/riemann_hydro.h>
+#include <sph/time_integrator.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace sphfem;
+
+namespace
+{
+  struct Totals
+  {
+    double          mass = 0, energy = 0, scale = 0;
+    sph::Vector<2>  momentum;
+  };
+
+  Totals totals(const sph::ParticleData<2> &p)
+  {
+    Totals t;
+    for (unsigned int i = 0; i < p.n_real; ++i)
+      {
+        t.mass += p.mass[i];
+        t.energy += p.mass[i] * (p.internal_energy[i] + 0.5 * p.velocity[i].norm_square());
+        t.momentum += p.mass[i] * p.velocity[i];
+        t.scale += p.mass[i] * p.velocity[i].norm();
+      }
+    return t;
+  }
+
+  /// A 2D gas block with a pressure bump and random velocities, 1000 steps.
+  void run(const sph::SchemeParameters &scheme, const sph::BoundaryType boundary)
+  {
+    const unsigned int n = 20;
+    const double       dx = 1.0 / n;
+    std::mt19937       rng(42);
+    std::uniform_real_distribution<double> u(-0.1, 0.1);
+    sph::ParticleData<2> p;
+    for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int b = 0; b < n; ++b)
+        {
+          const sph::Vector<2> x({(a + 0.5) * dx, (b + 0.5) * dx});
+          const double         r2   = (x - sph::Vector<2>({0.5, 0.5})).norm_square();
+          const double         pres = 1.0 + 2.0 * std::exp(-r2 / 0.02);
+          p.add(x, sph::Vector<2>({u(rng), u(rng)}), dx * dx, 1.0, pres / 0.4, 0, 0);
+        }
+    sph::Domain<2> domain;
+    domain.lower = sph::Vector<2>({0.0, 0.0});
+    domain.upper = sph::Vector<2>({1.0, 1.0});
+    for (auto &t : domain.type)
+      t = {boundary, boundary};
+    const std::vector<materials::EquationOfState> eos{materials::EquationOfState(materials::IdealGas{1.4})};
+    sph::RiemannHydro<2>  hydro(scheme, eos, domain);
+    sph::KickDriftKick<2> integrator(hydro, domain);
+    integrator.initialize(p);
+    const Totals before = totals(p);
+    for (unsigned int step = 0; step < 1000; ++step)
+      integrator.step(p, integrator.stable_time_step(p).dt);
+    const Totals after = totals(p);
+
+    EXPECT_NEAR(after.mass / before.mass, 1.0, 1e-14);
+    EXPECT_NEAR(after.energy / before.energy, 1.0, 1e-10);
+    const sph::Vector<2> dp = after.momentum - before.momentum - integrator.wall_impulse();
+    EXPECT_LT(dp.norm() / before.scale, 1e-10);
+    if (boundary == sph::BoundaryType::periodic)
+      EXPECT_LT((after.momentum - before.momentum).norm() / before.scale, 1e-10);
+    // Something happened: the pressure bump has spread.
+    double p_max = 0;
+    for (unsigned int i = 0; i < p.n_real; ++i)
+      p_max = std::max(p_max, p.pressure[i]);
+    EXPECT_LT(p_max, 2.5);
+  }
+} // namespace
+
+TEST(Conservation, PeriodicFirstOrder)
+{
+  sph::SchemeParameters s;
+  s.reconstruction = sph::Reconstruction::first_order;
+  run(s, sph::BoundaryType::periodic);
+}
+
+TEST(Conservation, PeriodicSecondOrderShockImpedance)
+{
+  sph::SchemeParameters s;
+  s.impedance = sph::Impedance::shock;
+  run(s, sph::BoundaryType::periodic);
+}
+
+TEST(Conservation, PeriodicLowDissipationMinmod)
+{
+  sph::SchemeParameters s;
+  s.dissipation = sph::Dissipation::low;
+  s.limiter     = sph::Limiter::minmod;
+  run(s, sph::BoundaryType::periodic);
+}
+
+TEST(Conservation, ClosedBoxWithMirrorWalls)
+{
+  // Walls do no work (U* = 0 against a mirror image): energy is conserved; momentum changes
+  // only by the walls' impulse.
+  run(sph::SchemeParameters(), sph::BoundaryType::wall);
+}
