@@ -65,6 +65,19 @@ namespace sphfem::sph
     cells.find_pairs(particles.position, particles.smoothing_length, n, CubicSpline<dim>::support,
                      periodicity, pairs);
 
+    geometry.resize(pairs.size());
+    {
+      const auto &x = particles.position;
+      const auto &h = particles.smoothing_length;
+      for (std::size_t k = 0; k < pairs.size(); ++k)
+        {
+          const unsigned int i = pairs[k].i, j = pairs[k].j;
+          const Vector<dim>  r = periodicity.separation(x[i], x[j]);
+          const double       d = r.norm();
+          geometry[k]          = {r / d, d, -CubicSpline<dim>::derivative(d, 0.5 * (h[i] + h[j]))};
+        }
+    }
+
     rates.force.assign(n, Vector<dim>());
     rates.work.assign(n, 0.0);
     rates.density_rate.assign(n, 0.0);
@@ -98,17 +111,14 @@ namespace sphfem::sph
     grad_v.assign(n, Matrix<dim>());
     moment.assign(n, Matrix<dim>());
 
-    const auto &x = particles.position;
     const auto &v = particles.velocity;
-    const auto &h = particles.smoothing_length;
     const auto &p = particles.pressure;
-    for (const Pair &pair : pairs)
+    for (std::size_t k = 0; k < pairs.size(); ++k)
       {
-        const unsigned int i = pair.i, j = pair.j;
-        const Vector<dim>  r = periodicity.separation(x[i], x[j]);
-        const double       d = r.norm();
-        const Vector<dim>  e = r / d;
-        const double       g = -CubicSpline<dim>::derivative(d, 0.5 * (h[i] + h[j]));
+        const unsigned int i = pairs[k].i, j = pairs[k].j;
+        const Vector<dim> &e  = geometry[k].e;
+        const double       d  = geometry[k].d;
+        const double       g  = geometry[k].g;
         const Vector<dim>  gw = g * e; // grad_i W_ij = -grad_j W_ij
         const double       vi = particles.mass[i] / particles.density[i];
         const double       vj = particles.mass[j] / particles.density[j];
@@ -155,9 +165,7 @@ namespace sphfem::sph
   template <bool second_order>
   void RiemannHydro<dim>::compute_forces(const ParticleData<dim> &particles, Rates<dim> &rates) const
   {
-    const auto &x   = particles.position;
     const auto &v   = particles.velocity;
-    const auto &h   = particles.smoothing_length;
     const auto &p   = particles.pressure;
     const auto &c   = particles.sound_speed;
     const auto &rho = particles.density;
@@ -169,13 +177,12 @@ namespace sphfem::sph
     const double shock_switch    = parameters.shock_switch;
     const unsigned int n_real    = particles.n_real;
 
-    for (const Pair &pair : pairs)
+    for (std::size_t k = 0; k < pairs.size(); ++k)
       {
-        const unsigned int i = pair.i, j = pair.j;
-        const Vector<dim>  r = periodicity.separation(x[i], x[j]);
-        const double       d = r.norm();
-        const Vector<dim>  e = r / d;
-        const double       g = -CubicSpline<dim>::derivative(d, 0.5 * (h[i] + h[j]));
+        const unsigned int i = pairs[k].i, j = pairs[k].j;
+        const Vector<dim> &e = geometry[k].e;
+        const double       g = geometry[k].g;
+        const Vector<dim>  r = geometry[k].d * e; // r_j - r_i
 
         const double ui = v[i] * e, uj = v[j] * e;
         double       ul = ui, ur = uj, pl = p[i], pr = p[j];

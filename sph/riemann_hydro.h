@@ -141,6 +141,14 @@ namespace sphfem::sph
     WallGhosts<dim>                         ghosts;
     CellList<dim>                           cells;
     std::vector<Pair>                       pairs;
+    /// Per pair: unit vector e, distance d, g = -dW/dr(d, h_ij), computed once per evaluation.
+    struct PairGeometry
+    {
+      Vector<dim> e;
+      double      d;
+      double      g;
+    };
+    std::vector<PairGeometry> geometry;
     std::vector<Vector<dim>>                grad_p;
     std::vector<Matrix<dim>>                grad_v; ///< grad_v[a][b] = d v_a / d x_b
     std::vector<Matrix<dim>>                moment; ///< kernel-gradient correction matrix
