@@ -136,6 +136,27 @@ namespace sphfem::materials
     {
       return std::visit([&](const auto &m) { return m.shock_speed(c, du); }, model);
     }
+    /**
+     * The shock speed law in closed form, for loops that cannot afford a dispatch per call:
+     * W = s du + sqrt(c^2 + (s du)^2) if `quadratic` (ideal gas), else W = c + s du.
+     */
+    struct ShockLaw
+    {
+      double slope;
+      bool   quadratic;
+      double operator()(const double c, const double du) const
+      {
+        const double sdu = slope * du;
+        return quadratic ? sdu + std::sqrt(c * c + sdu * sdu) : c + sdu;
+      }
+    };
+    ShockLaw shock_law() const
+    {
+      if (const auto *gas = std::get_if<IdealGas>(&model))
+        return {0.25 * (gas->gamma + 1.0), true};
+      return {std::get<MieGruneisen>(model).s, false};
+    }
+
     /// The model's name as written in a scene (`ideal-gas`, `mie-gruneisen`).
     std::string name() const;
 

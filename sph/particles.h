@@ -12,6 +12,16 @@
 
 namespace sphfem::sph
 {
+  /// Reorders v so that new entry k is old entry order[k].
+  template <typename T>
+  void permute(std::vector<T> &v, const std::vector<unsigned int> &order)
+  {
+    std::vector<T> copy(order.size());
+    for (unsigned int k = 0; k < order.size(); ++k)
+      copy[k] = v[order[k]];
+    v.swap(copy);
+  }
+
   template <int dim>
   using Vector = dealii::Tensor<1, dim, double>;
   template <int dim>
@@ -90,17 +100,17 @@ namespace sphfem::sph
     /// Reorders the real particles: new particle k is old particle order[k].
     void permute(const std::vector<unsigned int> &order)
     {
-      apply(position, order);
-      apply(velocity, order);
-      apply(density, order);
-      apply(internal_energy, order);
-      apply(mass, order);
-      apply(material, order);
-      apply(body, order);
-      apply(id, order);
-      apply(smoothing_length, order);
-      apply(pressure, order);
-      apply(sound_speed, order);
+      sph::permute(position, order);
+      sph::permute(velocity, order);
+      sph::permute(density, order);
+      sph::permute(internal_energy, order);
+      sph::permute(mass, order);
+      sph::permute(material, order);
+      sph::permute(body, order);
+      sph::permute(id, order);
+      sph::permute(smoothing_length, order);
+      sph::permute(pressure, order);
+      sph::permute(sound_speed, order);
     }
 
   private:
@@ -117,15 +127,6 @@ namespace sphfem::sph
       smoothing_length.resize(n);
       pressure.resize(n);
       sound_speed.resize(n);
-    }
-
-    template <typename T>
-    static void apply(std::vector<T> &v, const std::vector<unsigned int> &order)
-    {
-      std::vector<T> copy(order.size());
-      for (unsigned int k = 0; k < order.size(); ++k)
-        copy[k] = v[order[k]];
-      v.swap(copy);
     }
   };
 } // namespace sphfem::sph

@@ -15,6 +15,7 @@
  * beta = min(3 max(dU / c_mean, 0), 1), so expansion and smooth flow carry no dissipation.
  */
 #include <algorithm>
+#include <cmath>
 
 namespace sphfem::sph
 {
@@ -61,9 +62,19 @@ namespace sphfem::sph
     ContactSolution sol = acoustic_contact(u_i, p_i, z_i, u_j, p_j, z_j);
     for (unsigned int k = 0; k < passes; ++k)
       {
-        z_i = rho_i * shock_speed_i(c_i, std::max(u_i - sol.velocity, 0.0));
-        z_j = rho_j * shock_speed_j(c_j, std::max(sol.velocity - u_j, 0.0));
+        const double du_i = std::max(u_i - sol.velocity, 0.0);
+        const double du_j = std::max(sol.velocity - u_j, 0.0);
+        if (du_i == 0.0 && du_j == 0.0 && k == 0)
+          break; // neither side is shocked: the acoustic impedances stand
+        const double zi_new = rho_i * shock_speed_i(c_i, du_i);
+        const double zj_new = rho_j * shock_speed_j(c_j, du_j);
+        const bool   converged =
+          std::abs(zi_new - z_i) <= 1e-12 * zi_new && std::abs(zj_new - z_j) <= 1e-12 * zj_new;
+        z_i = zi_new;
+        z_j = zj_new;
         sol = acoustic_contact(u_i, p_i, z_i, u_j, p_j, z_j);
+        if (converged)
+          break;
       }
     return sol;
   }

@@ -19,7 +19,10 @@ namespace sphfem::sph
     , domain(domain)
     , periodicity(domain.periodicity())
     , ghosts(domain)
-  {}
+  {
+    for (const auto &m : materials)
+      shock_laws.push_back(m.shock_law());
+  }
 
   template <int dim>
   void RiemannHydro<dim>::update_smoothing_lengths(ParticleData<dim> &particles) const
@@ -216,12 +219,9 @@ namespace sphfem::sph
         ContactSolution star;
         if (shock_impedance)
           {
-            const auto &eos_i = materials[particles.material[i]];
-            const auto &eos_j = materials[particles.material[j]];
-            star              = shock_contact(
-              ul, pl, rho[i], c[i], [&](double cc, double du) { return eos_i.shock_speed(cc, du); },
-              ur, pr, rho[j], c[j], [&](double cc, double du) { return eos_j.shock_speed(cc, du); },
-              parameters.shock_passes, zi, zj);
+            star = shock_contact(ul, pl, rho[i], c[i], shock_laws[particles.material[i]], ur, pr,
+                                 rho[j], c[j], shock_laws[particles.material[j]],
+                                 parameters.shock_passes, zi, zj);
           }
         else
           {

@@ -89,19 +89,10 @@ namespace sphfem::sph
       if (order.size() != particles.n_real)
         return;
       particles.permute(order);
-      permute(rates.force, order);
-      permute(rates.work, order);
-      permute(rates.density_rate, order);
-      permute(rates.energy_rate, order);
-    }
-
-    template <typename T>
-    static void permute(std::vector<T> &v, const std::vector<unsigned int> &order)
-    {
-      std::vector<T> copy(order.size());
-      for (unsigned int k = 0; k < order.size(); ++k)
-        copy[k] = v[order[k]];
-      v.swap(copy);
+      sph::permute(rates.force, order);
+      sph::permute(rates.work, order);
+      sph::permute(rates.density_rate, order);
+      sph::permute(rates.energy_rate, order);
     }
 
     static double pade(const double rho, const double rate, const double dt)

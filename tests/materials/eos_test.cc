@@ -67,3 +67,10 @@ TEST(EquationOfState, DispatchesToTheModel)
   EXPECT_NEAR(gas.pressure(2.0, 1.0), 0.8, 1e-14);
   EXPECT_NEAR(steel.pressure(7900, 0.0), 0.0, 1e-6);
 }
+
+TEST(EquationOfState, ClosedFormShockLawMatchesTheModel)
+{
+  for (const auto &eos : {EquationOfState(IdealGas{1.4}), EquationOfState(MieGruneisen{})})
+    for (const double du : {0.0, 10.0, 500.0})
+      EXPECT_NEAR(eos.shock_law()(300.0, du), eos.shock_speed(300.0, du), 1e-12);
+}
