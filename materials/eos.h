@@ -13,6 +13,22 @@
 
 namespace sphfem::materials
 {
+  /**
+   * A shock-speed law in closed form, W(c, du) for a velocity jump du >= 0:
+   * W = s du + sqrt(c^2 + (s du)^2) if `quadratic` (ideal gas, exact), else W = c + s du (linear
+   * U_s-u_p Hugoniot). Cheap enough to call inside the pair loop without a dispatch.
+   */
+  struct ShockLaw
+  {
+    double slope;
+    bool   quadratic;
+    double operator()(const double c, const double du) const
+    {
+      const double sdu = slope * du;
+      return quadratic ? sdu + std::sqrt(c * c + sdu * sdu) : c + sdu;
+    }
+  };
+
   /// Ideal gas, p = (gamma - 1) rho e.
   struct IdealGas
   {
@@ -30,14 +46,10 @@ namespace sphfem::materials
     {
       return p / ((gamma - 1.0) * rho);
     }
-    /**
-     * Shock speed relative to the upstream gas for a velocity jump du >= 0 (exact for an ideal
-     * gas): W = s du + sqrt(c^2 + (s du)^2), s = (gamma + 1)/4.
-     */
-    double shock_speed(const double c, const double du) const
+    /// Shock speed relative to the upstream gas (exact): the quadratic law, s = (gamma + 1)/4.
+    ShockLaw shock_law() const
     {
-      const double sdu = 0.25 * (gamma + 1.0) * du;
-      return sdu + std::sqrt(c * c + sdu * sdu);
+      return {0.25 * (gamma + 1.0), true};
     }
   };
 
@@ -104,9 +116,9 @@ namespace sphfem::materials
       return (p - reference_pressure(rho)) / (gamma0 * rho0);
     }
     /// Linear U_s-u_p Hugoniot: W = c + s du (c0 + s u_p from the rest state).
-    double shock_speed(const double c, const double du) const
+    ShockLaw shock_law() const
     {
-      return c + s * du;
+      return {s, false};
     }
   };
 
@@ -132,31 +144,10 @@ namespace sphfem::materials
     {
       return std::visit([&](const auto &m) { return m.internal_energy(rho, p); }, model);
     }
-    double shock_speed(const double c, const double du) const
-    {
-      return std::visit([&](const auto &m) { return m.shock_speed(c, du); }, model);
-    }
-    /**
-     * The shock speed law in closed form, for loops that cannot afford a dispatch per call:
-     * W = s du + sqrt(c^2 + (s du)^2) if `quadratic` (ideal gas), else W = c + s du.
-     */
-    struct ShockLaw
-    {
-      double slope;
-      bool   quadratic;
-      double operator()(const double c, const double du) const
-      {
-        const double sdu = slope * du;
-        return quadratic ? sdu + std::sqrt(c * c + sdu * sdu) : c + sdu;
-      }
-    };
     ShockLaw shock_law() const
     {
-      if (const auto *gas = std::get_if<IdealGas>(&model))
-        return {0.25 * (gas->gamma + 1.0), true};
-      return {std::get<MieGruneisen>(model).s, false};
+      return std::visit([](const auto &m) { return m.shock_law(); }, model);
     }
-
     /// The model's name as written in a scene (`ideal-gas`, `mie-gruneisen`).
     std::string name() const;
 

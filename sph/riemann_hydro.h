@@ -136,7 +136,7 @@ namespace sphfem::sph
 
     SchemeParameters                        parameters;
     std::vector<materials::EquationOfState> materials;
-    std::vector<materials::EquationOfState::ShockLaw> shock_laws; ///< per material
+    std::vector<materials::ShockLaw>         shock_laws; ///< per material
     Domain<dim>                             domain;
     Periodicity<dim>                        periodicity;
     WallGhosts<dim>                         ghosts;

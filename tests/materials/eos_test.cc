@@ -68,9 +68,27 @@ TEST(EquationOfState, DispatchesToTheModel)
   EXPECT_NEAR(steel.pressure(7900, 0.0), 0.0, 1e-6);
 }
 
-TEST(EquationOfState, ClosedFormShockLawMatchesTheModel)
+TEST(ShockLaw, IdealGasLawSatisfiesRankineHugoniot)
 {
-  for (const auto &eos : {EquationOfState(IdealGas{1.4}), EquationOfState(MieGruneisen{})})
-    for (const double du : {0.0, 10.0, 500.0})
-      EXPECT_NEAR(eos.shock_law()(300.0, du), eos.shock_speed(300.0, du), 1e-12);
+  // Upstream (rho0, p0) at rest, velocity jump du, shock speed W from the law: mass and momentum
+  // give rho1, p1; the energy jump must equal the Hugoniot value (p1 + p0)/2 (1/rho0 - 1/rho1).
+  const IdealGas gas{1.4};
+  for (const double du : {0.01, 0.5, 3.0, 50.0})
+    {
+      const double rho0 = 0.125, p0 = 0.1, c0 = gas.sound_speed(rho0, gas.internal_energy(rho0, p0));
+      const double w    = gas.shock_law()(c0, du);
+      const double rho1 = rho0 * w / (w - du), p1 = p0 + rho0 * w * du;
+      const double de   = gas.internal_energy(rho1, p1) - gas.internal_energy(rho0, p0);
+      EXPECT_NEAR(de / (0.5 * (p1 + p0) * (1.0 / rho0 - 1.0 / rho1)), 1.0, 1e-12);
+    }
+  EXPECT_NEAR(gas.shock_law()(0.0, 2.0), 0.5 * (1.4 + 1.0) * 2.0, 1e-14); // strong-shock limit
+  EXPECT_NEAR(gas.shock_law()(1.3, 0.0), 1.3, 1e-14);                     // acoustic limit
+}
+
+TEST(ShockLaw, MieGruneisenIsTheLinearHugoniotAndDispatches)
+{
+  const MieGruneisen steel{7900, 4570, 1.49, 1.93};
+  EXPECT_NEAR(steel.shock_law()(steel.c0, 360.0), 4570.0 + 1.49 * 360.0, 1e-9);
+  EXPECT_NEAR(EquationOfState(steel).shock_law()(steel.c0, 360.0), 4570.0 + 1.49 * 360.0, 1e-9);
+  EXPECT_NEAR(EquationOfState(IdealGas{5.0 / 3.0}).shock_law()(0.0, 1.0), 4.0 / 3.0, 1e-14);
 }

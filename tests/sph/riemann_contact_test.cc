@@ -43,7 +43,7 @@ TEST(ShockContact, SteelOnSteelAt720MetresPerSecondGivesTheHugoniotPressure)
       const auto   acoustic = sph::acoustic_contact(up, 0.0, steel.rho0 * steel.c0, -up, 0.0,
                                                     steel.rho0 * steel.c0);
       EXPECT_NEAR(acoustic.pressure, steel.rho0 * steel.c0 * up, 1.0);
-      auto   w = [&](double c, double du) { return steel.shock_speed(c, du); };
+      const auto w = steel.shock_law();
       double zi, zj;
       const auto s = sph::shock_contact(up, 0.0, steel.rho0, steel.c0, w, -up, 0.0, steel.rho0,
                                         steel.c0, w, 3, zi, zj);
@@ -57,7 +57,7 @@ TEST(ShockContact, StrongGasShockMatchesRankineHugoniot)
 {
   // Noh: cold gamma = 5/3 gas hitting its mirror image at 1: p* = rho (gamma + 1)/2 u^2 = 4/3.
   const materials::IdealGas gas{5.0 / 3.0};
-  auto   w = [&](double c, double du) { return gas.shock_speed(c, du); };
+  const auto w = gas.shock_law();
   double zi, zj;
   const auto s = sph::shock_contact(1.0, 0.0, 1.0, 1e-8, w, -1.0, 0.0, 1.0, 1e-8, w, 3, zi, zj);
   EXPECT_NEAR(s.pressure, 4.0 / 3.0, 1e-6);
