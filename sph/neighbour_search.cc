@@ -82,6 +82,19 @@ namespace sphfem::sph
         sorted[fill[cell_of[i]]++] = i;
     }
 
+    x_sorted.resize(n);
+    h_sorted.resize(n);
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        x_sorted[a] = x[sorted[a]];
+        h_sorted[a] = h[sorted[a]];
+      }
+    bool periodic = false;
+    for (unsigned int d = 0; d < dim; ++d)
+      periodic = periodic || periodicity.period[d] > 0.0;
+    const double half_support = 0.5 * support_factor;
+    pairs.reserve(pairs.capacity());
+
     // Visit each unordered pair of neighbouring cells once (c' > c), and each cell with itself.
     std::array<unsigned int, dim> index;
     std::vector<std::size_t>      stencil;
@@ -126,16 +139,17 @@ namespace sphfem::sph
         for (const std::size_t nc : stencil)
           for (unsigned int a = cell_start[c]; a < cell_start[c + 1]; ++a)
             {
-              const unsigned int i     = sorted[a];
               const unsigned int first = (nc == c) ? a + 1 : cell_start[nc];
               for (unsigned int b = first; b < cell_start[nc + 1]; ++b)
                 {
-                  const unsigned int j      = sorted[b];
-                  const double       radius = support_factor * 0.5 * (h[i] + h[j]);
-                  const Vector<dim>  r      = periodicity.separation(x[i], x[j]);
-                  const double       r2     = r.norm_square();
+                  // Contiguous, cell-sorted copies: the inner loop streams through memory.
+                  const double      radius = half_support * (h_sorted[a] + h_sorted[b]);
+                  const Vector<dim> r      = periodic ?
+                                               periodicity.separation(x_sorted[a], x_sorted[b]) :
+                                               Vector<dim>(x_sorted[b] - x_sorted[a]);
+                  const double      r2     = r.norm_square();
                   if (r2 < radius * radius && r2 > 0.0)
-                    pairs.push_back({i, j});
+                    pairs.push_back({sorted[a], sorted[b]});
                 }
             }
       }

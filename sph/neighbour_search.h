@@ -64,6 +64,8 @@ namespace sphfem::sph
     std::vector<unsigned int>     cell_start; ///< CSR offsets into `sorted`
     std::vector<unsigned int>     sorted;     ///< particle indices sorted by cell
     std::vector<unsigned int>     cell_of;    ///< cell of each particle
+    std::vector<Vector<dim>>      x_sorted;   ///< positions in cell order
+    std::vector<double>           h_sorted;   ///< smoothing lengths in cell order
   };
 
   /// O(N^2) reference search, for tests.
