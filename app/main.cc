@@ -10,7 +10,11 @@
 #include <app/scene_parameters.h>
 #include <app/sph_simulation.h>
 
+#include <deal.II/base/mpi.h>
+
+#include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +32,13 @@ namespace
 int main(int argc, char **argv)
 {
   using namespace sphfem;
+  // MPI (with deal.II's PETSc and p4est set-up, about a second) starts only when the run needs
+  // it: under mpirun, or for a FEM scene. --help and serial SPH runs start at once.
+  // One thread per rank (threads come with issue 7).
+  std::optional<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
+  if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_RANK") || std::getenv("PMIX_RANK"))
+    mpi.emplace(argc, argv, 1);
+  const bool root = !mpi || dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   std::string              scene_file;
   std::vector<std::string> overrides;
   app::RunOptions          options;
@@ -78,9 +89,16 @@ int main(int argc, char **argv)
   try
     {
       const app::SceneParameters scene = app::SceneParameters::read(scene_file, overrides);
+      if (!mpi && scene.mode == "fem")
+        mpi.emplace(argc, argv, 1);
+      if (!root)
+        options.quiet = true;
       if (!options.quiet)
         std::cout << "sphfem: scene " << scene_file << " (" << scene.dimension << "D, "
-                  << scene.mode << ", " << scene.scheme.describe() << ")" << std::endl;
+                  << scene.mode << ", "
+                  << (scene.mode == "fem" ? "Q" + std::to_string(scene.fem.degree) + " " + scene.geometry :
+                                            scene.scheme.describe())
+                  << ")" << std::endl;
       const base::Summary summary = app::run_scene(scene, options);
       if (!options.quiet)
         std::cout << summary.to_json();

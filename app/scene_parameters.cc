@@ -1,11 +1,16 @@
 #include <app/bodies.h>
 #include <app/scene_parameters.h>
-#include <fem/fem.h>
 
+#include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/lac/vector.h>
 
 #include <algorithm>
+#include <cctype>
+#include <iostream>
 #include <cmath>
+#include <fstream>
+#include <map>
 #include <ostream>
 #include <sstream>
 
@@ -30,9 +35,11 @@ namespace sphfem::app
   void MaterialParameters::declare(base::ParameterRegistry &r)
   {
     r.add("Equation of state", equation_of_state,
-          "Equation of state: ideal-gas (p = (gamma - 1) rho e) or mie-gruneisen "
-          "(linear-Hugoniot reference, DESIGN.md section 4).",
-          Selection("ideal-gas|mie-gruneisen"));
+          "Equation of state: ideal-gas (p = (gamma - 1) rho e), mie-gruneisen "
+          "(linear-Hugoniot reference, DESIGN.md section 4) or linear-elastic (small-strain "
+          "isotropic elasticity from 'Young modulus' and 'Poisson ratio'; the FEM engine's "
+          "material).",
+          Selection("ideal-gas|mie-gruneisen|linear-elastic"));
     r.add("Gamma", gamma, "ideal-gas: ratio of specific heats gamma (-), > 1.", Double(1.0));
     r.add("Reference density", reference_density,
           "mie-gruneisen: reference density rho0 (kg/m^3), > 0.", non_negative);
@@ -43,6 +50,23 @@ namespace sphfem::app
           "mie-gruneisen: s of U_s = c0 + s u_p (-), >= 0.", non_negative);
     r.add("Grueneisen coefficient", grueneisen,
           "mie-gruneisen: Grueneisen coefficient Gamma0 (-), >= 0.", non_negative);
+    r.add("Young modulus", young_modulus, "linear-elastic: Young's modulus E (Pa), > 0.",
+          non_negative);
+    r.add("Poisson ratio", poisson_ratio,
+          "linear-elastic: Poisson's ratio nu (-), in [0, 0.5).", any_double);
+  }
+
+  void FemEntries::declare(base::ParameterRegistry &r)
+  {
+    r.add("Degree", degree, "Polynomial degree of the vector Lagrange elements: 1 (Q1) or 2 (Q2).",
+          Integer(1, 2));
+    r.add("CFL number", cfl,
+          "C in dt = C min(h_cell / degree) / c_L, c_L = sqrt((lambda + 2G) / rho) (-), in (0, 1].",
+          any_double);
+    r.add("Mass damping", mass_damping,
+          "alpha (1/s) of a damping force -alpha m v on every node, >= 0: 0 for dynamics; about "
+          "twice the lowest angular frequency relaxes to the static state (dynamic relaxation).",
+          non_negative);
   }
 
   void BodyParameters::declare(base::ParameterRegistry &r)
@@ -50,9 +74,9 @@ namespace sphfem::app
     r.add("Material", material, "Name of a subsection of 'Materials' (mandatory).", any_text,
           true);
     r.add("Shape", shape,
-          "Region filled with particles: box (Lower corner, Upper corner) or ball (Center, "
-          "Radius).",
-          Selection("box|ball"));
+          "Region of the body: box (Lower corner, Upper corner), ball (Center, Radius; SPH "
+          "only) or mesh (a Gmsh file, 'Mesh file'; FEM only).",
+          Selection("box|ball|mesh"));
     r.add("Lower corner", lower_corner, "box: lowest corner, one coordinate per dimension (m).",
           coordinates);
     r.add("Upper corner", upper_corner, "box: highest corner, one coordinate per dimension (m).",
@@ -65,7 +89,7 @@ namespace sphfem::app
           List(Anything(), 0, 100, ","));
     r.add("Spacing", spacing,
           "Particle spacing of the cubic lattice (m), > 0 (mandatory). Particle mass = density * "
-          "spacing^dim.",
+          "spacing^dim. In FEM mode the (finest) element edge of a box body.",
           non_negative, true);
     r.add("Lattice origin", lattice_origin,
           "A lattice node is at origin + (k + 1/2) spacing in every direction (m).", coordinates);
@@ -74,6 +98,36 @@ namespace sphfem::app
           "Initial pressure (Pa); the internal energy follows from the EOS.", any_double);
     r.add("Velocity", velocity, "Initial velocity, one component per dimension (m/s).",
           coordinates);
+    r.add("Velocity function", velocity_function,
+          "FEM: initial velocity as expressions of x and y separated by ';' (m/s), e.g. "
+          "'0; 0.01*sin(pi*x)'; empty: the constant 'Velocity'.",
+          any_text);
+    r.add("Mesh file", mesh_file,
+          "mesh: Gmsh .msh file (relative to the scene file's folder); physical surfaces become "
+          "the body, physical lines boundary tags.",
+          any_text);
+    r.add("Mesh boundaries", mesh_boundaries,
+          "mesh: conditions of the Gmsh boundary tags, 'TAG: CONDITION, ...' with CONDITION "
+          "free|fixed|fixed-x|fixed-y|traction; tags not named are free.",
+          any_text);
+    r.add("Grading", grading,
+          "FEM box: ratio of neighbouring element sizes per direction (-), >= 1: 1 is uniform; "
+          "above 1 the elements grow from 'Spacing' at the 'Fine end'.",
+          coordinates);
+    r.add("Fine end", fine_end,
+          "FEM box: per direction, the face where the graded elements are finest: lower|upper.",
+          List(Selection("lower|upper"), 1, 3, ","));
+    r.add("Lower faces", lower_faces,
+          "FEM box: condition of the lower face of each direction: free, fixed (u = 0), roller "
+          "(normal u = 0), fixed-x, fixed-y, wall (rigid frictionless wall at the face, "
+          "unilateral) or traction ('Traction').",
+          List(Selection("free|fixed|roller|fixed-x|fixed-y|wall|traction"), 1, 3, ","));
+    r.add("Upper faces", upper_faces, "FEM box: as 'Lower faces', for the upper faces.",
+          List(Selection("free|fixed|roller|fixed-x|fixed-y|wall|traction"), 1, 3, ","));
+    r.add("Traction", traction,
+          "FEM: traction vector on the faces of type traction, expressions of x, y and time t "
+          "separated by ';' (Pa), e.g. '-1e6*(t<1e-6); 0'. In r-z (x = r, y = z).",
+          any_text);
   }
 
   void DomainParameters::declare(base::ParameterRegistry &r)
@@ -168,12 +222,22 @@ namespace sphfem::app
     r.add("Reference", reference,
           "Exact solution the result is compared with: none; riemann (shock tube: the exact "
           "Riemann solution between 'Left body' and 'Right body'); noh (planar Noh problem "
-          "against a wall at the domain's lower x face).",
-          Selection("none|riemann|noh"));
+          "against a wall at the domain's lower x face); plane-wave (FEM: a longitudinal pulse "
+          "passing two 'Gauge points': speed against c_L, amplitude loss); bar-wall (FEM: "
+          "'Body' strikes its rigid wall: contact stress against rho c_L v0, contact time "
+          "against 2L/c_L); oscillating-plate (FEM: period of the clamped plate 'Body' at the "
+          "first gauge against thin-plate theory); lame (FEM r-z: radial displacement of the "
+          "pressurised thick cylinder 'Body' at the gauges against Lame's solution).",
+          Selection("none|riemann|noh|plane-wave|bar-wall|oscillating-plate|lame"));
     r.add("Left body", left_body, "riemann: the body holding the left state.", any_text);
     r.add("Right body", right_body, "riemann: the body holding the right state.", any_text);
     r.add("Window", window,
           "x-range over which errors are measured, 'x_min, x_max' (m).", List(Double(), 2, 2, ","));
+    r.add("Body", body, "FEM references: the body analysed; empty: the first body.", any_text);
+    r.add("Gauge points", gauge_points,
+          "FEM: points whose nearest node is recorded every step (gauges.csv), 'x, y; x, y' (m).",
+          any_text);
+    r.add("Pressure", pressure, "lame: the internal pressure (Pa).", any_double);
   }
 
   void SceneParameters::declare(base::ParameterRegistry &r,
@@ -183,9 +247,13 @@ namespace sphfem::app
     r.add("Dimension", dimension, "Space dimension (-): 1 or 2 (3 is accepted for SPH).",
           Integer(1, 3));
     r.add("Mode", mode,
-          "sph: everything in particles. fem and hybrid come with the FEM engine (issue 4) and "
-          "the coupling (issue 5).",
+          "sph: everything in particles; fem: the bodies are meshed with finite elements "
+          "(linear elastodynamics, 2D); hybrid comes with the coupling (issue 5).",
           Selection("sph|fem|hybrid"));
+    r.add("Geometry", geometry,
+          "2D geometry: plane (plane strain for solids) or axisymmetric (x = r >= 0, y = z; "
+          "FEM only so far).",
+          Selection("plane|axisymmetric"));
     r.enter_subsection("Time");
     time.declare(r);
     r.leave_subsection();
@@ -194,6 +262,9 @@ namespace sphfem::app
     r.leave_subsection();
     r.enter_subsection("SPH");
     scheme.declare(r);
+    r.leave_subsection();
+    r.enter_subsection("FEM");
+    fem.declare(r);
     r.leave_subsection();
     r.enter_subsection("Domain");
     domain.declare(r);
@@ -230,6 +301,168 @@ namespace sphfem::app
       if (materials[k].name == name)
         return k;
     return static_cast<unsigned int>(-1);
+  }
+
+  std::string SceneParameters::scene_directory() const
+  {
+    const auto slash = scene_file.find_last_of('/');
+    return slash == std::string::npos ? "." : scene_file.substr(0, slash);
+  }
+
+  unsigned int SceneParameters::analysis_body() const
+  {
+    return analysis.body.empty() ? 0 : body_index(analysis.body);
+  }
+
+  std::vector<std::vector<double>> SceneParameters::gauges() const
+  {
+    std::vector<std::vector<double>> points;
+    for (const auto &item : split(analysis.gauge_points, ';'))
+      {
+        std::vector<double> x;
+        for (const auto &c : split(item, ','))
+          {
+            std::size_t used = 0;
+            try
+              {
+                x.push_back(std::stod(c, &used));
+              }
+            catch (const std::exception &)
+              {
+                used = 0;
+              }
+            if (used == 0 || c.find_first_not_of(" \t", used) != std::string::npos)
+              throw std::invalid_argument("'" + c + "' is not a number");
+          }
+        points.push_back(x);
+      }
+    return points;
+  }
+
+  std::vector<std::string> split(const std::string &text, const char separator)
+  {
+    std::vector<std::string> items;
+    std::string              item;
+    std::istringstream       in(text);
+    while (std::getline(in, item, separator))
+      if (item.find_first_not_of(" \t") != std::string::npos)
+        items.push_back(item);
+    return items;
+  }
+
+  std::unique_ptr<dealii::FunctionParser<2>>
+  parse_vector_function(const std::string &text, const bool time_dependent)
+  {
+    const std::vector<std::string> expressions = split(text, ';');
+    if (expressions.size() != 2)
+      throw std::invalid_argument("expected 2 expressions separated by ';', got " +
+                                  std::to_string(expressions.size()));
+    auto f = std::make_unique<dealii::FunctionParser<2>>(2);
+    // deal.II writes muparser's diagnosis to std::cerr before it throws: catch it there and
+    // make its "Message: <...>" line the reason.
+    std::ostringstream diagnosis;
+    std::streambuf *   cerr_buffer = std::cerr.rdbuf(diagnosis.rdbuf());
+    try
+      {
+        f->initialize(time_dependent ? "x,y,t" : "x,y", expressions, {{"pi", M_PI}},
+                      time_dependent);
+        dealii::Vector<double> value(2);
+        f->vector_value(dealii::Point<2>(0.0, 0.0), value);
+        std::cerr.rdbuf(cerr_buffer);
+      }
+    catch (const std::exception &)
+      {
+        std::cerr.rdbuf(cerr_buffer);
+        std::string reason = diagnosis.str();
+        const auto  open   = reason.find('<'), close = reason.find('>');
+        reason = open != std::string::npos && close != std::string::npos && close > open ?
+                   reason.substr(open + 1, close - open - 1) :
+                   "not a valid expression";
+        throw std::invalid_argument("cannot parse '" + text + "': " + reason);
+      }
+    return f;
+  }
+
+  void SceneParameters::validate_fem_body(const base::SceneFile &   scene,
+                                          const BodyParameters &    b,
+                                          const MaterialParameters &m) const
+  {
+    const std::string p = "Bodies/" + b.name + "/";
+    if (m.equation_of_state != "linear-elastic")
+      scene.fail(p + "Material", "Mode = fem needs a linear-elastic material ('" + m.name +
+                                   "' is " + m.equation_of_state + ")");
+    if (b.shape == "ball")
+      scene.fail(p + "Shape", "Mode = fem meshes box or mesh bodies, not balls");
+    if (b.shape == "mesh")
+      {
+        if (b.mesh_file.empty())
+          scene.fail(p + "Mesh file", "a mesh body needs a Gmsh file");
+        const std::string path =
+          b.mesh_file[0] == '/' ? b.mesh_file : scene_directory() + "/" + b.mesh_file;
+        if (!std::ifstream(path))
+          scene.fail(p + "Mesh file", "cannot open '" + path + "'");
+        try
+          {
+            mesh_boundary_conditions(b);
+          }
+        catch (const std::exception &e)
+          {
+            scene.fail(p + "Mesh boundaries", e.what());
+          }
+      }
+    for (const auto &[entry, list] :
+         {std::pair<std::string, const std::vector<std::string> *>{"Lower faces", &b.lower_faces},
+          {"Upper faces", &b.upper_faces},
+          {"Fine end", &b.fine_end}})
+      if (list->size() != dimension)
+        scene.fail(p + entry, "expected one value per direction");
+    if (b.grading.size() != dimension)
+      scene.fail(p + "Grading", "expected one ratio per direction");
+    for (const double g : b.grading)
+      if (!(g >= 1.0))
+        scene.fail(p + "Grading", "ratios must be >= 1 (got " + std::to_string(g) + ")");
+    try
+      {
+        parse_vector_function(b.traction, true);
+      }
+    catch (const std::exception &e)
+      {
+        scene.fail(p + "Traction", e.what());
+      }
+    if (!b.velocity_function.empty())
+      try
+        {
+          parse_vector_function(b.velocity_function, false);
+        }
+      catch (const std::exception &e)
+        {
+          scene.fail(p + "Velocity function", e.what());
+        }
+    if (geometry == "axisymmetric" && b.shape == "box" && b.lower_corner[0] < 0.0)
+      scene.fail(p + "Lower corner", "axisymmetric bodies lie at r = x >= 0");
+  }
+
+  std::map<unsigned int, std::string> mesh_boundary_conditions(const BodyParameters &b)
+  {
+    std::map<unsigned int, std::string> out;
+    for (const auto &item : split(b.mesh_boundaries, ','))
+      {
+        const auto colon = item.find(':');
+        if (colon == std::string::npos)
+          throw std::invalid_argument("expected 'TAG: CONDITION', got '" + item + "'");
+        const int   tag       = std::stoi(item.substr(0, colon));
+        std::string condition = item.substr(colon + 1);
+        condition.erase(0, condition.find_first_not_of(" \t"));
+        condition.erase(condition.find_last_not_of(" \t") + 1);
+        if (condition != "free" && condition != "fixed" && condition != "fixed-x" &&
+            condition != "fixed-y" && condition != "traction")
+          throw std::invalid_argument("unknown condition '" + condition +
+                                      "' (free|fixed|fixed-x|fixed-y|traction)");
+        if (tag < 0)
+          throw std::invalid_argument("negative tag " + std::to_string(tag));
+        out[tag] = condition;
+      }
+    return out;
   }
 
   unsigned int SceneParameters::body_index(const std::string &name) const
@@ -295,6 +528,10 @@ namespace sphfem::app
         fill(p + "Center", b.center);
         fill(p + "Lattice origin", b.lattice_origin);
         fill(p + "Velocity", b.velocity);
+        fill(p + "Grading", b.grading);
+        fill(p + "Fine end", b.fine_end);
+        fill(p + "Lower faces", b.lower_faces);
+        fill(p + "Upper faces", b.upper_faces);
       }
   }
 
@@ -311,9 +548,22 @@ namespace sphfem::app
         scene.fail(path, "must be > 0 (got " + std::to_string(v) + ")");
     };
 
-    if (mode != "sph")
-      scene.fail("Mode", "mode '" + mode + "' is not available in this build yet (only 'sph'; "
-                                             "the FEM engine and the hybrid are issues 4 and 5)");
+    if (mode == "hybrid")
+      scene.fail("Mode", "mode 'hybrid' is not available in this build yet (the SPH-FEM coupling "
+                         "is issue 5); use sph or fem");
+    const bool fem_mode = mode == "fem";
+    if (geometry == "axisymmetric" && d != 2)
+      scene.fail("Geometry", "axisymmetric geometry needs Dimension = 2");
+    if (geometry == "axisymmetric" && !fem_mode)
+      scene.fail("Geometry", "axisymmetric SPH is not available yet (issue 3); use Mode = fem");
+    if (fem_mode && d != 2)
+      scene.fail("Dimension", "Mode = fem is two-dimensional (plane strain or axisymmetric)");
+    if (fem_mode)
+      {
+        positive("FEM/CFL number", fem.cfl);
+        if (fem.cfl > 1.0)
+          scene.fail("FEM/CFL number", "must be <= 1 (got " + std::to_string(fem.cfl) + ")");
+      }
     positive("Time/End time", time.end_time);
     positive("SPH/Smoothing factor", scheme.smoothing_factor);
     positive("SPH/CFL number", scheme.cfl);
@@ -350,6 +600,13 @@ namespace sphfem::app
             positive(p + "Reference density", m.reference_density);
             positive(p + "Bulk sound speed", m.bulk_sound_speed);
           }
+        if (m.equation_of_state == "linear-elastic")
+          {
+            positive(p + "Young modulus", m.young_modulus);
+            if (!(m.poisson_ratio >= 0.0 && m.poisson_ratio < 0.5))
+              scene.fail(p + "Poisson ratio", "must be in [0, 0.5) (got " +
+                                                std::to_string(m.poisson_ratio) + ")");
+          }
       }
 
     if (bodies.empty())
@@ -363,7 +620,7 @@ namespace sphfem::app
         positive(p + "Density", b.density);
         check_dim(p + "Velocity", b.velocity);
         check_dim(p + "Lattice origin", b.lattice_origin);
-        if (b.shape == "box")
+        if (b.shape == "box" || b.shape == "mesh")
           {
             check_dim(p + "Lower corner", b.lower_corner);
             check_dim(p + "Upper corner", b.upper_corner);
@@ -380,8 +637,18 @@ namespace sphfem::app
           if (body_index(c) == static_cast<unsigned int>(-1) || c == b.name)
             scene.fail(p + "Carve out", "'" + c + "' is not another body of the scene");
         const auto &m = materials[material_index(b.material)];
-        if (m.equation_of_state == "ideal-gas" && !(b.pressure > 0.0))
+        if (!fem_mode && m.equation_of_state == "ideal-gas" && !(b.pressure > 0.0))
           scene.fail(p + "Pressure", "an ideal gas needs a pressure > 0");
+        if (fem_mode)
+          validate_fem_body(scene, b, m);
+        else
+          {
+            if (b.shape == "mesh")
+              scene.fail(p + "Shape", "mesh bodies are for Mode = fem (SPH fills box or ball)");
+            if (m.equation_of_state == "linear-elastic")
+              scene.fail(p + "Material", "SPH has no linear-elastic material yet (issue 3); "
+                                         "use Mode = fem or an equation of state");
+          }
       }
 
     // Bodies may not overlap (unless one carves the other out), and must fit inside walls and
@@ -389,12 +656,14 @@ namespace sphfem::app
     std::vector<std::vector<Point3>> points(bodies.size());
     for (unsigned int b = 0; b < bodies.size(); ++b)
       {
+        if (bodies[b].shape == "mesh")
+          continue;
         points[b] = fill_body(*this, b);
         if (points[b].empty())
           scene.fail("Bodies/" + bodies[b].name + "/Spacing",
                      "the body holds no lattice point (spacing larger than the body?)");
         for (const auto &x : points[b])
-          for (unsigned int k = 0; k < d; ++k)
+          for (unsigned int k = 0; k < d && !fem_mode; ++k)
             if ((domain.lower_boundary[k] != "free" && x[k] < domain.lower_corner[k]) ||
                 (domain.upper_boundary[k] != "free" && x[k] > domain.upper_corner[k]))
               scene.fail("Bodies/" + bodies[b].name + "/Shape",
@@ -407,6 +676,53 @@ namespace sphfem::app
             if (inside_body(*this, a, x))
               scene.fail("Bodies/" + bodies[b].name + "/Shape",
                          "body '" + bodies[b].name + "' overlaps body '" + bodies[a].name + "'");
+
+    const bool fem_reference = analysis.reference != "none" && analysis.reference != "riemann" &&
+                               analysis.reference != "noh";
+    if (fem_reference && !fem_mode)
+      scene.fail("Analysis/Reference", "'" + analysis.reference + "' is a reference for Mode = fem");
+    if (!fem_reference && fem_mode && analysis.reference != "none")
+      scene.fail("Analysis/Reference", "'" + analysis.reference + "' is a reference for Mode = sph");
+    if (!analysis.body.empty() && body_index(analysis.body) == static_cast<unsigned int>(-1))
+      scene.fail("Analysis/Body", "unknown body '" + analysis.body + "'");
+    std::vector<std::vector<double>> gauge_list;
+    try
+      {
+        gauge_list = gauges();
+      }
+    catch (const std::exception &e)
+      {
+        scene.fail("Analysis/Gauge points", e.what());
+      }
+    for (const auto &g : gauge_list)
+      if (g.size() != d)
+        scene.fail("Analysis/Gauge points", "every point needs " + std::to_string(d) +
+                                              " coordinates separated by ','");
+    const std::map<std::string, unsigned int> gauges_needed = {
+      {"plane-wave", 2}, {"oscillating-plate", 1}, {"lame", 1}, {"bar-wall", 0}};
+    if (gauges_needed.count(analysis.reference) &&
+        gauge_list.size() < gauges_needed.at(analysis.reference))
+      scene.fail("Analysis/Gauge points", "'" + analysis.reference + "' needs " +
+                                            std::to_string(gauges_needed.at(analysis.reference)) +
+                                            " gauge point(s)");
+    if (analysis.reference == "lame")
+      {
+        if (geometry != "axisymmetric")
+          scene.fail("Analysis/Reference", "lame needs Geometry = axisymmetric");
+        if (analysis.pressure == 0.0)
+          scene.fail("Analysis/Pressure", "lame needs the internal pressure (nonzero)");
+      }
+    if (fem_reference && bodies[analysis_body()].shape != "box")
+      scene.fail("Analysis/Body", "the '" + analysis.reference + "' reference needs a box body");
+    if (analysis.reference == "bar-wall")
+      {
+        const auto &b   = bodies[analysis_body()];
+        unsigned int n_walls = 0;
+        for (unsigned int k = 0; k < d; ++k)
+          n_walls += (b.lower_faces[k] == "wall") + (b.upper_faces[k] == "wall");
+        if (n_walls != 1)
+          scene.fail("Bodies/" + b.name + "/Lower faces", "bar-wall needs exactly one wall face");
+      }
 
     if (analysis.reference == "riemann")
       {

@@ -17,7 +17,11 @@
 #include <base/scene.h>
 #include <sph/riemann_hydro.h>
 
+#include <deal.II/base/function_parser.h>
+
 #include <iosfwd>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,6 +36,8 @@ namespace sphfem::app
     double      bulk_sound_speed  = 4570.0;
     double      hugoniot_slope    = 1.49;
     double      grueneisen        = 1.93;
+    double      young_modulus     = 0.0;
+    double      poisson_ratio     = 0.0;
 
     void declare(base::ParameterRegistry &registry);
   };
@@ -51,6 +57,24 @@ namespace sphfem::app
     double              density  = 1.0;
     double              pressure = 0.0;
     std::vector<double> velocity{0.0};
+    std::string         velocity_function;
+    // FEM meshing and boundary conditions
+    std::string              mesh_file;
+    std::string              mesh_boundaries;
+    std::vector<double>      grading{1.0};
+    std::vector<std::string> fine_end{"lower"};
+    std::vector<std::string> lower_faces{"free"};
+    std::vector<std::string> upper_faces{"free"};
+    std::string              traction = "0; 0";
+
+    void declare(base::ParameterRegistry &registry);
+  };
+
+  struct FemEntries
+  {
+    unsigned int degree       = 1;
+    double       cfl          = 0.8;
+    double       mass_damping = 0.0;
 
     void declare(base::ParameterRegistry &registry);
   };
@@ -105,6 +129,9 @@ namespace sphfem::app
     std::string         left_body  = "left";
     std::string         right_body = "right";
     std::vector<double> window{0.0, 1.0};
+    std::string         body;
+    std::string         gauge_points;
+    double              pressure = 0.0;
 
     void declare(base::ParameterRegistry &registry);
   };
@@ -113,10 +140,12 @@ namespace sphfem::app
   {
     unsigned int dimension = 1;
     std::string  mode      = "sph";
+    std::string  geometry  = "plane";
 
     TimeParameters                  time;
     OutputParameters                output;
     SchemeEntries                   scheme;
+    FemEntries                      fem;
     DomainParameters                domain;
     AnalysisParameters              analysis;
     std::vector<MaterialParameters> materials;
@@ -134,6 +163,12 @@ namespace sphfem::app
 
     unsigned int material_index(const std::string &name) const;
     unsigned int body_index(const std::string &name) const;
+    /// The directory of the scene file (relative paths in the scene are taken from there).
+    std::string scene_directory() const;
+    /// 'Analysis/Gauge points' as points ("x, y; x, y; ...").
+    std::vector<std::vector<double>> gauges() const;
+    /// Index of 'Analysis/Body' (the first body if it is empty).
+    unsigned int analysis_body() const;
 
   private:
     void declare(base::ParameterRegistry &registry,
@@ -141,5 +176,16 @@ namespace sphfem::app
                  const std::vector<std::string> &body_names);
     void broadcast_defaults(const base::SceneFile &scene);
     void validate(const base::SceneFile &scene) const;
+    void validate_fem_body(const base::SceneFile &   scene,
+                           const BodyParameters &    body,
+                           const MaterialParameters &material) const;
   };
+
+  /// Splits at `separator`, dropping blank items.
+  std::vector<std::string> split(const std::string &text, char separator);
+  /// A 2-component function of x, y (and t) from "expr; expr"; throws std::invalid_argument.
+  std::unique_ptr<dealii::FunctionParser<2>> parse_vector_function(const std::string &text,
+                                                                    bool time_dependent);
+  /// A mesh body's 'Mesh boundaries' as tag -> condition; throws std::invalid_argument.
+  std::map<unsigned int, std::string> mesh_boundary_conditions(const BodyParameters &body);
 } // namespace sphfem::app

@@ -1,8 +1,11 @@
 #include <app/bodies.h>
 #include <app/case_analysis.h>
+#include <app/fem_simulation.h>
 #include <app/sph_simulation.h>
 #include <sph/riemann_hydro.h>
 #include <sph/time_integrator.h>
+
+#include <deal.II/base/mpi.h>
 
 #include <chrono>
 #include <cmath>
@@ -247,28 +250,43 @@ namespace sphfem::app
 
   base::Summary run_scene(const SceneParameters &scene, const RunOptions &options)
   {
-    const std::string dir = options.output_directory.empty() ? "output/" + scene.scene_name :
-                                                               options.output_directory;
-    std::filesystem::create_directories(dir);
-    // A previous run's result must not pass for this one's.
-    std::filesystem::remove(dir + "/summary.json");
-    base::write_file_atomically(dir + "/used_parameters.prm", scene.used_parameters);
-    base::write_file_atomically(dir + "/git_revision.txt", base::git_revision() + "\n");
+    const std::string dir  = options.output_directory.empty() ? "output/" + scene.scene_name :
+                                                                options.output_directory;
+    const bool        mpi  = dealii::Utilities::MPI::job_supports_mpi();
+    const bool        root = !mpi || dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+    if (scene.mode == "fem" && !mpi)
+      throw std::runtime_error("a FEM run needs MPI initialised (MPI_InitFinalize)");
+    if (scene.mode == "sph" && mpi && dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+      throw std::runtime_error("SPH runs on one MPI rank (the particle code is serial so far)");
+    if (root)
+      {
+        std::filesystem::create_directories(dir);
+        // A previous run's result must not pass for this one's.
+        std::filesystem::remove(dir + "/summary.json");
+        base::write_file_atomically(dir + "/used_parameters.prm", scene.used_parameters);
+        base::write_file_atomically(dir + "/git_revision.txt", base::git_revision() + "\n");
+      }
+    if (mpi)
+      MPI_Barrier(MPI_COMM_WORLD);
 
     base::Summary summary;
-    switch (scene.dimension)
-      {
-        case 1:
-          summary = run_sph<1>(scene, dir, options.quiet);
-          break;
-        case 2:
-          summary = run_sph<2>(scene, dir, options.quiet);
-          break;
-        default:
-          summary = run_sph<3>(scene, dir, options.quiet);
-      }
+    if (scene.mode == "fem")
+      summary = run_fem(scene, dir, options.quiet);
+    else
+      switch (scene.dimension)
+        {
+          case 1:
+            summary = run_sph<1>(scene, dir, options.quiet);
+            break;
+          case 2:
+            summary = run_sph<2>(scene, dir, options.quiet);
+            break;
+          default:
+            summary = run_sph<3>(scene, dir, options.quiet);
+        }
     summary.set("output_directory", dir);
-    base::write_file_atomically(dir + "/summary.json", summary.to_json());
+    if (root)
+      base::write_file_atomically(dir + "/summary.json", summary.to_json());
     return summary;
   }
 } // namespace sphfem::app

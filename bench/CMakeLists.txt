@@ -1,3 +1,6 @@
 # Google Benchmark micro-benchmarks (not tests): build/bin/sph_bench
 add_executable(sph_bench sph_bench.cc)
 target_link_libraries(sph_bench PRIVATE sphfem_sph benchmark::benchmark)
+# build/bin/fem_bench: one explicit FEM step, DoF-steps/s per core
+add_executable(fem_bench fem_bench.cc)
+target_link_libraries(fem_bench PRIVATE sphfem_fem benchmark::benchmark)

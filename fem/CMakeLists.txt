@@ -1,3 +1,3 @@
-# The deal.II finite-element engine (issue 4). An empty shell until then.
-add_library(sphfem_fem fem.cc)
-target_link_libraries(sphfem_fem PUBLIC sphfem_dealii)
+# The deal.II finite-element engine: meshes and explicit elastodynamics.
+add_library(sphfem_fem mesh.cc elastodynamics.cc)
+target_link_libraries(sphfem_fem PUBLIC sphfem_materials sphfem_dealii)

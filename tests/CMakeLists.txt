@@ -7,13 +7,31 @@ function(sphfem_test name source)
   target_link_libraries(${name} PRIVATE ${T_LIBRARIES} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     SPHFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    SPHFEM_BINARY="$<TARGET_FILE:sphfem>")
+    SPHFEM_BINARY="$<TARGET_FILE:sphfem>"
+    MPIEXEC="${MPIEXEC_EXECUTABLE}")
   set(labels unit)
   if(T_LABELS)
     set(labels ${T_LABELS})
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
 endfunction()
+
+# Tests that need MPI initialised (the FEM engine, whole FEM runs).
+function(sphfem_mpi_test name source)
+  cmake_parse_arguments(T "" "" "LIBRARIES;LABELS" ${ARGN})
+  add_executable(${name} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_main.cc)
+  target_link_libraries(${name} PRIVATE ${T_LIBRARIES} sphfem_dealii GTest::gtest)
+  target_compile_definitions(${name} PRIVATE
+    SPHFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SPHFEM_BINARY="$<TARGET_FILE:sphfem>"
+    MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  set(labels unit)
+  if(T_LABELS)
+    set(labels ${T_LABELS})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
 
 sphfem_test(kernel_test sph/kernel_test.cc LIBRARIES sphfem_sph)
 sphfem_test(neighbour_search_test sph/neighbour_search_test.cc LIBRARIES sphfem_sph)
@@ -24,4 +42,10 @@ sphfem_test(riemann_exact_test analytic/riemann_exact_test.cc LIBRARIES sphfem_a
 sphfem_test(scene_test base/scene_test.cc LIBRARIES sphfem_base)
 sphfem_test(cli_test app/cli_test.cc LIBRARIES sphfem_base)
 add_dependencies(cli_test sphfem)
-sphfem_test(cases_test cases/cases_test.cc LIBRARIES sphfem_app LABELS regression)
+sphfem_mpi_test(cases_test cases/cases_test.cc LIBRARIES sphfem_app LABELS regression)
+
+sphfem_mpi_test(elastodynamics_test fem/elastodynamics_test.cc LIBRARIES sphfem_fem)
+# Runs mpirun itself, so it must not initialise MPI (a singleton's environment confuses mpirun).
+sphfem_test(mpi_test fem/mpi_test.cc LABELS mpi)
+add_dependencies(mpi_test sphfem)
+sphfem_mpi_test(fem_cases_test cases/fem_cases_test.cc LIBRARIES sphfem_app LABELS regression)

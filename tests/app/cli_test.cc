@@ -65,10 +65,40 @@ subsection Bodies
 end
 )";
 
+  const std::string good_fem_scene = R"(set Dimension = 2
+set Mode      = fem
+subsection Time
+  set End time = 2e-6
+end
+subsection Materials
+  subsection steel
+    set Equation of state = linear-elastic
+    set Young modulus     = 200e9
+    set Poisson ratio     = 0.3
+  end
+end
+subsection Bodies
+  subsection bar
+    set Material     = steel
+    set Density      = 7850
+    set Lower corner = 0, 0
+    set Upper corner = 0.01, 0.002
+    set Spacing      = 0.001
+    set Lower faces  = fixed, roller
+    set Upper faces  = traction, roller
+    set Traction     = -1e6 * (t < 1e-6); 0
+  end
+end
+subsection Analysis
+  set Gauge points = 0.005, 0.001
+end
+)";
+
   /// Writes the good scene with `from` replaced by `to` and runs it; returns the result.
-  Result run_edited(const std::string &from, const std::string &to, const std::string &name)
+  Result run_edited(const std::string &from, const std::string &to, const std::string &name,
+                    const std::string &base = good_scene)
   {
-    std::string text = good_scene;
+    std::string text = base;
     const auto  k    = text.find(from);
     EXPECT_NE(k, std::string::npos) << from;
     text.replace(k, from.size(), to);
@@ -82,9 +112,10 @@ end
   }
 
   void expect_input_error(const std::string &from, const std::string &to, const std::string &name,
-                          const std::string &entry, const std::string &reason_regex)
+                          const std::string &entry, const std::string &reason_regex,
+                          const std::string &base = good_scene)
   {
-    const Result r = run_edited(from, to, name);
+    const Result r = run_edited(from, to, name, base);
     EXPECT_EQ(r.status, 2) << name << ": " << r.output;
     // Exactly one line: FILE:LINE: ENTRY: reason.
     const std::regex line("^\\S+scene\\.prm:[0-9]+: " + entry + ": " + reason_regex + "\n$");
@@ -173,4 +204,55 @@ TEST(CommandLine, PrintedDefaultSceneIsCompleteAndRuns)
                        " --set \"Time/End time=0.01\"");
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
+}
+
+TEST(CommandLine, GoodFemSceneWritesEveryOutput)
+{
+  const fs::path dir = fs::path(testing::TempDir()) / "cli_fem_good";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "scene.prm") << good_fem_scene;
+  const Result r = run((dir / "scene.prm").string() + " --quiet --output " + (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char *f : {"summary.json", "used_parameters.prm", "git_revision.txt", "gauges.csv",
+                        "fem.pvd", "fem_00000.pvtu", "fem_00000.0.vtu", "fem_00001.pvtu"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  std::ifstream     in(dir / "out" / "summary.json");
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char *key : {"wall_time_s", "n_steps", "n_dofs", "n_cells", "dof_steps_per_s",
+                          "energy_error", "dt_reason"})
+    EXPECT_NE(json.find(std::string("\"") + key + "\""), std::string::npos) << key;
+  EXPECT_NE(json.find("\"n_dofs\": 66"), std::string::npos) << json; // 11 x 3 nodes, 2 components
+}
+
+TEST(CommandLine, BadFemInputIsOneLineWithExitStatus2)
+{
+  const std::string &base = good_fem_scene;
+  expect_input_error("set Traction     = -1e6 * (t < 1e-6); 0", "set Traction     = -1e6 * ; 0",
+                     "fem_traction_syntax", "Bodies/bar/Traction", "cannot parse .*", base);
+  expect_input_error("set Traction     = -1e6 * (t < 1e-6); 0", "set Traction     = -1e6",
+                     "fem_traction_components", "Bodies/bar/Traction",
+                     "expected 2 expressions separated by ';', got 1", base);
+  expect_input_error("set Poisson ratio     = 0.3", "set Poisson ratio     = 0.5", "fem_poisson",
+                     "Materials/steel/Poisson ratio", "must be in \\[0, 0.5\\) .*", base);
+  expect_input_error("set Lower faces  = fixed, roller", "set Lower faces  = fixd, roller",
+                     "fem_face_typo", "Bodies/bar/Lower faces", "'fixd, roller' is not .*", base);
+  expect_input_error("set Equation of state = linear-elastic\n",
+                     "set Equation of state = ideal-gas\n", "fem_gas",
+                     "Bodies/bar/Material", "Mode = fem needs a linear-elastic material .*", base);
+  expect_input_error("set Lower corner = 0, 0", "set Shape = mesh\n    set Mesh file = missing.msh",
+                     "fem_mesh_missing", "Bodies/bar/Mesh file", "cannot open '.*missing.msh'", base);
+  expect_input_error("set Mode      = fem", "set Mode      = fem\nset Geometry  = axisymmetric",
+                     "fem_negative_radius", "Bodies/bar/Lower corner",
+                     "axisymmetric bodies lie at r = x >= 0", base.substr(0, base.find("set Lower corner = 0, 0")) +
+                       "set Lower corner = -0.01, 0" + base.substr(base.find("set Lower corner = 0, 0") + 23));
+  expect_input_error("set Gauge points = 0.005, 0.001", "set Gauge points = 0.005, x",
+                     "fem_gauge", "Analysis/Gauge points", "'.*x' is not a number", base);
+  expect_input_error("set Gauge points = 0.005, 0.001",
+                     "set Gauge points = 0.005, 0.001\n  set Reference = plane-wave", "fem_gauges",
+                     "Analysis/Gauge points", "'plane-wave' needs 2 gauge point\\(s\\)", base);
+  expect_input_error("set Dimension = 2", "set Dimension = 1", "fem_1d", "Dimension",
+                     "Mode = fem is two-dimensional .*", base);
+  expect_input_error("set Dimension = 1", "set Dimension = 1\nset Geometry = axisymmetric",
+                     "sph_axisymmetric", "Geometry", "axisymmetric geometry needs Dimension = 2");
 }

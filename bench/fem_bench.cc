@@ -1,0 +1,51 @@
+// Google Benchmark of the FEM engine (not a test): one explicit central-difference step
+// (ghost exchange, K u with the assembled stiffness, traction, velocity and displacement updates,
+// energy sums) on a plane-strain steel square meshed with n x n Q1 (or Q2) elements.
+// Reports DoF-steps/s per core (items_per_second). Run: build/bin/fem_bench
+#include <fem/elastodynamics.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <benchmark/benchmark.h>
+
+using namespace sphfem;
+
+namespace
+{
+  void fem_step(benchmark::State &state)
+  {
+    const unsigned int n      = state.range(0);
+    const unsigned int degree = state.range(1);
+    fem::BodyMesh      body;
+    body.lower        = {{0.0, 0.0}};
+    body.upper        = {{1.0, 1.0}};
+    body.element_size = 1.0 / n;
+    body.lower_faces  = {{fem::FaceType::fixed, fem::FaceType::roller}};
+    body.upper_faces  = {{fem::FaceType::traction, fem::FaceType::free}};
+    fem::SolverParameters parameters;
+    parameters.degree = degree;
+    fem::ExplicitElastodynamics solver(
+      MPI_COMM_WORLD, {body}, {{7850.0, materials::LinearElastic::from_young_poisson(200e9, 0.3)}},
+      parameters);
+    solver.set_traction(0, std::make_shared<dealii::Functions::ConstantFunction<2>>(
+                             std::vector<double>{1e6, 0.0}));
+    const double dt = solver.stable_time_step().dt;
+    for (auto _ : state)
+      solver.step(dt);
+    state.SetItemsProcessed(state.iterations() * solver.n_dofs());
+    state.counters["n_dofs"] = solver.n_dofs();
+  }
+} // namespace
+
+// Q1: 1e4, 1e5, 1e6 DoFs (n = 70, 223, 707); Q2 at about 1e5 DoFs (n = 111).
+BENCHMARK(fem_step)->Args({70, 1})->Args({223, 1})->Args({707, 1})->Args({111, 2})
+  ->Unit(benchmark::kMicrosecond);
+
+int main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

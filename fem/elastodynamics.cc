@@ -1,0 +1,799 @@
+#include <fem/elastodynamics.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_postprocessor.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace sphfem::fem
+{
+  using namespace dealii;
+
+  namespace
+  {
+    /// Q2 cells: dt uses h / q2_length_factor.
+    constexpr double q2_length_factor = 2.8;
+
+    /// Strain (xx, yy, gamma_xy, zz) of one vector shape function with nonzero component c.
+    materials::PlaneComponents shape_strain(const unsigned int   c,
+                                            const double         value,
+                                            const Tensor<1, 2> & gradient,
+                                            const double         radius,
+                                            const bool           axisymmetric)
+    {
+      if (c == 0)
+        return {gradient[0], 0.0, gradient[1], axisymmetric ? value / radius : 0.0};
+      return {0.0, gradient[1], gradient[0], 0.0};
+    }
+
+    /**
+     * FEValues::reinit() reuses the previous cell's Jacobians when the new cell is a translation
+     * of it (deal.II's CellSimilarity), so the values on a cell depend, in the last bits, on the
+     * cell visited before, and that differs between partitions. Reinitialising on one fixed
+     * cell (the first coarse cell, known on every rank) before each cell makes the values a
+     * function of the cell alone: matrices, masses and results are then bit for bit the same on
+     * any number of ranks.
+     */
+    template <typename CellIterator>
+    void reinit_independently(FEValues<2> &fe_values, const Triangulation<2> &tria,
+                              const CellIterator &cell)
+    {
+      fe_values.reinit(typename Triangulation<2>::cell_iterator(tria.begin_active()));
+      fe_values.reinit(cell);
+    }
+
+    /// Stress, von Mises stress and pressure from the displacement field, for DataOut.
+    class StressPostprocessor : public DataPostprocessor<2>
+    {
+    public:
+      StressPostprocessor(const std::vector<Material> &materials, const bool axisymmetric)
+        : materials(materials)
+        , axisymmetric(axisymmetric)
+      {}
+
+      void evaluate_vector_field(const DataPostprocessorInputs::Vector<2> &in,
+                                 std::vector<dealii::Vector<double>> &     out) const override
+      {
+        const auto   cell = in.template get_cell<2>();
+        const auto & m    = materials[cell->material_id()];
+        for (unsigned int q = 0; q < out.size(); ++q)
+          {
+            const auto & g = in.solution_gradients[q];
+            const double r = std::max(in.evaluation_points[q][0], 1e-300);
+            const materials::PlaneComponents strain = {
+              g[0][0], g[1][1], g[0][1] + g[1][0],
+              axisymmetric ? in.solution_values[q][0] / r : 0.0};
+            const auto s = m.elastic.stress(strain);
+            for (unsigned int k = 0; k < 4; ++k)
+              out[q][k] = s[k];
+            out[q][4] = materials::LinearElastic::von_mises(s);
+            out[q][5] = -(s[0] + s[1] + s[3]) / 3.0;
+          }
+      }
+      std::vector<std::string> get_names() const override
+      {
+        return {"stress_xx", "stress_yy", "stress_xy", "stress_zz", "von_mises", "pressure"};
+      }
+      std::vector<DataComponentInterpretation::DataComponentInterpretation>
+      get_data_component_interpretation() const override
+      {
+        return std::vector<DataComponentInterpretation::DataComponentInterpretation>(
+          6, DataComponentInterpretation::component_is_scalar);
+      }
+      UpdateFlags get_needed_update_flags() const override
+      {
+        return update_values | update_gradients | update_quadrature_points;
+      }
+
+    private:
+      const std::vector<Material> &materials;
+      const bool                   axisymmetric;
+    };
+  } // namespace
+
+  ExplicitElastodynamics::ExplicitElastodynamics(MPI_Comm                     communicator,
+                                                 const std::vector<BodyMesh> &bodies,
+                                                 const std::vector<Material> &materials,
+                                                 const SolverParameters &     parameters)
+    : communicator(communicator)
+    , parameters(parameters)
+    , materials(materials)
+    , triangulation(communicator)
+    , fe(FE_Q<2>(parameters.degree), 2)
+    , mapping(1)
+    , dof_handler(triangulation)
+    , n_bodies(bodies.size())
+  {
+    AssertThrow(materials.size() == bodies.size(),
+                ExcMessage("one material per body is needed"));
+    Triangulation<2> coarse;
+    conditions = build_mesh(bodies, coarse);
+    if (parameters.geometry == Geometry::axisymmetric)
+      for (const auto &cell : coarse.active_cell_iterators())
+        for (const auto v : cell->vertex_indices())
+          if (cell->vertex(v)[0] < -1e-12 * cell->diameter())
+            throw std::runtime_error("axisymmetric mesh has a vertex at r = " +
+                                     std::to_string(cell->vertex(v)[0]) + " < 0");
+    triangulation.copy_triangulation(coarse);
+    tractions.resize(n_bodies);
+    setup_dofs();
+    assemble();
+    setup_boundaries();
+    local_sums.assign(5 + n_bodies, 0.0);
+    global_sums = local_sums;
+  }
+
+  ExplicitElastodynamics::~ExplicitElastodynamics()
+  {
+    dof_handler.clear();
+  }
+
+  void ExplicitElastodynamics::setup_dofs()
+  {
+    dof_handler.distribute_dofs(fe);
+    const IndexSet owned = dof_handler.locally_owned_dofs();
+    IndexSet       relevant;
+    DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
+    partitioner = std::make_shared<Utilities::MPI::Partitioner>(owned, relevant, communicator);
+    n_owned     = partitioner->locally_owned_size();
+    n_local     = n_owned + partitioner->n_ghost_indices();
+    displacement.reinit(partitioner);
+    velocity.reinit(partitioner);
+    previous_velocity.assign(n_owned, 0.0);
+    stiffness_times_u.assign(n_owned, 0.0);
+    external_force.assign(n_owned, 0.0);
+
+    // Support points and components of all local DoFs.
+    support_point.assign(n_local, Point<2>());
+    component.assign(n_local, 0);
+    const Quadrature<2> support_quadrature(fe.get_unit_support_points());
+    FEValues<2>         fe_values(mapping, fe, support_quadrature, update_quadrature_points);
+    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+    std::vector<bool>                    is_set(n_local, false);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (!cell->is_artificial())
+        {
+          reinit_independently(fe_values, triangulation, cell);
+          cell->get_dof_indices(dofs);
+          for (unsigned int i = 0; i < dofs.size(); ++i)
+            {
+              // Mapped on the first cell (in the global cell order) that holds the DoF, so
+              // that an owned DoF gets the same coordinates, to the last bit, on any partition.
+              const unsigned int l = partitioner->global_to_local(dofs[i]);
+              if (is_set[l])
+                continue;
+              is_set[l]        = true;
+              support_point[l] = fe_values.quadrature_point(i);
+              component[l]     = fe.system_to_component_index(i).first;
+            }
+        }
+  }
+
+  void ExplicitElastodynamics::assemble()
+  {
+    const bool         axisymmetric = parameters.geometry == Geometry::axisymmetric;
+    const unsigned int n_dpc        = fe.n_dofs_per_cell();
+    const QGauss<2>    quadrature(parameters.degree + 1);
+    FEValues<2>        fe_values(mapping, fe, quadrature,
+                          update_values | update_gradients | update_quadrature_points |
+                            update_JxW_values);
+    std::vector<types::global_dof_index> dofs(n_dpc);
+    std::vector<unsigned int>            local(n_dpc);
+
+    // Rows: owned DoFs; columns: local (owned + ghost) numbering.
+    DynamicSparsityPattern dsp(n_owned, n_local);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (!cell->is_artificial())
+        {
+          cell->get_dof_indices(dofs);
+          for (unsigned int i = 0; i < n_dpc; ++i)
+            local[i] = partitioner->global_to_local(dofs[i]);
+          for (unsigned int i = 0; i < n_dpc; ++i)
+            if (local[i] < n_owned)
+              for (unsigned int j = 0; j < n_dpc; ++j)
+                dsp.add(local[i], local[j]);
+        }
+    SparsityPattern pattern;
+    pattern.copy_from(dsp);
+    SparseMatrix<double> stiffness(pattern);
+    mass.assign(n_owned, 0.0);
+
+    FullMatrix<double>                      cell_matrix(n_dpc, n_dpc);
+    std::vector<materials::PlaneComponents> strain(n_dpc), stress(n_dpc);
+    std::vector<double>                     cell_mass(n_dpc);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (!cell->is_artificial())
+        {
+          reinit_independently(fe_values, triangulation, cell);
+          cell->get_dof_indices(dofs);
+          const Material &m = materials.at(cell->material_id());
+          cell_matrix       = 0.0;
+          std::fill(cell_mass.begin(), cell_mass.end(), 0.0);
+          double cell_total = 0.0;
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            {
+              const double r = fe_values.quadrature_point(q)[0];
+              const double w = fe_values.JxW(q) * (axisymmetric ? r : 1.0);
+              for (unsigned int i = 0; i < n_dpc; ++i)
+                {
+                  strain[i] = shape_strain(fe.system_to_component_index(i).first,
+                                           fe_values.shape_value(i, q),
+                                           fe_values.shape_grad(i, q), r, axisymmetric);
+                  stress[i] = m.elastic.stress(strain[i]);
+                }
+              for (unsigned int i = 0; i < n_dpc; ++i)
+                for (unsigned int j = 0; j < n_dpc; ++j)
+                  cell_matrix(i, j) += w * (stress[i][0] * strain[j][0] + stress[i][1] * strain[j][1] +
+                                            stress[i][2] * strain[j][2] + stress[i][3] * strain[j][3]);
+              for (unsigned int i = 0; i < n_dpc; ++i)
+                {
+                  const double n = fe_values.shape_value(i, q);
+                  // Q1: row sum of the consistent mass (sum_j N_j = 1 within a component).
+                  // Q2: the diagonal of the consistent mass, scaled below (HRZ lumping): the
+                  // row sum of Q2 gives zero mass to corner nodes on the r-z axis.
+                  cell_mass[i] += m.density * (parameters.degree == 1 ? n : n * n) * w;
+                }
+              cell_total += m.density * w;
+            }
+          const double scale = parameters.degree == 1 ? 1.0 :
+                                                        2.0 * cell_total /
+                                                          std::accumulate(cell_mass.begin(), cell_mass.end(), 0.0);
+          for (unsigned int i = 0; i < n_dpc; ++i)
+            {
+              const unsigned int l = partitioner->global_to_local(dofs[i]);
+              if (l < n_owned)
+                mass[l] += scale * cell_mass[i];
+            }
+          for (unsigned int i = 0; i < n_dpc; ++i)
+            {
+              const unsigned int li = partitioner->global_to_local(dofs[i]);
+              if (li < n_owned)
+                for (unsigned int j = 0; j < n_dpc; ++j)
+                  stiffness.add(li, partitioner->global_to_local(dofs[j]), cell_matrix(i, j));
+            }
+        }
+
+    row_start.assign(n_owned + 1, 0);
+    column.clear();
+    value.clear();
+    column.reserve(stiffness.n_nonzero_elements());
+    value.reserve(stiffness.n_nonzero_elements());
+    // Each row's entries in an order that does not depend on the partition (by support point,
+    // then component), so that K u is summed in the same order on any number of ranks and the
+    // result is bit for bit the same.
+    // Ghost DoFs' coordinates may differ in the last bits between partitions: compare with a
+    // tolerance far below the node spacing.
+    double h_min = std::numeric_limits<double>::max();
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (!cell->is_artificial())
+        h_min = std::min(h_min, cell->minimum_vertex_distance());
+    const double tolerance = 1e-8 * h_min;
+    auto before = [&](const unsigned int a, const unsigned int b) {
+      const Point<2> &pa = support_point[a], &pb = support_point[b];
+      if (std::abs(pa[0] - pb[0]) > tolerance)
+        return pa[0] < pb[0];
+      if (std::abs(pa[1] - pb[1]) > tolerance)
+        return pa[1] < pb[1];
+      return component[a] < component[b];
+    };
+    std::vector<std::pair<unsigned int, double>> row;
+    for (unsigned int r = 0; r < n_owned; ++r)
+      {
+        row.clear();
+        for (auto it = stiffness.begin(r); it != stiffness.end(r); ++it)
+          row.emplace_back(it->column(), it->value());
+        std::sort(row.begin(), row.end(),
+                  [&](const auto &a, const auto &b) { return before(a.first, b.first); });
+        for (const auto &[c, v] : row)
+          {
+            column.push_back(c);
+            value.push_back(v);
+          }
+        row_start[r + 1] = column.size();
+      }
+    inverse_mass.resize(n_owned);
+    for (unsigned int r = 0; r < n_owned; ++r)
+      {
+        AssertThrow(mass[r] > 0.0, ExcMessage("non-positive lumped mass"));
+        inverse_mass[r] = 1.0 / mass[r];
+      }
+  }
+
+  void ExplicitElastodynamics::setup_boundaries()
+  {
+    const bool             axisymmetric = parameters.geometry == Geometry::axisymmetric;
+    std::set<unsigned int> fixed_set;
+    std::map<unsigned int, WallDof> walls;
+    const unsigned int     n_dpf = fe.n_dofs_per_face();
+    std::vector<types::global_dof_index> face_dofs(n_dpf);
+
+    const QGauss<1> face_quadrature(parameters.degree + 1);
+    FEFaceValues<2> fe_face_values(mapping, fe, face_quadrature,
+                                   update_values | update_quadrature_points | update_JxW_values);
+    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+
+    double scale = 0.0;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (!cell->is_artificial())
+        scale = std::max(scale, cell->diameter());
+
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (!cell->is_artificial())
+        for (const auto f : cell->face_indices())
+          if (cell->face(f)->at_boundary())
+            {
+              const FaceCondition &c = conditions.at(cell->face(f)->boundary_id());
+              if (c.type == FaceType::free)
+                continue;
+              if ((c.type == FaceType::roller || c.type == FaceType::wall) && c.direction < 0)
+                throw std::runtime_error(
+                  "roller and wall conditions need a box face (not a Gmsh boundary)");
+              if (c.type == FaceType::traction)
+                {
+                  fe_face_values.reinit(cell, f);
+                  cell->get_dof_indices(dofs);
+                  for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+                    {
+                      TractionPoint p;
+                      p.x      = fe_face_values.quadrature_point(q);
+                      p.weight = fe_face_values.JxW(q) * (axisymmetric ? p.x[0] : 1.0);
+                      p.body   = c.body;
+                      p.first  = traction_rows.size();
+                      for (unsigned int i = 0; i < dofs.size(); ++i)
+                        {
+                          const unsigned int l = partitioner->global_to_local(dofs[i]);
+                          const double       n = fe_face_values.shape_value(i, q);
+                          if (l < n_owned && std::abs(n) > 0.0)
+                            {
+                              traction_rows.push_back(l);
+                              traction_component.push_back(fe.system_to_component_index(i).first);
+                              traction_shape.push_back(n);
+                            }
+                        }
+                      p.last = traction_rows.size();
+                      traction_points.push_back(p);
+                    }
+                  continue;
+                }
+              cell->face(f)->get_dof_indices(face_dofs);
+              for (unsigned int i = 0; i < n_dpf; ++i)
+                {
+                  const unsigned int l    = partitioner->global_to_local(face_dofs[i]);
+                  const unsigned int comp = fe.face_system_to_component_index(i).first;
+                  if (l >= n_owned)
+                    continue;
+                  const bool constrain =
+                    c.type == FaceType::fixed ||
+                    (c.type == FaceType::roller && comp == static_cast<unsigned>(c.direction)) ||
+                    (c.type == FaceType::fixed_x && comp == 0) ||
+                    (c.type == FaceType::fixed_y && comp == 1);
+                  if (constrain)
+                    fixed_set.insert(l);
+                  if (c.type == FaceType::wall && comp == static_cast<unsigned>(c.direction))
+                    walls[l] = WallDof{l, c.body, c.side, c.position};
+                }
+            }
+    // Axis nodes in r-z: u_r = 0.
+    if (axisymmetric)
+      for (unsigned int l = 0; l < n_owned; ++l)
+        if (component[l] == 0 && std::abs(support_point[l][0]) < 1e-10 * scale)
+          fixed_set.insert(l);
+    constrained.assign(fixed_set.begin(), fixed_set.end());
+    wall_dofs.clear();
+    for (const auto &[l, w] : walls)
+      if (!fixed_set.count(l))
+        wall_dofs.push_back(w);
+  }
+
+  void ExplicitElastodynamics::set_traction(const unsigned int body,
+                                            std::shared_ptr<Function<2>> traction)
+  {
+    AssertThrow(body < n_bodies && traction && traction->n_components == 2,
+                ExcMessage("a traction needs a body index and a 2-component function"));
+    tractions[body] = traction;
+  }
+
+  void ExplicitElastodynamics::set_initial_velocity(
+    const std::function<Vector2(const Point<2> &, unsigned int)> &v)
+  {
+    // The body of a DoF: the material id of a cell holding it.
+    std::vector<unsigned int>            body(n_local, 0);
+    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (!cell->is_artificial())
+        {
+          cell->get_dof_indices(dofs);
+          for (const auto g : dofs)
+            body[partitioner->global_to_local(g)] = cell->material_id();
+        }
+    for (unsigned int l = 0; l < n_owned; ++l)
+      velocity.local_element(l) = v(support_point[l], body[l])[component[l]];
+    for (const unsigned int l : constrained)
+      velocity.local_element(l) = 0.0;
+  }
+
+  void ExplicitElastodynamics::set_displacement(const std::function<Vector2(const Point<2> &)> &u)
+  {
+    for (unsigned int l = 0; l < n_owned; ++l)
+      displacement.local_element(l) = u(support_point[l])[component[l]];
+    displacement.update_ghost_values();
+  }
+
+  TimeStep ExplicitElastodynamics::stable_time_step() const
+  {
+    double   dt = std::numeric_limits<double>::max(), h_at = 0, c_at = 0;
+    Point<2> where;
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const Material &m = materials[cell->material_id()];
+          const double    c = m.elastic.longitudinal_speed(m.density);
+          double longest = 0.0;
+          for (const auto f : cell->face_indices())
+            longest = std::max(longest, cell->face(f)->measure());
+          // The smallest vertex distance, or the height area / longest edge of a skewed cell;
+          // Q2 nodes are h/2 apart and its lumped mass is stiffer still (calibrated against
+          // the power-iteration bound in tests/fem/elastodynamics_test.cc).
+          const double h = std::min(cell->minimum_vertex_distance(), cell->measure() / longest) /
+                           (parameters.degree == 1 ? 1.0 : q2_length_factor);
+          if (h / c < dt)
+            {
+              dt    = h / c;
+              h_at  = h;
+              c_at  = c;
+              where = cell->center();
+            }
+        }
+    const auto min = Utilities::MPI::min_max_avg(dt, communicator);
+    // The rank holding the minimum describes it.
+    const unsigned int holder = Utilities::MPI::min(
+      dt == min.min ? Utilities::MPI::this_mpi_process(communicator) : 1u << 30, communicator);
+    double info[4] = {h_at, c_at, where[0], where[1]};
+    if (Utilities::MPI::n_mpi_processes(communicator) > 1)
+      MPI_Bcast(info, 4, MPI_DOUBLE, holder, communicator);
+    std::ostringstream reason;
+    reason << "FEM CFL " << parameters.cfl << " x h_min " << info[0] << " m / c_L " << info[1]
+           << " m/s (cell at " << info[2] << ", " << info[3] << ")";
+    return {parameters.cfl * min.min, reason.str()};
+  }
+
+  void ExplicitElastodynamics::apply_stiffness(const double *u, double *result) const
+  {
+    const unsigned int *cols = column.data();
+    const double *      vals = value.data();
+    for (unsigned int r = 0; r < n_owned; ++r)
+      {
+        double sum = 0.0;
+        for (unsigned int k = row_start[r]; k < row_start[r + 1]; ++k)
+          sum += vals[k] * u[cols[k]];
+        result[r] = sum;
+      }
+  }
+
+  void ExplicitElastodynamics::step(const double dt)
+  {
+    const bool   first = step_count == 0;
+    const double t     = current_time;
+    double *     u     = displacement.begin();
+    double *     v     = velocity.begin();
+
+    // Internal force K u^n.
+    displacement.update_ghost_values();
+    apply_stiffness(u, stiffness_times_u.data());
+
+    // External force f(t_n) from the tractions.
+    std::fill(external_force.begin(), external_force.end(), 0.0);
+    dealii::Vector<double> &traction_value = traction_buffer;
+    for (const auto &p : traction_points)
+      if (tractions[p.body])
+        {
+          tractions[p.body]->set_time(t);
+          tractions[p.body]->vector_value(p.x, traction_value);
+          for (unsigned int k = p.first; k < p.last; ++k)
+            external_force[traction_rows[k]] +=
+              p.weight * traction_shape[k] * traction_value[traction_component[k]];
+        }
+
+    // v^{n+1/2}; the first step is a half step from v^0.
+    const double alpha = parameters.mass_damping;
+    const double h     = first ? 0.5 * dt : dt;
+    const double keep = (1.0 - 0.5 * alpha * h) / (1.0 + 0.5 * alpha * h), gain = h / (1.0 + 0.5 * alpha * h);
+    for (unsigned int r = 0; r < n_owned; ++r)
+      {
+        previous_velocity[r] = v[r];
+        v[r] = keep * v[r] + gain * (external_force[r] - stiffness_times_u[r]) * inverse_mass[r];
+      }
+    for (const unsigned int r : constrained)
+      v[r] = previous_velocity[r] = 0.0;
+
+    // Rigid walls: a node that would cross its wall stops on it.
+    std::fill(local_sums.begin(), local_sums.end(), 0.0);
+    for (const auto &w : wall_dofs)
+      {
+        const double x_new = support_point[w.local][component[w.local]] + u[w.local] + dt * v[w.local];
+        if ((x_new - w.plane) * w.side > 0.0)
+          {
+            const double v_stop = (w.plane - support_point[w.local][component[w.local]] - u[w.local]) / dt;
+            // The wall's impulse m (v_stop - v) acts at t_n; its work is impulse times
+            // v^n = (v^{n-1/2} + v_stop) / 2 (v^0 on the first step), as for a nodal force.
+            const double m       = mass[w.local];
+            const double impulse = m * (v_stop - v[w.local]);
+            const double vn      = first ? previous_velocity[w.local] :
+                                           0.5 * (previous_velocity[w.local] + v_stop);
+            local_sums[4] -= impulse * vn;
+            local_sums[5 + w.body] += -w.side * impulse / dt;
+            v[w.local] = v_stop;
+          }
+      }
+
+    // Energies at t_n with v^n = (v^{n-1/2} + v^{n+1/2}) / 2 (v^0 on the first step).
+    double kinetic = 0, strain = 0, power = 0, damping = 0;
+    for (unsigned int r = 0; r < n_owned; ++r)
+      {
+        const double vn = first ? previous_velocity[r] : 0.5 * (previous_velocity[r] + v[r]);
+        kinetic += mass[r] * vn * vn;
+        strain += u[r] * stiffness_times_u[r];
+        power += external_force[r] * vn;
+      }
+    damping = alpha * kinetic;
+    local_sums[0] = 0.5 * kinetic;
+    local_sums[1] = 0.5 * strain;
+    local_sums[2] = power;
+    local_sums[3] = damping;
+    const unsigned int base = 5 + n_bodies;
+    for (unsigned int k = 0; k < probes.size(); ++k)
+      if (probes[k].owned)
+        for (unsigned int d = 0; d < 2; ++d)
+          {
+            const unsigned int r = probes[k].local[d];
+            local_sums[base + 4 * k + d] = u[r];
+            local_sums[base + 4 * k + 2 + d] =
+              first ? previous_velocity[r] : 0.5 * (previous_velocity[r] + v[r]);
+          }
+    MPI_Allreduce(local_sums.data(), global_sums.data(), local_sums.size(), MPI_DOUBLE, MPI_SUM,
+                  communicator);
+
+    // u^{n+1}.
+    for (unsigned int r = 0; r < n_owned; ++r)
+      u[r] += dt * v[r];
+
+    energies.kinetic = global_sums[0];
+    energies.strain  = global_sums[1];
+    if (first)
+      energies.initial_total = energies.kinetic + energies.strain;
+    else
+      {
+        // Trapezoidal sums of the external and damping power over [t_{n-1}, t_n].
+        energies.external_work += 0.5 * last_dt * (previous_external_power + global_sums[2]);
+        energies.damping_loss += 0.5 * last_dt * (previous_damping_power + global_sums[3]);
+      }
+    energies.contact_loss += global_sums[4];
+    previous_external_power = global_sums[2];
+    previous_damping_power  = global_sums[3];
+    last_dt                 = dt;
+    current_time += dt;
+    ++step_count;
+  }
+
+  unsigned int ExplicitElastodynamics::add_probe(const Point<2> &x)
+  {
+    AssertThrow(step_count == 0, ExcMessage("probes are added before the first step"));
+    double       best = std::numeric_limits<double>::max();
+    unsigned int at   = 0;
+    for (unsigned int l = 0; l < n_owned; ++l)
+      if (component[l] == 0 && support_point[l].distance(x) < best)
+        {
+          best = support_point[l].distance(x);
+          at   = l;
+        }
+    const double       global_best = Utilities::MPI::min(best, communicator);
+    const unsigned int rank        = Utilities::MPI::this_mpi_process(communicator);
+    const unsigned int owner =
+      Utilities::MPI::min(best == global_best ? rank : 1u << 30, communicator);
+    Probe p;
+    p.owned = rank == owner;
+    if (p.owned)
+      {
+        p.local[0] = at;
+        p.local[1] = n_owned;
+        // The y-component DoF at the same support point.
+        for (unsigned int l = 0; l < n_owned; ++l)
+          if (component[l] == 1 && support_point[l].distance(support_point[at]) < 1e-14 * (1 + best))
+            p.local[1] = l;
+        AssertThrow(p.local[1] < n_owned, ExcMessage("probe node has no y DoF on its rank"));
+      }
+    double xy[2] = {p.owned ? support_point[at][0] : 0.0, p.owned ? support_point[at][1] : 0.0};
+    MPI_Allreduce(MPI_IN_PLACE, xy, 2, MPI_DOUBLE, MPI_SUM, communicator);
+    p.x = Point<2>(xy[0], xy[1]);
+    probes.push_back(p);
+    local_sums.resize(5 + n_bodies + 4 * probes.size(), 0.0);
+    global_sums.resize(local_sums.size(), 0.0);
+    return probes.size() - 1;
+  }
+
+  ExplicitElastodynamics::Vector2 ExplicitElastodynamics::probe_displacement(const unsigned int k) const
+  {
+    const unsigned int base = 5 + n_bodies + 4 * k;
+    Vector2            u;
+    u[0] = global_sums[base];
+    u[1] = global_sums[base + 1];
+    return u;
+  }
+
+  ExplicitElastodynamics::Vector2 ExplicitElastodynamics::probe_velocity(const unsigned int k) const
+  {
+    const unsigned int base = 5 + n_bodies + 4 * k;
+    Vector2            v;
+    v[0] = global_sums[base + 2];
+    v[1] = global_sums[base + 3];
+    return v;
+  }
+
+  Point<2> ExplicitElastodynamics::probe_position(const unsigned int k) const
+  {
+    return probes.at(k).x;
+  }
+
+  double ExplicitElastodynamics::wall_force(const unsigned int body) const
+  {
+    return global_sums.at(5 + body);
+  }
+
+  types::global_dof_index ExplicitElastodynamics::n_dofs() const
+  {
+    return dof_handler.n_dofs();
+  }
+
+  unsigned int ExplicitElastodynamics::n_cells() const
+  {
+    return triangulation.n_global_active_cells();
+  }
+
+  unsigned int ExplicitElastodynamics::n_ranks() const
+  {
+    return Utilities::MPI::n_mpi_processes(communicator);
+  }
+
+  std::vector<ExplicitElastodynamics::NodalValue> ExplicitElastodynamics::internal_force()
+  {
+    displacement.update_ghost_values();
+    apply_stiffness(displacement.begin(), stiffness_times_u.data());
+    std::vector<NodalValue> out(n_owned);
+    for (unsigned int r = 0; r < n_owned; ++r)
+      out[r] = {support_point[r], component[r], stiffness_times_u[r]};
+    return out;
+  }
+
+  std::vector<std::pair<Point<2>, materials::PlaneComponents>>
+  ExplicitElastodynamics::quadrature_stresses()
+  {
+    displacement.update_ghost_values();
+    const bool      axisymmetric = parameters.geometry == Geometry::axisymmetric;
+    const QGauss<2> quadrature(parameters.degree + 1);
+    FEValues<2>     fe_values(mapping, fe, quadrature,
+                          update_values | update_gradients | update_quadrature_points);
+    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+    std::vector<std::pair<Point<2>, materials::PlaneComponents>> out;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          reinit_independently(fe_values, triangulation, cell);
+          cell->get_dof_indices(dofs);
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            {
+              const double               r = fe_values.quadrature_point(q)[0];
+              materials::PlaneComponents e{{0, 0, 0, 0}};
+              for (unsigned int i = 0; i < dofs.size(); ++i)
+                {
+                  const double ui = displacement[dofs[i]];
+                  const auto   s  = shape_strain(fe.system_to_component_index(i).first,
+                                              fe_values.shape_value(i, q),
+                                              fe_values.shape_grad(i, q), r, axisymmetric);
+                  for (unsigned int k = 0; k < 4; ++k)
+                    e[k] += ui * s[k];
+                }
+              out.emplace_back(fe_values.quadrature_point(q),
+                               materials[cell->material_id()].elastic.stress(e));
+            }
+        }
+    return out;
+  }
+
+  double ExplicitElastodynamics::total_mass() const
+  {
+    double m = 0.0;
+    for (const double x : mass)
+      m += x;
+    return Utilities::MPI::sum(m, communicator) / 2.0; // two components per node
+  }
+
+  double ExplicitElastodynamics::max_eigenvalue(const unsigned int n_iterations) const
+  {
+    VectorType x(partitioner);
+    std::vector<double> y(n_owned);
+    for (unsigned int r = 0; r < n_owned; ++r)
+      x.local_element(r) = std::sin(1.0 + 37.0 * support_point[r][0] + 91.0 * support_point[r][1] +
+                                    3.0 * component[r]);
+    std::set<unsigned int> fixed(constrained.begin(), constrained.end());
+    double lambda = 0.0;
+    for (unsigned int it = 0; it < n_iterations; ++it)
+      {
+        for (const unsigned int r : constrained)
+          x.local_element(r) = 0.0;
+        x.update_ghost_values();
+        apply_stiffness(x.begin(), y.data());
+        double num = 0, den = 0, norm = 0;
+        for (unsigned int r = 0; r < n_owned; ++r)
+          {
+            if (fixed.count(r))
+              continue;
+            num += x.local_element(r) * y[r];
+            den += mass[r] * x.local_element(r) * x.local_element(r);
+          }
+        lambda = Utilities::MPI::sum(num, communicator) / Utilities::MPI::sum(den, communicator);
+        for (unsigned int r = 0; r < n_owned; ++r)
+          {
+            x.local_element(r) = y[r] * inverse_mass[r];
+            norm += x.local_element(r) * x.local_element(r);
+          }
+        norm = std::sqrt(Utilities::MPI::sum(norm, communicator));
+        for (unsigned int r = 0; r < n_owned; ++r)
+          x.local_element(r) /= norm;
+      }
+    return lambda;
+  }
+
+  void ExplicitElastodynamics::write_snapshot(const std::string &directory,
+                                              const std::string &base_name)
+  {
+    displacement.update_ghost_values();
+    VectorType v(partitioner);
+    for (unsigned int r = 0; r < n_owned; ++r)
+      v.local_element(r) = velocity.local_element(r);
+    v.update_ghost_values();
+
+    const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector_field(
+      2, DataComponentInterpretation::component_is_part_of_vector);
+    StressPostprocessor stress(materials, parameters.geometry == Geometry::axisymmetric);
+    DataOut<2>          data_out;
+    data_out.attach_dof_handler(dof_handler);
+    data_out.add_data_vector(displacement, std::vector<std::string>(2, "displacement"),
+                             DataOut<2>::type_dof_data, vector_field);
+    data_out.add_data_vector(v, std::vector<std::string>(2, "velocity"), DataOut<2>::type_dof_data,
+                             vector_field);
+    data_out.add_data_vector(displacement, stress);
+    dealii::Vector<float> body(triangulation.n_active_cells());
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        body[cell->active_cell_index()] = cell->material_id();
+    data_out.add_data_vector(body, "body");
+    data_out.build_patches(mapping, parameters.degree);
+    const std::string name = data_out.write_vtu_with_pvtu_record(
+      directory + "/", base_name, snapshot_records.size(), communicator, 5, 1);
+    snapshot_records.emplace_back(current_time, name);
+    if (Utilities::MPI::this_mpi_process(communicator) == 0)
+      {
+        const std::string path = directory + "/" + base_name + ".pvd";
+        {
+          std::ofstream pvd(path + ".tmp");
+          DataOutBase::write_pvd_record(pvd, snapshot_records);
+        }
+        std::rename((path + ".tmp").c_str(), path.c_str());
+      }
+  }
+} // namespace sphfem::fem

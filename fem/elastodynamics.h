@@ -1,0 +1,236 @@
+#pragma once
+/**
+ * @file fem/elastodynamics.h
+ * Explicit linear elastodynamics on deal.II (DESIGN.md §6): vector Q1 (or Q2) elements on a
+ * parallel::distributed::Triangulation, a lumped (diagonal) mass and the central-difference
+ * (leapfrog) scheme
+ *
+ *   v^{n+1/2} = v^{n-1/2} + dt M^{-1} (f_ext(t_n) - K u^n),    u^{n+1} = u^n + dt v^{n+1/2},
+ *
+ * in plane strain or axisymmetric (x = r, y = z) geometry.
+ *
+ * - Mass: the row sum of the consistent mass integrated with Gauss quadrature (r-weighted in r-z,
+ *   so axis nodes keep a positive mass; Gauss-Lobatto lumping would give them none).
+ * - Stiffness: assembled once (the material is linear and the mesh fixed) into a compressed-row
+ *   matrix whose rows are this rank's DoFs and whose columns index the ghosted displacement
+ *   vector; every rank assembles its rows from its own and its ghost cells, so applying K needs
+ *   one ghost exchange of u and no other communication, and the step loop allocates nothing.
+ * - Axisymmetric integrals carry the weight r (quantities are per radian: a force is 1/(2 pi) of
+ *   the total on the ring); the hoop strain is u_r / r at Gauss points (r > 0), and u_r = 0 is
+ *   imposed on axis nodes.
+ * - Boundary conditions per boundary id (fem/mesh.h): fixed / roller / single-component
+ *   constraints set the constrained velocities to zero; a rigid wall stops nodes that would cross
+ *   it (unilateral, frictionless) and records its reaction; a traction function f(x, y, t) is
+ *   integrated on its faces every step.
+ * - Optional mass-proportional damping alpha (dynamic relaxation to a static state).
+ */
+#include <fem/mesh.h>
+#include <materials/elastic.h>
+
+#include <deal.II/base/function.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/lac/la_parallel_vector.h>
+#include <deal.II/lac/vector.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sphfem::fem
+{
+  enum class Geometry
+  {
+    plane_strain,
+    axisymmetric
+  };
+
+  struct Material
+  {
+    double                   density = 1.0;
+    materials::LinearElastic elastic;
+  };
+
+  struct SolverParameters
+  {
+    Geometry     geometry     = Geometry::plane_strain;
+    unsigned int degree       = 1;   ///< 1 (Q1) or 2 (Q2)
+    double       cfl          = 0.8; ///< C in dt = C h_min / c_L
+    double       mass_damping = 0.0; ///< alpha (1/s) of the damping force -alpha m v
+  };
+
+  struct TimeStep
+  {
+    double      dt;
+    std::string reason;
+  };
+
+  /// Running energy account (J, or J per radian in r-z), summed over all ranks.
+  struct EnergyAccount
+  {
+    double kinetic        = 0.0; ///< at the last completed step's time t_n
+    double strain         = 0.0;
+    double external_work  = 0.0; ///< work of the tractions since t = 0
+    double damping_loss   = 0.0; ///< energy taken by the mass damping
+    double contact_loss   = 0.0; ///< minus the work of the rigid walls' reactions
+    double initial_total  = 0.0;
+    /// (kinetic + strain + losses - work) - initial: zero for an exact integrator.
+    double balance() const
+    {
+      return kinetic + strain + damping_loss + contact_loss - external_work - initial_total;
+    }
+  };
+
+  class ExplicitElastodynamics
+  {
+  public:
+    using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
+    using Vector2    = dealii::Tensor<1, 2>;
+
+    /// Meshes the bodies and sets up DoFs, mass, stiffness and boundary data. `materials[b]` is
+    /// body b's material. Throws std::runtime_error for a mesh or condition that cannot be used.
+    ExplicitElastodynamics(MPI_Comm                     communicator,
+                           const std::vector<BodyMesh> &bodies,
+                           const std::vector<Material> &materials,
+                           const SolverParameters &     parameters);
+    ~ExplicitElastodynamics();
+
+    /// The traction (a 2-component function of x, y and time t, in Pa) on body b's faces of
+    /// type traction.
+    void set_traction(unsigned int body, std::shared_ptr<dealii::Function<2>> traction);
+    /// Initial velocity at every node (constrained components are set to zero).
+    void set_initial_velocity(const std::function<Vector2(const dealii::Point<2> &, unsigned int)> &v);
+    /// Initial displacement at every node (constrained components are kept as given).
+    void set_displacement(const std::function<Vector2(const dealii::Point<2> &)> &u);
+
+    /// dt = C min_cells (h_cell / degree) / c_L, and the cell that sets it.
+    TimeStep stable_time_step() const;
+
+    /// Advances one central-difference step from t_n to t_n + dt. Collective.
+    void step(double dt);
+
+    /// A node whose displacement and velocity are recorded at every step: the support point
+    /// nearest to x (over all ranks). Returns its index. Call before the first step.
+    unsigned int add_probe(const dealii::Point<2> &x);
+    /// Displacement and velocity of probe k at the last completed step's time (all ranks).
+    Vector2          probe_displacement(unsigned int k) const;
+    Vector2          probe_velocity(unsigned int k) const;
+    dealii::Point<2> probe_position(unsigned int k) const;
+
+    /// Normal reaction force of body b's rigid walls at the last step (N, or N per radian in
+    /// r-z; per metre of thickness in plane strain), positive when the wall pushes.
+    double wall_force(unsigned int body) const;
+
+    const EnergyAccount &energy() const
+    {
+      return energies;
+    }
+    double time() const
+    {
+      return current_time;
+    }
+    unsigned int n_steps() const
+    {
+      return step_count;
+    }
+    dealii::types::global_dof_index n_dofs() const;
+    unsigned int                    n_cells() const;
+    unsigned int                    n_ranks() const;
+
+    /// The internal force K u at this rank's DoFs, with their support points and components
+    /// (tests: patch tests).
+    struct NodalValue
+    {
+      dealii::Point<2> x;
+      unsigned int     component;
+      double           value;
+    };
+    std::vector<NodalValue> internal_force();
+    /// The stress (xx, yy, xy, zz) at every Gauss point of this rank's cells.
+    std::vector<std::pair<dealii::Point<2>, materials::PlaneComponents>> quadrature_stresses();
+    /// Total (r-weighted in r-z) lumped mass, all ranks.
+    double total_mass() const;
+    /// Largest omega^2 = u.Ku / u.Mu by power iteration on M^{-1} K (tests: stability bound).
+    double max_eigenvalue(unsigned int n_iterations) const;
+
+    /// Writes `directory/base_name_NNNNN.vtu` (+ .pvtu) of displacement, velocity and stress
+    /// and rewrites `base_name.pvd`. Collective.
+    void write_snapshot(const std::string &directory, const std::string &base_name);
+
+  private:
+    void setup_dofs();
+    void assemble();
+    void setup_boundaries();
+    void apply_stiffness(const double *u_local, double *result) const;
+
+    MPI_Comm                                  communicator;
+    SolverParameters                          parameters;
+    std::vector<Material>                     materials;
+    std::vector<FaceCondition>                conditions;
+    dealii::parallel::distributed::Triangulation<2> triangulation;
+    dealii::FESystem<2>                       fe;
+    dealii::MappingQ<2>                       mapping;
+    dealii::DoFHandler<2>                     dof_handler;
+    std::shared_ptr<const dealii::Utilities::MPI::Partitioner> partitioner;
+    unsigned int                              n_owned = 0, n_local = 0;
+
+    // Per local DoF (owned, then ghosts): support point and component.
+    std::vector<dealii::Point<2>> support_point;
+    std::vector<unsigned char>    component;
+
+    // Stiffness rows of the owned DoFs, columns in local (ghosted) numbering.
+    std::vector<unsigned int> row_start, column;
+    std::vector<double>       value;
+
+    std::vector<double>       mass, inverse_mass; // owned
+    std::vector<unsigned int> constrained;        // owned local indices with v = 0
+
+    struct WallDof
+    {
+      unsigned int local, body;
+      int          side;
+      double       plane;
+    };
+    std::vector<WallDof> wall_dofs;
+
+    struct TractionPoint
+    {
+      dealii::Point<2> x;
+      double           weight;
+      unsigned int     body;
+      unsigned int     first, last; // range in traction_rows / traction_shape
+    };
+    std::vector<TractionPoint>                        traction_points;
+    std::vector<unsigned int>                         traction_rows;
+    std::vector<unsigned char>                        traction_component;
+    std::vector<double>                               traction_shape;
+    std::vector<std::shared_ptr<dealii::Function<2>>> tractions; // per body
+    dealii::Vector<double>                            traction_buffer{2};
+
+    struct Probe
+    {
+      dealii::Point<2> x;
+      bool             owned = false;
+      unsigned int     local[2];
+    };
+    std::vector<Probe> probes;
+
+    VectorType          displacement; // ghosted
+    VectorType          velocity;     // v^{n+1/2}, owned entries used
+    std::vector<double> previous_velocity, stiffness_times_u, external_force;
+
+    // Per-step diagnostics, reduced in one MPI call: kinetic, strain, external power, damping
+    // power, contact loss, wall force per body, probe u and v.
+    std::vector<double> local_sums, global_sums;
+    EnergyAccount       energies;
+    double              previous_external_power = 0.0, previous_damping_power = 0.0;
+    double              current_time = 0.0, last_dt = 0.0;
+    unsigned int        step_count   = 0;
+    unsigned int        n_bodies     = 0;
+
+    std::vector<std::pair<double, std::string>> snapshot_records;
+  };
+} // namespace sphfem::fem

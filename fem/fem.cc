@@ -1,9 +1,0 @@
-#include <fem/fem.h>
-
-namespace sphfem::fem
-{
-  bool is_available()
-  {
-    return false;
-  }
-} // namespace sphfem::fem

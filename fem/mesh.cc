@@ -1,0 +1,184 @@
+#include <fem/mesh.h>
+
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace sphfem::fem
+{
+  using namespace dealii;
+
+  FaceType face_type_from_string(const std::string &name)
+  {
+    static const std::map<std::string, FaceType> types = {
+      {"free", FaceType::free},       {"fixed", FaceType::fixed},
+      {"roller", FaceType::roller},   {"fixed-x", FaceType::fixed_x},
+      {"fixed-y", FaceType::fixed_y}, {"wall", FaceType::wall},
+      {"traction", FaceType::traction}};
+    const auto it = types.find(name);
+    if (it == types.end())
+      throw std::invalid_argument("unknown face condition '" + name +
+                                  "' (free|fixed|roller|fixed-x|fixed-y|wall|traction)");
+    return it->second;
+  }
+
+  std::vector<double>
+  graded_steps(const double length, const double h_min, const double ratio, const bool fine_at_upper)
+  {
+    std::vector<double> steps;
+    if (ratio <= 1.0 + 1e-12)
+      {
+        const unsigned int n = std::max(1u, static_cast<unsigned int>(std::lround(length / h_min)));
+        steps.assign(n, length / n);
+        return steps;
+      }
+    double sum = 0.0, h = h_min;
+    while (sum + h < length * (1.0 - 1e-9))
+      {
+        steps.push_back(h);
+        sum += h;
+        h *= ratio;
+      }
+    // The remainder joins the last element if it is small, else it becomes one.
+    const double rest = length - sum;
+    if (steps.empty() || rest > 0.5 * steps.back())
+      steps.push_back(rest);
+    else
+      steps.back() += rest;
+    double total = 0.0;
+    for (const double s : steps)
+      total += s;
+    for (double &s : steps)
+      s *= length / total;
+    if (fine_at_upper)
+      std::reverse(steps.begin(), steps.end());
+    return steps;
+  }
+
+  std::vector<FaceCondition>
+  build_mesh(const std::vector<BodyMesh> &bodies, Triangulation<2> &triangulation)
+  {
+    std::vector<FaceCondition>                                 conditions;
+    std::vector<std::unique_ptr<Triangulation<2>>>             blocks;
+    std::vector<std::vector<std::pair<Point<2>, unsigned int>>> face_ids(bodies.size());
+    double                                                     scale = 0.0;
+
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      {
+        const BodyMesh &body  = bodies[b];
+        auto            block = std::make_unique<Triangulation<2>>();
+        std::map<unsigned int, unsigned int> local_to_global;
+        if (body.kind == BodyMesh::Kind::box)
+          {
+            std::vector<std::vector<double>> steps(2);
+            for (unsigned int d = 0; d < 2; ++d)
+              steps[d] = graded_steps(body.upper[d] - body.lower[d], body.element_size,
+                                      body.grading[d], body.fine_at_upper[d]);
+            GridGenerator::subdivided_hyper_rectangle(*block, steps, Point<2>(body.lower[0], body.lower[1]),
+                                                      Point<2>(body.upper[0], body.upper[1]),
+                                                      /*colorize=*/true);
+            // colorize: boundary id 2 d + s for the face of direction d, side s (0 lower, 1 upper)
+            for (unsigned int face = 0; face < 4; ++face)
+              {
+                FaceCondition c;
+                c.body      = b;
+                c.direction = face / 2;
+                c.side      = face % 2 == 0 ? -1 : +1;
+                c.type      = face % 2 == 0 ? body.lower_faces[c.direction] :
+                                              body.upper_faces[c.direction];
+                c.position  = face % 2 == 0 ? body.lower[c.direction] : body.upper[c.direction];
+                local_to_global[face] = conditions.size();
+                conditions.push_back(c);
+              }
+          }
+        else
+          {
+            std::ifstream in(body.file);
+            if (!in)
+              throw std::runtime_error("cannot open mesh file '" + body.file + "'");
+            GridIn<2> grid_in;
+            grid_in.attach_triangulation(*block);
+            try
+              {
+                grid_in.read_msh(in);
+              }
+            catch (const std::exception &e)
+              {
+                throw std::runtime_error("cannot read Gmsh mesh '" + body.file +
+                                         "': " + std::string(e.what()).substr(0, 200));
+              }
+            for (const auto &face : block->active_face_iterators())
+              if (face->at_boundary() && !local_to_global.count(face->boundary_id()))
+                {
+                  FaceCondition c;
+                  c.body              = b;
+                  const auto it       = body.gmsh_faces.find(face->boundary_id());
+                  c.type              = it == body.gmsh_faces.end() ? FaceType::free : it->second;
+                  local_to_global[face->boundary_id()] = conditions.size();
+                  conditions.push_back(c);
+                }
+            for (const auto &[tag, type] : body.gmsh_faces)
+              if (!local_to_global.count(tag))
+                throw std::runtime_error("mesh file '" + body.file + "' has no boundary tagged " +
+                                         std::to_string(tag));
+          }
+        for (const auto &cell : block->active_cell_iterators())
+          {
+            cell->set_material_id(b);
+            for (const auto f : cell->face_indices())
+              if (cell->face(f)->at_boundary())
+                face_ids[b].emplace_back(cell->face(f)->center(),
+                                         local_to_global.at(cell->face(f)->boundary_id()));
+          }
+        // The bounding box's diagonal (GridTools::diameter is quadratic in the vertex count).
+        Point<2> lo = block->get_vertices()[0], hi = lo;
+        for (const auto &v : block->get_vertices())
+          for (unsigned int d = 0; d < 2; ++d)
+            {
+              lo[d] = std::min(lo[d], v[d]);
+              hi[d] = std::max(hi[d], v[d]);
+            }
+        scale = std::max(scale, lo.distance(hi));
+        blocks.push_back(std::move(block));
+      }
+
+    if (blocks.size() == 1)
+      triangulation.copy_triangulation(*blocks[0]);
+    else
+      {
+        std::vector<const Triangulation<2> *> pointers;
+        for (const auto &b : blocks)
+          pointers.push_back(b.get());
+        GridGenerator::merge_triangulations(pointers, triangulation, 1e-10 * scale);
+      }
+
+    // Boundary ids do not survive the merge: give each boundary face the id its block had.
+    for (const auto &cell : triangulation.active_cell_iterators())
+      for (const auto f : cell->face_indices())
+        if (cell->face(f)->at_boundary())
+          {
+            const Point<2> c     = cell->face(f)->center();
+            unsigned int   found = numbers::invalid_unsigned_int;
+            for (const auto &[center, id] : face_ids[cell->material_id()])
+              if (center.distance(c) < 1e-8 * scale)
+                {
+                  found = id;
+                  break;
+                }
+            if (found == numbers::invalid_unsigned_int)
+              // A face of two merged blocks that touch only partly; it is free.
+              {
+                FaceCondition free_face;
+                free_face.body = cell->material_id();
+                found          = conditions.size();
+                conditions.push_back(free_face);
+              }
+            cell->face(f)->set_boundary_id(found);
+          }
+    return conditions;
+  }
+} // namespace sphfem::fem

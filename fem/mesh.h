@@ -1,0 +1,77 @@
+#pragma once
+/**
+ * @file fem/mesh.h
+ * The finite-element mesh of a scene: one block of quadrilaterals per body, either a structured
+ * (optionally geometrically graded) rectangle or a Gmsh `.msh` file read with deal.II's GridIn.
+ * The blocks are merged into one coarse mesh and handed to a
+ * parallel::distributed::Triangulation, which p4est partitions over the MPI ranks.
+ *
+ * Each body's material id is its index. Every boundary face gets a boundary id that indexes a
+ * FaceCondition: which body, which condition (free, fixed, roller, rigid wall, traction) and, for
+ * box faces, the outward normal direction.
+ */
+#include <deal.II/distributed/tria.h>
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace sphfem::fem
+{
+  enum class FaceType
+  {
+    free,     ///< traction-free surface
+    fixed,    ///< u = 0 (both components)
+    roller,   ///< normal displacement zero, tangential free (box faces only)
+    fixed_x,  ///< u_x = 0
+    fixed_y,  ///< u_y = 0
+    wall,     ///< frictionless rigid wall at the face's initial position, unilateral (box faces)
+    traction, ///< the body's traction function of (x, y, t)
+  };
+
+  /// Parses free|fixed|roller|fixed-x|fixed-y|wall|traction; throws std::invalid_argument.
+  FaceType face_type_from_string(const std::string &name);
+
+  /// One body's mesh and boundary description.
+  struct BodyMesh
+  {
+    enum class Kind
+    {
+      box,
+      gmsh
+    } kind = Kind::box;
+    // box
+    std::array<double, 2>   lower{{0, 0}}, upper{{1, 1}};
+    double                  element_size = 0.1;    ///< finest element edge (m)
+    std::array<double, 2>   grading{{1.0, 1.0}};   ///< ratio of neighbouring element sizes
+    std::array<bool, 2>     fine_at_upper{{false, false}};
+    std::array<FaceType, 2> lower_faces{{FaceType::free, FaceType::free}};
+    std::array<FaceType, 2> upper_faces{{FaceType::free, FaceType::free}};
+    // gmsh
+    std::string                  file;
+    std::map<unsigned, FaceType> gmsh_faces; ///< physical line tag -> condition (others free)
+  };
+
+  /// What a boundary id means.
+  struct FaceCondition
+  {
+    unsigned int body      = 0;
+    FaceType     type      = FaceType::free;
+    int          direction = -1;  ///< box faces: normal axis 0 or 1; -1 for Gmsh faces
+    int          side      = 0;   ///< box faces: -1 lower face, +1 upper face
+    double       position  = 0.0; ///< box faces: coordinate of the face along `direction`
+  };
+
+  /// Element sizes of a graded 1D subdivision of [0, length]: the finest is about `h_min`, the
+  /// next ones grow by `ratio`; the sizes are scaled to sum to `length` exactly.
+  std::vector<double> graded_steps(double length, double h_min, double ratio, bool fine_at_upper);
+
+  /**
+   * Builds the coarse mesh of all bodies into `triangulation` (which must be empty) and returns
+   * the condition of each boundary id. Throws std::runtime_error with a reason if a mesh file
+   * cannot be read or bodies overlap.
+   */
+  std::vector<FaceCondition>
+  build_mesh(const std::vector<BodyMesh> &bodies, dealii::Triangulation<2> &triangulation);
+} // namespace sphfem::fem

@@ -1,0 +1,89 @@
+// Regression runs of the shipped FEM verification scenes (label: regression), against the
+// analytic references of DESIGN.md section 8, with the tolerances of issue 4.
+#include <app/scene_parameters.h>
+#include <app/sph_simulation.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace sphfem;
+
+namespace
+{
+  base::Summary run_case(const std::string &scene, std::vector<std::string> overrides,
+                         const std::string &tag)
+  {
+    overrides.push_back("Output/Write snapshots=false");
+    const auto params = app::SceneParameters::read(std::string(SPHFEM_SOURCE_DIR) + "/cases/" + scene,
+                                                   overrides);
+    app::RunOptions options;
+    options.quiet            = true;
+    options.output_directory = testing::TempDir() + "fem_case_" + tag;
+    return app::run_scene(params, options);
+  }
+} // namespace
+
+// A smooth pulse in a roller-sided strip travels at c_L and keeps its amplitude over ten pulse
+// widths: speed within 0.5 %, amplitude loss within 2 % (Q1 shipped scene, and Q2 at twice the
+// element size).
+TEST(PlaneWave, SpeedAndAmplitudeOverTenPulseWidths)
+{
+  for (const auto &[degree, spacing] : {std::pair<int, double>{1, 0.0002}, {2, 0.0004}})
+    {
+      const auto s = run_case("plane_wave/fem.prm",
+                              {"FEM/Degree=" + std::to_string(degree),
+                               "Bodies/strip/Spacing=" + std::to_string(spacing)},
+                              "plane_wave_q" + std::to_string(degree));
+      EXPECT_NEAR(s.number("gauge_distance"), 0.0586, 1e-6);
+      EXPECT_LT(s.number("wave_speed_error"), 0.005) << "Q" << degree;
+      EXPECT_LT(std::abs(s.number("amplitude_loss")), 0.02) << "Q" << degree;
+      // The pulse carries p / (rho c_L) = 1e8 / (7850 * 5856.4) = 2.175 m/s.
+      EXPECT_NEAR(s.number("peak_velocity_gauge_1"), 2.1752, 0.02 * 2.1752) << "Q" << degree;
+    }
+}
+
+// A bar striking a rigid wall: contact stress rho c_L v0 within 2 %, and it leaves the wall
+// after 2 L / c_L (within 2 %) with its kinetic energy back (the velocities are reversed).
+TEST(BarWall, ContactStressAndReboundTime)
+{
+  const auto s = run_case("bar_wall/fem.prm", {}, "bar_wall");
+  EXPECT_LT(s.number("contact_stress_error"), 0.02);
+  EXPECT_LT(s.number("contact_time_error"), 0.02);
+  const double kinetic0 = 0.5 * 7850.0 * 0.05 * 0.001 * 100.0;
+  EXPECT_NEAR(s.number("kinetic_energy") + s.number("strain_energy"), kinetic0, 0.02 * kinetic0);
+  EXPECT_GT(s.number("kinetic_energy"), 0.95 * kinetic0);
+}
+
+// The clamped plate of Gray, Monaghan & Swift: period within 2 % of 0.254 s and energy drift
+// below 1e-3 over ten periods; the same with Q2 elements at twice the size.
+TEST(OscillatingPlate, PeriodAndEnergyOverTenPeriods)
+{
+  for (const auto &[degree, spacing] : {std::pair<int, double>{1, 0.0025}, {2, 0.005}})
+    {
+      const auto s = run_case("oscillating_plate/fem.prm",
+                              {"FEM/Degree=" + std::to_string(degree),
+                               "Bodies/plate/Spacing=" + std::to_string(spacing)},
+                              "plate_q" + std::to_string(degree));
+      EXPECT_NEAR(s.number("period_exact"), 0.254, 0.0005);
+      EXPECT_LT(s.number("period_error"), 0.02) << "Q" << degree;
+      EXPECT_LT(s.number("energy_error"), 1e-3) << "Q" << degree;
+      EXPECT_GT(s.number("end_time"), 10.0 * s.number("period"));
+    }
+}
+
+// r-z: the pressurised thick cylinder relaxes to Lame's solution, u_r within 1 % at the inner
+// face, mid-wall and outer face, on a uniform and on a graded mesh, with Q1 and Q2.
+TEST(Lame, AxisymmetricThickCylinderMatchesLame)
+{
+  const std::vector<std::pair<std::string, std::vector<std::string>>> variants = {
+    {"q1", {}},
+    {"q1_graded", {"Bodies/cylinder/Grading=1.03, 1", "Bodies/cylinder/Spacing=0.00025"}},
+    {"q2", {"FEM/Degree=2", "Bodies/cylinder/Spacing=0.001"}}};
+  for (const auto &[tag, overrides] : variants)
+    {
+      const auto s = run_case("lame/fem.prm", overrides, "lame_" + tag);
+      EXPECT_LT(s.number("lame_displacement_error"), 0.01) << tag;
+      EXPECT_NEAR(s.number("lame_inner_displacement_exact"), 4.7667e-5, 1e-9);
+    }
+}
