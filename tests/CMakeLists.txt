@@ -38,6 +38,7 @@ sphfem_test(neighbour_search_test sph/neighbour_search_test.cc LIBRARIES sphfem_
 sphfem_test(riemann_contact_test sph/riemann_contact_test.cc LIBRARIES sphfem_sph)
 sphfem_test(conservation_test sph/conservation_test.cc LIBRARIES sphfem_app)
 sphfem_test(eos_test materials/eos_test.cc LIBRARIES sphfem_materials)
+sphfem_test(strength_test materials/strength_test.cc LIBRARIES sphfem_materials)
 sphfem_test(riemann_exact_test analytic/riemann_exact_test.cc LIBRARIES sphfem_analytic)
 sphfem_test(scene_test base/scene_test.cc LIBRARIES sphfem_base)
 sphfem_test(cli_test app/cli_test.cc LIBRARIES sphfem_base)

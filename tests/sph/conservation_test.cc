@@ -66,7 +66,9 @@ namespace
     const sph::Vector<2> dp = after.momentum - before.momentum - integrator.wall_impulse();
     EXPECT_LT(dp.norm() / before.scale, 1e-10);
     if (boundary == sph::BoundaryType::periodic)
-      EXPECT_LT((after.momentum - before.momentum).norm() / before.scale, 1e-10);
+      {
+        EXPECT_LT((after.momentum - before.momentum).norm() / before.scale, 1e-10);
+      }
     // Something happened: the pressure bump has spread.
     double p_max = 0;
     for (unsigned int i = 0; i < p.n_real; ++i)

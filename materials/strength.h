@@ -1,0 +1,181 @@
+#pragma once
+/**
+ * @file materials/strength.h
+ * Strength and failure of solids as pure functions, shared by SPH and FEM (DESIGN.md §4).
+ *
+ * The stress is sigma = -p I + S: the pressure p comes from the equation of state
+ * (materials/eos.h), the deviatoric stress S from the strength model. In the 2D formulations
+ * S has the components (xx, yy, zz, xy) with zz the out-of-plane (plane strain) or hoop (r-z)
+ * component; xz = yz = 0.
+ *
+ * - The deviator is advanced with the objective Jaumann rate
+ *     dS/dt = 2 G (D - tr(D)/3 I) + W S - S W,
+ *   D and W the symmetric and antisymmetric parts of the velocity gradient (jaumann_rate()).
+ * - Plasticity is von Mises (J2) with radial return: a trial deviator beyond the yield surface
+ *   is scaled back onto it, with the plastic strain increment that consistency requires
+ *   (radial_return(); for hardening, the scalar consistency equation is solved by Newton).
+ * - Models, chosen per material: none (hydrodynamic), elastic, elastic-perfectly-plastic,
+ *   johnson-cook (strain hardening, strain-rate and temperature softening; adiabatic heating by
+ *   the plastic work is the caller's, from `plastic_work`).
+ * - Failure: a threshold of equivalent plastic strain, or Johnson-Cook fracture (damage
+ *   D = sum d eps_p / eps_f(triaxiality, rate, T) reaching 1). A failed point carries no
+ *   deviatoric stress (and the caller gives it no tension).
+ */
+#include <algorithm>
+#include <cmath>
+
+namespace sphfem::materials
+{
+  /// Deviatoric stress (or strain) in 2D: (xx, yy, zz, xy), zz the out-of-plane / hoop part.
+  struct Deviator
+  {
+    double xx = 0.0, yy = 0.0, zz = 0.0, xy = 0.0;
+
+    /// Second invariant J2 = S:S / 2.
+    double j2() const
+    {
+      return 0.5 * (xx * xx + yy * yy + zz * zz) + xy * xy;
+    }
+    /// Von Mises equivalent stress sqrt(3 J2).
+    double von_mises() const
+    {
+      return std::sqrt(3.0 * j2());
+    }
+    Deviator scaled(const double f) const
+    {
+      return {f * xx, f * yy, f * zz, f * xy};
+    }
+  };
+
+  /**
+   * Jaumann rate of the deviator for the velocity gradient L (L_ab = d v_a / d x_b, 2D) and the
+   * out-of-plane rate of strain d_zz (0 in plane strain, v_r / r in r-z):
+   * 2 G D' + W S - S W with W = (L - L^T)/2.
+   */
+  inline Deviator jaumann_rate(const Deviator &s, const double l_xx, const double l_xy,
+                               const double l_yx, const double l_yy, const double d_zz,
+                               const double shear_modulus)
+  {
+    const double trace = (l_xx + l_yy + d_zz) / 3.0;
+    const double d_xy  = 0.5 * (l_xy + l_yx);
+    const double w_xy  = 0.5 * (l_xy - l_yx); // W = [[0, w], [-w, 0]]
+    // (W S - S W)_xx = 2 w s_xy, _yy = -2 w s_xy, _xy = w (s_yy - s_xx)
+    return {2.0 * shear_modulus * (l_xx - trace) + 2.0 * w_xy * s.xy,
+            2.0 * shear_modulus * (l_yy - trace) - 2.0 * w_xy * s.xy,
+            2.0 * shear_modulus * (d_zz - trace),
+            2.0 * shear_modulus * d_xy + w_xy * (s.yy - s.xx)};
+  }
+
+  /// Johnson-Cook flow stress and its hardening slope.
+  struct JohnsonCook
+  {
+    double a = 90e6;      ///< A (Pa), initial yield stress
+    double b = 292e6;     ///< B (Pa), hardening modulus
+    double n = 0.31;      ///< hardening exponent
+    double c = 0.025;     ///< strain-rate coefficient
+    double m = 1.09;      ///< thermal-softening exponent
+    double reference_rate   = 1.0;    ///< reference strain rate (1/s)
+    double room_temperature = 293.0;  ///< (K)
+    double melt_temperature = 1356.0; ///< (K)
+
+    /// Homologous temperature T* in [0, 1].
+    double homologous(const double temperature) const
+    {
+      return std::clamp((temperature - room_temperature) / (melt_temperature - room_temperature),
+                        0.0, 1.0);
+    }
+    /// (1 + C ln max(rate / rate0, 1)) (1 - T*^m): the rate and thermal factors.
+    double factor(const double strain_rate, const double temperature) const
+    {
+      const double rate = std::max(strain_rate / reference_rate, 1.0);
+      return (1.0 + c * std::log(rate)) * (1.0 - std::pow(homologous(temperature), m));
+    }
+    /// sigma_y = (A + B eps_p^n) (1 + C ln rate*) (1 - T*^m).
+    double yield_stress(const double plastic_strain, const double strain_rate,
+                        const double temperature) const
+    {
+      return (a + b * std::pow(std::max(plastic_strain, 0.0), n)) * factor(strain_rate, temperature);
+    }
+    /// d sigma_y / d eps_p (with a floor at eps_p = 1e-12 where n < 1 makes it infinite).
+    double hardening(const double plastic_strain, const double strain_rate,
+                     const double temperature) const
+    {
+      const double e = std::max(plastic_strain, 1e-12);
+      return b * n * std::pow(e, n - 1.0) * factor(strain_rate, temperature);
+    }
+  };
+
+  /// Johnson-Cook fracture strain eps_f = (D1 + D2 exp(D3 s*)) (1 + D4 ln rate*) (1 + D5 T*).
+  struct JohnsonCookFracture
+  {
+    double d1 = 0.54, d2 = 4.89, d3 = -3.03, d4 = 0.014, d5 = 1.12; ///< OFHC copper
+    double reference_rate = 1.0;
+
+    /// Fracture strain at stress triaxiality s* = -p / sigma_eq, rate and homologous T*.
+    double failure_strain(const double triaxiality, const double strain_rate,
+                          const double homologous_temperature) const
+    {
+      const double rate = std::max(strain_rate / reference_rate, 1.0);
+      return std::max((d1 + d2 * std::exp(d3 * triaxiality)) * (1.0 + d4 * std::log(rate)) *
+                        (1.0 + d5 * homologous_temperature),
+                      1e-12);
+    }
+  };
+
+  /// What a material point carries between steps for its strength.
+  struct StrengthState
+  {
+    Deviator stress;               ///< S (Pa)
+    double   plastic_strain = 0.0; ///< equivalent plastic strain eps_p
+    double   damage         = 0.0; ///< Johnson-Cook damage D in [0, 1]
+    bool     failed         = false;
+  };
+
+  /// Result of a return mapping.
+  struct ReturnMapping
+  {
+    Deviator stress;                     ///< the deviator on (or inside) the yield surface
+    double   plastic_strain_increment = 0.0;
+    double   yield_stress             = 0.0; ///< at the end of the step
+    double   plastic_work             = 0.0; ///< sigma_y d eps_p per unit volume (J/m^3)
+  };
+
+  /// Radial return for a constant yield stress Y: d eps_p = (sigma_eq_trial - Y) / (3 G).
+  inline ReturnMapping radial_return(const Deviator &trial, const double yield_stress,
+                                     const double shear_modulus)
+  {
+    const double q = trial.von_mises();
+    if (q <= yield_stress)
+      return {trial, 0.0, yield_stress, 0.0};
+    const double increment = (q - yield_stress) / (3.0 * shear_modulus);
+    return {trial.scaled(yield_stress / q), increment, yield_stress, yield_stress * increment};
+  }
+
+  /**
+   * Radial return with Johnson-Cook hardening: solves q_trial - 3 G d = Y(eps_p + d, rate, T)
+   * for the plastic strain increment d by Newton's method (to 1e-12 of Y), then scales the trial
+   * deviator to Y. The rate and temperature are held at their values for the step.
+   */
+  inline ReturnMapping radial_return(const Deviator &trial, const JohnsonCook &law,
+                                     const double shear_modulus, const double plastic_strain,
+                                     const double strain_rate, const double temperature)
+  {
+    const double q  = trial.von_mises();
+    const double y0 = law.yield_stress(plastic_strain, strain_rate, temperature);
+    if (q <= y0)
+      return {trial, 0.0, y0, 0.0};
+    double d = (q - y0) / (3.0 * shear_modulus + law.hardening(plastic_strain + 1e-6, strain_rate, temperature));
+    d        = std::max(d, 0.0);
+    for (unsigned int it = 0; it < 50; ++it)
+      {
+        const double y = law.yield_stress(plastic_strain + d, strain_rate, temperature);
+        const double r = q - 3.0 * shear_modulus * d - y;
+        if (std::abs(r) <= 1e-12 * y)
+          break;
+        const double slope = 3.0 * shear_modulus + law.hardening(plastic_strain + d, strain_rate, temperature);
+        d                  = std::max(d + r / slope, 0.5 * d);
+      }
+    const double y = law.yield_stress(plastic_strain + d, strain_rate, temperature);
+    return {trial.scaled(y / q), d, y, 0.5 * (y0 + y) * d};
+  }
+} // namespace sphfem::materials

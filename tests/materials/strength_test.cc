@@ -1,0 +1,188 @@
+// Strength models as pure functions: radial return (perfect plasticity and Johnson-Cook
+// hardening), the Jaumann rate, Johnson-Cook flow stress and fracture strain, against
+// hand-computed single-point values and paths.
+#include <materials/strength.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace sphfem::materials;
+
+namespace
+{
+  /// The deviator of a uniaxial stress q along x: von Mises stress q.
+  Deviator uniaxial(const double q)
+  {
+    return {2.0 * q / 3.0, -q / 3.0, -q / 3.0, 0.0};
+  }
+} // namespace
+
+TEST(RadialReturn, ScalesTheTrialStressOntoTheYieldSurface)
+{
+  const double g = 27.6e9, y = 0.3e9;
+  // Elastic: inside the surface nothing changes.
+  const auto inside = radial_return(uniaxial(0.2e9), y, g);
+  EXPECT_NEAR(inside.stress.xx, uniaxial(0.2e9).xx, 1e-6);
+  EXPECT_NEAR(inside.plastic_strain_increment, 0.0, 1e-18);
+  // Plastic: a general trial deviator (with shear) returns to sigma_eq = Y, same direction,
+  // d eps_p = (q - Y) / (3 G).
+  const Deviator trial{0.5e9, -0.1e9, -0.4e9, 0.2e9};
+  const double   q   = trial.von_mises();
+  const auto     ret = radial_return(trial, y, g);
+  EXPECT_NEAR(ret.stress.von_mises(), y, 1e-12 * y);
+  EXPECT_NEAR(ret.stress.xy / ret.stress.xx, trial.xy / trial.xx, 1e-14);
+  EXPECT_NEAR(ret.stress.zz / ret.stress.yy, trial.zz / trial.yy, 1e-14);
+  EXPECT_NEAR(ret.plastic_strain_increment, (q - y) / (3.0 * g), 1e-15);
+  EXPECT_NEAR(ret.plastic_work, y * (q - y) / (3.0 * g), 1e-6);
+}
+
+// Uniaxial strain (a plate-impact state) in aluminium: K = rho0 c0^2 = 2785 * 5328^2,
+// G = 27.6 GPa, Y = 0.3 GPa (DESIGN.md section 4). By hand: the deviator reaches the surface at
+// eps = Y / (2 G), where sigma_xx = (K + 4G/3) Y / (2G) = 0.62967 GPa, the Hugoniot elastic limit
+// of DESIGN.md section 8 (0.630 GPa); beyond it sigma_xx - sigma_yy = Y exactly.
+TEST(RadialReturn, UniaxialStrainPathReachesTheHugoniotElasticLimit)
+{
+  const double k = 2785.0 * 5328.0 * 5328.0, g = 27.6e9, y = 0.3e9;
+  const double eps_yield = y / (2.0 * g);
+  const unsigned int n   = 100;
+  const double       de  = -eps_yield / n; // compression
+  StrengthState      point;
+  double             eps = 0.0;
+  for (unsigned int step = 1; step <= 3 * n; ++step)
+    {
+      eps += de;
+      // Deviatoric strain increment of uniaxial strain: de (2/3, -1/3, -1/3).
+      Deviator trial = point.stress;
+      trial.xx += 2.0 * g * (2.0 / 3.0) * de;
+      trial.yy += 2.0 * g * (-1.0 / 3.0) * de;
+      trial.zz += 2.0 * g * (-1.0 / 3.0) * de;
+      const auto ret = radial_return(trial, y, g);
+      point.stress   = ret.stress;
+      point.plastic_strain += ret.plastic_strain_increment;
+      const double pressure = -k * eps;
+      const double sxx = -pressure + point.stress.xx, syy = -pressure + point.stress.yy;
+      if (step == n)
+        {
+          EXPECT_NEAR(-sxx, 0.6296707686956521e9, 1e-9 * 0.63e9);
+          EXPECT_NEAR(point.plastic_strain, 0.0, 1e-15);
+        }
+      if (step > n)
+        {
+          EXPECT_NEAR(syy - sxx, y, 1e-9 * y);
+          // Plastic strain grows with the deviatoric strain beyond the limit: 2/3 |d eps| per step.
+          EXPECT_NEAR(point.plastic_strain, (2.0 / 3.0) * (step - n) * std::abs(de), 1e-12);
+        }
+    }
+}
+
+// OFHC copper (DESIGN.md section 4: A 90 MPa, B 292 MPa, n 0.31, C 0.025, m 1.09, T_m 1356 K,
+// room 293 K). By hand at eps_p = 0.1, rate 1000/s, T = 500 K: T* = 207/1063 = 0.194732,
+// sigma_y = (90 + 292 * 0.1^0.31)(1 + 0.025 ln 1000)(1 - T*^1.09) MPa = 227.330 MPa.
+TEST(JohnsonCook, FlowStressAtAHandComputedPoint)
+{
+  const JohnsonCook copper;
+  EXPECT_NEAR(copper.homologous(500.0), 0.1947318908748824, 1e-15);
+  EXPECT_NEAR(copper.yield_stress(0.1, 1000.0, 500.0), 227330057.5827045, 1e-3);
+  // Below the reference rate, at room temperature and without plastic strain: A.
+  EXPECT_NEAR(copper.yield_stress(0.0, 0.01, 293.0), 90e6, 1e-6);
+  // At the melt temperature the material has no strength.
+  EXPECT_NEAR(copper.yield_stress(0.5, 1e4, 1356.0), 0.0, 1e-6);
+  // The hardening slope is the derivative (central difference, relative 1e-6).
+  const double h = 1e-7;
+  EXPECT_NEAR(copper.hardening(0.1, 1000.0, 500.0),
+              (copper.yield_stress(0.1 + h, 1000.0, 500.0) - copper.yield_stress(0.1 - h, 1000.0, 500.0)) /
+                (2.0 * h),
+              1e-6 * copper.hardening(0.1, 1000.0, 500.0));
+}
+
+// Hardening return: the result satisfies consistency q_trial - 3 G d = sigma_y(eps_p + d) and
+// lies on the hardened surface; a uniaxial-stress path reproduces the flow curve.
+TEST(JohnsonCook, ReturnMappingIsConsistentAndFollowsTheFlowCurve)
+{
+  const JohnsonCook copper;
+  const double      g     = 46e9;
+  const Deviator    trial = uniaxial(600e6);
+  const auto        ret   = radial_return(trial, copper, g, 0.05, 1000.0, 400.0);
+  const double      y     = copper.yield_stress(0.05 + ret.plastic_strain_increment, 1000.0, 400.0);
+  EXPECT_NEAR(ret.stress.von_mises(), y, 1e-10 * y);
+  EXPECT_NEAR(trial.von_mises() - 3.0 * g * ret.plastic_strain_increment, y, 1e-9 * y);
+  EXPECT_GT(ret.plastic_strain_increment, 0.0);
+
+  // Uniaxial stress loading in small steps of deviatoric strain: once plastic, the stress is
+  // the flow stress at the accumulated plastic strain.
+  StrengthState point;
+  for (unsigned int step = 0; step < 2000; ++step)
+    {
+      const double de    = 1e-4; // equivalent (uniaxial) strain increment
+      Deviator     trial2 = point.stress;
+      trial2.xx += 2.0 * g * (2.0 / 3.0) * de;
+      trial2.yy += 2.0 * g * (-1.0 / 3.0) * de;
+      trial2.zz += 2.0 * g * (-1.0 / 3.0) * de;
+      const auto r = radial_return(trial2, copper, g, point.plastic_strain, 1.0, 293.0);
+      point.stress = r.stress;
+      point.plastic_strain += r.plastic_strain_increment;
+    }
+  EXPECT_GT(point.plastic_strain, 0.1);
+  EXPECT_NEAR(point.stress.von_mises(), copper.yield_stress(point.plastic_strain, 1.0, 293.0),
+              1e-9 * point.stress.von_mises());
+}
+
+// By hand: eps_f(s* = 1/3, rate* = 1, T* = 0) = 0.54 + 4.89 exp(-3.03 / 3) = 2.32103; the rate
+// and temperature factors multiply.
+TEST(JohnsonCookFracture, FailureStrainAtHandComputedPoints)
+{
+  const JohnsonCookFracture copper;
+  EXPECT_NEAR(copper.failure_strain(1.0 / 3.0, 1.0, 0.0), 2.321030810104749, 1e-12);
+  EXPECT_NEAR(copper.failure_strain(1.0 / 3.0, std::exp(1.0), 0.5),
+              2.321030810104749 * 1.014 * 1.56, 1e-12);
+}
+
+// Pure stretching: dS/dt = 2 G D' (xx: 4/3 G rate, yy and zz: -2/3 G rate); a rigid rotation
+// turns the deviator with the body (J2 kept; a quarter turn swaps xx and yy; at 45 degrees the
+// stress is pure shear).
+TEST(Jaumann, StretchingAndRigidRotation)
+{
+  const double g    = 80e9;
+  const auto   rate = jaumann_rate({}, 1.0, 0.0, 0.0, 0.0, 0.0, g);
+  EXPECT_NEAR(rate.xx, 4.0 / 3.0 * g, 1e-3);
+  EXPECT_NEAR(rate.yy, -2.0 / 3.0 * g, 1e-3);
+  EXPECT_NEAR(rate.zz, -2.0 / 3.0 * g, 1e-3);
+  // r-z: a hoop rate of strain enters the trace.
+  const auto hoop = jaumann_rate({}, 0.0, 0.0, 0.0, 0.0, 1.0, g);
+  EXPECT_NEAR(hoop.zz, 4.0 / 3.0 * g, 1e-3);
+
+  const double omega = 2.0, s0 = 1e8;
+  Deviator     s{s0, -s0, 0.0, 0.0};
+  auto f = [&](const Deviator &x) { return jaumann_rate(x, 0.0, omega, -omega, 0.0, 0.0, g); };
+  auto add = [](const Deviator &a, const Deviator &b, const double h) {
+    return Deviator{a.xx + h * b.xx, a.yy + h * b.yy, a.zz + h * b.zz, a.xy + h * b.xy};
+  };
+  const unsigned int n  = 400;
+  const double       dt = (M_PI / 4.0) / omega / n; // an eighth of a turn
+  for (unsigned int turn = 1; turn <= 2; ++turn)
+    {
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          const Deviator k1 = f(s), k2 = f(add(s, k1, dt / 2)), k3 = f(add(s, k2, dt / 2)),
+                         k4 = f(add(s, k3, dt));
+          s = add(s, Deviator{k1.xx + 2 * k2.xx + 2 * k3.xx + k4.xx, k1.yy + 2 * k2.yy + 2 * k3.yy + k4.yy,
+                              k1.zz + 2 * k2.zz + 2 * k3.zz + k4.zz, k1.xy + 2 * k2.xy + 2 * k3.xy + k4.xy},
+                  dt / 6.0);
+        }
+      EXPECT_NEAR(s.j2(), s0 * s0, 1e-9 * s0 * s0);
+      if (turn == 1)
+        {
+          // v = (omega y, -omega x) turns the body clockwise: after 45 degrees the tension
+          // axis (first along x) lies along (1, -1), R S R^T has S_xy = -s0 and S_xx = 0.
+          EXPECT_NEAR(s.xx, 0.0, 1e-8 * s0);
+          EXPECT_NEAR(s.xy, -s0, 1e-8 * s0);
+        }
+      else // 90 degrees: xx and yy swapped
+        {
+          EXPECT_NEAR(s.xx, -s0, 1e-8 * s0);
+          EXPECT_NEAR(s.yy, s0, 1e-8 * s0);
+          EXPECT_NEAR(s.xy, 0.0, 1e-8 * s0);
+        }
+    }
+}
