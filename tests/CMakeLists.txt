@@ -50,3 +50,10 @@ sphfem_mpi_test(elastodynamics_test fem/elastodynamics_test.cc LIBRARIES sphfem_
 sphfem_test(mpi_test fem/mpi_test.cc LABELS mpi)
 add_dependencies(mpi_test sphfem)
 sphfem_mpi_test(fem_cases_test cases/fem_cases_test.cc LIBRARIES sphfem_app LABELS regression)
+
+# The speed-against-error report (bench/speed_vs_error.py) in its smoke size: it must write the
+# table with one row per run and a PNG plot of the expected size.
+add_test(NAME SpeedVsError.SmokeReportWritesTableAndPlot
+  COMMAND bash -c "rm -rf report_smoke && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/speed_vs_error.py report_smoke --smoke --binary $<TARGET_FILE:sphfem> && test $(grep -c '^| sod_1d\\|^| plane_wave' report_smoke/speed_vs_error.md) -eq 12 && /usr/bin/python3 -c \"import matplotlib.image as m; a = m.imread('report_smoke/speed_vs_error.png'); assert a.shape[:2] == (400, 1000), a.shape\""
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(SpeedVsError.SmokeReportWritesTableAndPlot PROPERTIES LABELS regression)

@@ -1,0 +1,171 @@
+#!/usr/bin/python3
+"""Speed against error: runs every verification case at several resolutions, for each scheme
+variant and mode, and writes OUTDIR/speed_vs_error.md (the table) and OUTDIR/speed_vs_error.png
+(log-log error against wall time, one panel per case, one line per mode/variant).
+
+    bench/speed_vs_error.py OUTDIR [--quick | --smoke] [--binary build/bin/sphfem]
+
+--quick (the default) finishes in a few minutes on the 2-core development machine; the full run
+adds finer resolutions; --smoke (two resolutions of two cases) is what the test suite runs.
+Wall time is the whole run (set-up included) on one core; the rate is particle-steps or
+DoF-steps per second of the step loop, per core. Errors are against the analytic references of
+DESIGN.md section 8, as each scene's Analysis computes them.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# case: (title, scene, error key, extra columns, [(mode/variant label, [overrides])],
+#        resolution entry, {level: [resolutions]})
+SOD_VARIANTS = [
+    ("sph 2nd/van-leer", []),
+    ("sph 2nd/minmod", ["SPH/Limiter=minmod"]),
+    ("sph 2nd/low-dissipation", ["SPH/Dissipation=low"]),
+    ("sph 1st order", ["SPH/Reconstruction=first-order"]),
+]
+CASES = [
+    dict(name="sod_1d", title="Sod 1D (L1 density)", scene="cases/sod/sod_1d.prm",
+         error="l1_density", extra=["l1_velocity", "shock_position"], variants=SOD_VARIANTS,
+         spacing=["Bodies/left/Spacing", "Bodies/right/Spacing"], label="1/dx",
+         levels={"smoke": [100, 200], "quick": [100, 200, 400, 800],
+                 "full": [100, 200, 400, 800, 1600]}),
+    dict(name="sod_2d", title="Sod 2D strip (L1 density)", scene="cases/sod/sod_2d.prm",
+         error="l1_density", extra=["l1_velocity"], variants=SOD_VARIANTS[:1] + SOD_VARIANTS[3:],
+         spacing=["Bodies/left/Spacing", "Bodies/right/Spacing"], label="1/dx",
+         # twice as wide as the shipped strip: the periodic width must exceed two interaction
+         # radii (2 x 2h) at the coarsest spacing, where h grows in the rarefaction
+         fixed=["Domain/Upper corner=1, 0.08", "Bodies/left/Upper corner=0.5, 0.08",
+                "Bodies/right/Upper corner=1, 0.08"],
+         levels={"quick": [150, 200, 300, 400], "full": [150, 200, 300, 400, 800]}),
+    dict(name="plane_wave", title="Plane elastic wave (speed error)",
+         scene="cases/plane_wave/fem.prm", error="wave_speed_error", extra=["amplitude_loss"],
+         variants=[("fem Q1", ["FEM/Degree=1"]), ("fem Q2", ["FEM/Degree=2"])],
+         spacing=["Bodies/strip/Spacing"], label="1/h",
+         levels={"smoke": [2500, 5000], "quick": [2500, 5000, 10000, 20000],
+                 "full": [2500, 5000, 10000, 20000, 40000]}),
+    dict(name="bar_wall", title="Bar on a rigid wall (contact-time error)",
+         scene="cases/bar_wall/fem.prm", error="contact_time_error", extra=["contact_stress_error"],
+         variants=[("fem Q1", ["FEM/Degree=1"])], spacing=["Bodies/bar/Spacing"], label="1/h",
+         levels={"quick": [1000, 2000, 4000, 8000], "full": [1000, 2000, 4000, 8000, 16000]}),
+    dict(name="oscillating_plate", title="Oscillating plate (period error)",
+         scene="cases/oscillating_plate/fem.prm", error="period_error", extra=["energy_error"],
+         variants=[("fem Q1", ["FEM/Degree=1"]), ("fem Q2", ["FEM/Degree=2"])],
+         spacing=["Bodies/plate/Spacing"], label="1/h",
+         levels={"quick": [100, 200, 400, 800], "full": [100, 200, 400, 800, 1600]},
+         skip=lambda variant, n: variant == "fem Q2" and n > 400),
+    dict(name="lame", title="Lame cylinder, r-z (u_r error)", scene="cases/lame/fem.prm",
+         error="lame_displacement_error", extra=[],
+         variants=[("fem Q1", ["FEM/Degree=1"]), ("fem Q2", ["FEM/Degree=2"])],
+         spacing=["Bodies/cylinder/Spacing"], label="1/h",
+         levels={"quick": [250, 500, 1000, 2000], "full": [250, 500, 1000, 2000, 4000]}),
+]
+
+
+def run_case(binary, scene, overrides, workdir):
+    command = [binary, os.path.join(ROOT, scene), "--quiet", "--output", workdir,
+               "--set", "Output/Write snapshots=false"]
+    for o in overrides:
+        command += ["--set", o]
+    result = subprocess.run(command, capture_output=True, text=True)
+    if result.returncode != 0:
+        raise RuntimeError("%s failed (%d): %s" % (" ".join(command), result.returncode,
+                                                    (result.stderr or result.stdout).strip()))
+    with open(os.path.join(workdir, "summary.json")) as f:
+        return json.load(f)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("outdir")
+    level = parser.add_mutually_exclusive_group()
+    level.add_argument("--quick", action="store_const", dest="level", const="quick")
+    level.add_argument("--full", action="store_const", dest="level", const="full")
+    level.add_argument("--smoke", action="store_const", dest="level", const="smoke")
+    parser.add_argument("--binary", default=os.path.join(ROOT, "build", "bin", "sphfem"))
+    args = parser.parse_args()
+    level = args.level or "quick"
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        sys.exit("speed_vs_error: python3-matplotlib is missing (bash scripts/install_dependencies.sh)")
+    if not os.access(args.binary, os.X_OK):
+        sys.exit("speed_vs_error: no binary %s (bash scripts/build.sh)" % args.binary)
+    os.makedirs(args.outdir, exist_ok=True)
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for case in CASES:
+            if level not in case["levels"]:
+                continue
+            for label, overrides in case["variants"]:
+                for n in case["levels"][level]:
+                    if case.get("skip") and case["skip"](label, n):
+                        continue
+                    spacing = ["%s=%.10g" % (entry, 1.0 / n) for entry in case["spacing"]]
+                    s = run_case(args.binary, case["scene"],
+                                 case.get("fixed", []) + overrides + spacing,
+                                 os.path.join(tmp, "run"))
+                    size = s.get("n_particles", s.get("n_dofs"))
+                    rate = s.get("particle_steps_per_s", s.get("dof_steps_per_s_per_core"))
+                    row = dict(case=case["name"], title=case["title"], mode=s["mode"],
+                               variant=label, resolution="%s = %d" % (case["label"], n),
+                               size=size, unit="particles" if "n_particles" in s else "DoFs",
+                               steps=s["n_steps"], error=s[case["error"]],
+                               error_name=case["error"],
+                               extra=", ".join("%s %.3g" % (k, s[k]) for k in case["extra"]),
+                               wall=s["wall_time_s"], rate=rate)
+                    rows.append(row)
+                    print("%-18s %-24s %-12s error %.3e  wall %.3f s  %.3g /s/core"
+                          % (case["name"], label, row["resolution"], row["error"], row["wall"],
+                             rate), flush=True)
+
+    revision = rows[0] and subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
+                                          capture_output=True, text=True).stdout.strip()
+    lines = ["# Speed against error (%s run, revision %s, one core per run)" % (level, revision),
+             "",
+             "Wall time: the whole run, set-up included. Rate: particle-steps/s (SPH) or "
+             "DoF-steps/s (FEM) of the step loop, per core.",
+             "",
+             "| case | mode / variant | resolution | size | steps | error | value | other figures | wall s | rate /s/core |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append("| %s | %s | %s | %d %s | %d | %s | %.3e | %s | %.3f | %.3g |"
+                     % (r["case"], r["variant"], r["resolution"], r["size"], r["unit"], r["steps"],
+                        r["error_name"], r["error"], r["extra"], r["wall"], r["rate"]))
+    with open(os.path.join(args.outdir, "speed_vs_error.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+    cases = [c for c in CASES if any(r["case"] == c["name"] for r in rows)]
+    columns = min(3, len(cases))
+    lines_of_panels = (len(cases) + columns - 1) // columns
+    figure, axes = plt.subplots(lines_of_panels, columns, figsize=(5 * columns, 4 * lines_of_panels),
+                                squeeze=False)
+    for k, case in enumerate(cases):
+        ax = axes[k // columns][k % columns]
+        for label, _ in case["variants"]:
+            points = [(r["wall"], abs(r["error"])) for r in rows
+                      if r["case"] == case["name"] and r["variant"] == label]
+            points = [p for p in points if p[1] > 0]
+            if points:
+                ax.loglog([p[0] for p in points], [p[1] for p in points], "o-", label=label)
+        ax.set_title(case["title"])
+        ax.set_xlabel("wall time (s, one core)")
+        ax.set_ylabel(case["error"])
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    for k in range(len(cases), lines_of_panels * columns):
+        axes[k // columns][k % columns].axis("off")
+    figure.tight_layout()
+    figure.savefig(os.path.join(args.outdir, "speed_vs_error.png"), dpi=100)
+    print("speed_vs_error: wrote %s/speed_vs_error.md and .png (%d runs)" % (args.outdir, len(rows)))
+
+
+if __name__ == "__main__":
+    main()
