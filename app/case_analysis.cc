@@ -80,6 +80,78 @@ namespace sphfem::app
   void analyse(const SceneParameters &scene, const Profile &p, const double t, base::Summary &summary)
   {
     const double x_min = scene.analysis.window[0], x_max = scene.analysis.window[1];
+    if (scene.analysis.reference == "plate-impact")
+      {
+        // Symmetric impact: 'Left body' (the flyer) strikes 'Right body' (the target, at rest,
+        // its lower x face at x0) at v0; both of one Mie-Gruneisen material.
+        const auto &flyer  = scene.bodies[scene.body_index(scene.analysis.left_body)];
+        const auto &target = scene.bodies[scene.body_index(scene.analysis.right_body)];
+        const auto &m      = scene.materials[scene.material_index(target.material)];
+        const double x0    = target.lower_corner[0];
+        const double v0    = flyer.velocity[0] - target.velocity[0];
+        const double up    = 0.5 * v0;
+        const double us    = m.bulk_sound_speed + m.hugoniot_slope * up;
+        const double ph    = m.reference_density * us * up;
+        auto mean_over = [&](const std::vector<double> &q, const double a, const double b) {
+          double sum = 0, n = 0;
+          for (unsigned int i = 0; i < p.x.size(); ++i)
+            if (p.x[i] >= a && p.x[i] <= b)
+              {
+                sum += q[i];
+                n += 1;
+              }
+          return n > 0 ? sum / n : std::nan("");
+        };
+        // The rightmost particle of the target moving faster than `v`.
+        auto front = [&](const double v) {
+          double x = x0;
+          for (unsigned int i = 0; i < p.x.size(); ++i)
+            if (p.x[i] > x0 && p.velocity[i] - target.velocity[0] > v)
+              x = std::max(x, p.x[i]);
+          return x;
+        };
+        const double interface = x0 + up * t, shock = x0 + us * t;
+        const double a = interface + 0.25 * (shock - interface), b = interface + 0.75 * (shock - interface);
+        const double u = mean_over(p.velocity, a, b) - target.velocity[0];
+        const double pressure = mean_over(p.pressure, a, b);
+        summary.set("hugoniot_velocity", u);
+        summary.set("hugoniot_velocity_exact", up);
+        summary.set("hugoniot_velocity_error", std::abs(u - up) / up);
+        summary.set("hugoniot_pressure", pressure);
+        summary.set("hugoniot_pressure_exact", ph);
+        summary.set("hugoniot_pressure_error", std::abs(pressure - ph) / ph);
+        summary.set("hugoniot_stress", mean_over(p.stress_xx, a, b));
+        if (m.strength == "elastic")
+          {
+            // One elastic wave at c_L: its front (half the particle velocity) against c_L t.
+            const double rho0 = m.reference_density, g = m.shear_modulus;
+            const double c_l  = std::sqrt(m.bulk_sound_speed * m.bulk_sound_speed + 4.0 * g / (3.0 * rho0));
+            const double speed = (front(0.5 * up) - x0) / t;
+            summary.set("elastic_wave_speed", speed);
+            summary.set("elastic_wave_speed_exact", c_l);
+            summary.set("elastic_wave_speed_error", std::abs(speed - c_l) / c_l);
+          }
+        if (m.strength == "elastic-perfectly-plastic")
+          {
+            const double rho0 = m.reference_density, g = m.shear_modulus;
+            const double bulk = rho0 * m.bulk_sound_speed * m.bulk_sound_speed;
+            const double c_l  = std::sqrt((bulk + 4.0 * g / 3.0) / rho0);
+            const double hel  = (bulk + 4.0 * g / 3.0) * m.yield_stress / (2.0 * g);
+            const double u_hel = hel / (rho0 * c_l);
+            const double precursor = front(0.5 * u_hel);
+            const double plastic   = front(0.5 * (up + u_hel));
+            const double speed     = (precursor - x0) / t;
+            const double plateau = mean_over(p.stress_xx, plastic + 0.3 * (precursor - plastic),
+                                             plastic + 0.7 * (precursor - plastic));
+            summary.set("precursor_speed", speed);
+            summary.set("precursor_speed_exact", c_l);
+            summary.set("precursor_speed_error", std::abs(speed - c_l) / c_l);
+            summary.set("hel", plateau);
+            summary.set("hel_exact", hel);
+            summary.set("hel_error", std::abs(plateau - hel) / hel);
+            summary.set("plastic_shock_speed", (plastic - x0) / t);
+          }
+      }
     if (scene.analysis.reference == "riemann")
       {
         const auto &left  = scene.bodies[scene.body_index(scene.analysis.left_body)];

@@ -23,6 +23,7 @@ namespace sphfem::app
   struct Profile
   {
     std::vector<double> x, density, velocity, pressure, volume;
+    std::vector<double> stress_xx; ///< longitudinal stress p - S_xx, compression positive (Pa)
     double              bin_width = 0.0; ///< width of the bins for front positions (2D/3D), 0: none
   };
 

@@ -54,6 +54,14 @@ namespace sphfem::app
           non_negative);
     r.add("Poisson ratio", poisson_ratio,
           "linear-elastic: Poisson's ratio nu (-), in [0, 0.5).", any_double);
+    r.add("Strength", strength,
+          "SPH: deviatoric strength: none (hydrodynamic, as the founding paper), elastic "
+          "(Jaumann-rate deviator, shear modulus) or elastic-perfectly-plastic (von Mises, "
+          "radial return to 'Yield stress'); needs a mie-gruneisen equation of state.",
+          Selection("none|elastic|elastic-perfectly-plastic"));
+    r.add("Shear modulus", shear_modulus, "Strength: shear modulus G (Pa), > 0.", non_negative);
+    r.add("Yield stress", yield_stress,
+          "elastic-perfectly-plastic: von Mises yield stress Y (Pa), > 0.", non_negative);
   }
 
   void FemEntries::declare(base::ParameterRegistry &r)
@@ -222,13 +230,15 @@ namespace sphfem::app
     r.add("Reference", reference,
           "Exact solution the result is compared with: none; riemann (shock tube: the exact "
           "Riemann solution between 'Left body' and 'Right body'); noh (planar Noh problem "
-          "against a wall at the domain's lower x face); plane-wave (FEM: a longitudinal pulse "
+          "against a wall at the domain's lower x face); plate-impact (1D symmetric impact of "
+          "'Left body' on 'Right body': Hugoniot velocity and pressure, elastic precursor speed "
+          "and HEL with strength); plane-wave (FEM: a longitudinal pulse "
           "passing two 'Gauge points': speed against c_L, amplitude loss); bar-wall (FEM: "
           "'Body' strikes its rigid wall: contact stress against rho c_L v0, contact time "
           "against 2L/c_L); oscillating-plate (FEM: period of the clamped plate 'Body' at the "
           "first gauge against thin-plate theory); lame (FEM r-z: radial displacement of the "
           "pressurised thick cylinder 'Body' at the gauges against Lame's solution).",
-          Selection("none|riemann|noh|plane-wave|bar-wall|oscillating-plate|lame"));
+          Selection("none|riemann|noh|plate-impact|plane-wave|bar-wall|oscillating-plate|lame"));
     r.add("Left body", left_body, "riemann: the body holding the left state.", any_text);
     r.add("Right body", right_body, "riemann: the body holding the right state.", any_text);
     r.add("Window", window,
@@ -600,6 +610,18 @@ namespace sphfem::app
             positive(p + "Reference density", m.reference_density);
             positive(p + "Bulk sound speed", m.bulk_sound_speed);
           }
+        if (m.strength != "none")
+          {
+            if (fem_mode)
+              scene.fail(p + "Strength", "FEM materials are linear-elastic; strength is for SPH");
+            if (m.equation_of_state != "mie-gruneisen")
+              scene.fail(p + "Strength", "strength needs Equation of state = mie-gruneisen");
+            if (d == 3)
+              scene.fail(p + "Strength", "strength is available in 1D and 2D (plane strain)");
+            positive(p + "Shear modulus", m.shear_modulus);
+            if (m.strength == "elastic-perfectly-plastic")
+              positive(p + "Yield stress", m.yield_stress);
+          }
         if (m.equation_of_state == "linear-elastic")
           {
             positive(p + "Young modulus", m.young_modulus);
@@ -678,7 +700,16 @@ namespace sphfem::app
                          "body '" + bodies[b].name + "' overlaps body '" + bodies[a].name + "'");
 
     const bool fem_reference = analysis.reference != "none" && analysis.reference != "riemann" &&
-                               analysis.reference != "noh";
+                               analysis.reference != "noh" && analysis.reference != "plate-impact";
+    if (analysis.reference == "plate-impact")
+      for (const auto *entry : {&analysis.left_body, &analysis.right_body})
+        {
+          const unsigned int b = body_index(*entry);
+          if (b == static_cast<unsigned int>(-1) || bodies[b].shape != "box" ||
+              materials[material_index(bodies[b].material)].equation_of_state != "mie-gruneisen")
+            scene.fail(entry == &analysis.left_body ? "Analysis/Left body" : "Analysis/Right body",
+                       "plate-impact needs two box bodies of a mie-gruneisen material");
+        }
     if (fem_reference && !fem_mode)
       scene.fail("Analysis/Reference", "'" + analysis.reference + "' is a reference for Mode = fem");
     if (!fem_reference && fem_mode && analysis.reference != "none")

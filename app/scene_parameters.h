@@ -38,6 +38,9 @@ namespace sphfem::app
     double      grueneisen        = 1.93;
     double      young_modulus     = 0.0;
     double      poisson_ratio     = 0.0;
+    std::string strength          = "none";
+    double      shear_modulus     = 0.0;
+    double      yield_stress      = 0.0;
 
     void declare(base::ParameterRegistry &registry);
   };

@@ -113,7 +113,8 @@ namespace sphfem::app
       std::vector<double> xyz(3 * n, 0.0);
       base::PointField    rho{"density", 1, {}}, pres{"pressure", 1, {}}, e{"internal_energy", 1, {}},
         h{"smoothing_length", 1, {}}, m{"mass", 1, {}}, id{"id", 1, {}}, body{"body", 1, {}},
-        vel{"velocity", 3, std::vector<double>(3 * n, 0.0)};
+        vel{"velocity", 3, std::vector<double>(3 * n, 0.0)}, sxx{"deviator_xx", 1, {}},
+        eps{"plastic_strain", 1, {}};
       for (unsigned int i = 0; i < n; ++i)
         {
           for (unsigned int d = 0; d < dim; ++d)
@@ -128,8 +129,10 @@ namespace sphfem::app
           m.values.push_back(p.mass[i]);
           id.values.push_back(p.id[i]);
           body.values.push_back(p.body[i]);
+          sxx.values.push_back(p.deviator[i].xx);
+          eps.values.push_back(p.plastic_strain[i]);
         }
-      return base::vtu_points(xyz, {rho, pres, e, vel, h, m, id, body});
+      return base::vtu_points(xyz, {rho, pres, e, vel, h, m, id, body, sxx, eps});
     }
 
     template <int dim>
@@ -160,7 +163,19 @@ namespace sphfem::app
         }
 
       const sph::Domain<dim>  domain = make_domain<dim>(scene);
-      sph::RiemannHydro<dim>  hydro(scene.scheme.to_scheme(), eos, domain);
+      std::vector<materials::StrengthModel> strength;
+      for (const auto &m : scene.materials)
+        {
+          materials::StrengthModel model;
+          model.kind = m.strength == "elastic" ? materials::StrengthModel::Kind::elastic :
+                       m.strength == "elastic-perfectly-plastic" ?
+                                                 materials::StrengthModel::Kind::perfectly_plastic :
+                                                 materials::StrengthModel::Kind::none;
+          model.shear_modulus = m.shear_modulus;
+          model.yield_stress  = m.yield_stress;
+          strength.push_back(model);
+        }
+      sph::RiemannHydro<dim>  hydro(scene.scheme.to_scheme(), eos, domain, strength);
       sph::KickDriftKick<dim> integrator(hydro, domain);
       integrator.initialize(particles);
 
@@ -241,6 +256,7 @@ namespace sphfem::app
           profile.density.push_back(particles.density[i]);
           profile.velocity.push_back(particles.velocity[i][0]);
           profile.pressure.push_back(particles.pressure[i]);
+          profile.stress_xx.push_back(particles.pressure[i] - particles.deviator[i].xx);
           profile.volume.push_back(particles.mass[i] / particles.density[i]);
         }
       analyse(scene, profile, t, summary);

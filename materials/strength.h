@@ -122,6 +122,24 @@ namespace sphfem::materials
     }
   };
 
+  /// A material's strength model, as a scene chooses it.
+  struct StrengthModel
+  {
+    enum class Kind
+    {
+      none,               ///< hydrodynamic: no deviatoric stress
+      elastic,            ///< S from the Jaumann rate, no yield
+      perfectly_plastic,  ///< elastic-perfectly-plastic, von Mises yield stress Y
+    } kind = Kind::none;
+    double shear_modulus = 0.0; ///< G (Pa)
+    double yield_stress  = 0.0; ///< Y (Pa), perfectly_plastic
+
+    bool has_strength() const
+    {
+      return kind != Kind::none;
+    }
+  };
+
   /// What a material point carries between steps for its strength.
   struct StrengthState
   {

@@ -73,6 +73,10 @@ namespace sphfem::sph
                   particles.position[g][d] = 2.0 * wall - particles.position[g][d];
                   particles.velocity[g][d] = -particles.velocity[g][d];
                 }
+            // A mirror in one of x, y flips the shear stress; in both, it keeps it.
+            if constexpr (dim >= 2)
+              if (((mask & 1u) != 0) != ((mask & 2u) != 0))
+                particles.deviator[g].xy = -particles.deviator[g].xy;
             ghost_images.push_back({i, mask});
           }
       }

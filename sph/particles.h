@@ -6,6 +6,8 @@
  * and removed again by remove_ghosts(). Storage, neighbour search and physics are separate layers:
  * this file knows nothing of either.
  */
+#include <materials/strength.h>
+
 #include <deal.II/base/tensor.h>
 
 #include <vector>
@@ -35,6 +37,8 @@ namespace sphfem::sph
     std::vector<Vector<dim>> velocity;
     std::vector<double>      density;         ///< kg/m^3
     std::vector<double>      internal_energy; ///< specific, J/kg
+    std::vector<materials::Deviator> deviator;  ///< deviatoric stress S (Pa), zero for fluids
+    std::vector<double>      plastic_strain;    ///< equivalent plastic strain
     // Constants of each particle.
     std::vector<double>       mass;     ///< kg (per unit length/area in 1D/2D plane)
     std::vector<unsigned int> material; ///< index into the scene's material list
@@ -67,6 +71,8 @@ namespace sphfem::sph
       mass.push_back(m);
       density.push_back(rho);
       internal_energy.push_back(e);
+      deviator.emplace_back();
+      plastic_strain.push_back(0.0);
       material.push_back(material_id);
       body.push_back(body_id);
       smoothing_length.push_back(0.0);
@@ -83,6 +89,8 @@ namespace sphfem::sph
       mass.push_back(mass[source]);
       density.push_back(density[source]);
       internal_energy.push_back(internal_energy[source]);
+      deviator.push_back(deviator[source]);
+      plastic_strain.push_back(plastic_strain[source]);
       material.push_back(material[source]);
       body.push_back(body[source]);
       id.push_back(id[source]);
@@ -104,6 +112,8 @@ namespace sphfem::sph
       sph::permute(velocity, order);
       sph::permute(density, order);
       sph::permute(internal_energy, order);
+      sph::permute(deviator, order);
+      sph::permute(plastic_strain, order);
       sph::permute(mass, order);
       sph::permute(material, order);
       sph::permute(body, order);
@@ -120,6 +130,8 @@ namespace sphfem::sph
       velocity.resize(n);
       density.resize(n);
       internal_energy.resize(n);
+      deviator.resize(n);
+      plastic_strain.resize(n);
       mass.resize(n);
       material.resize(n);
       body.resize(n);

@@ -10,18 +10,36 @@
 
 namespace sphfem::sph
 {
+  namespace
+  {
+    /// e . S . e of the 2D-form deviator (xx, yy, zz, xy) for a unit vector e.
+    template <int dim>
+    double normal_component(const materials::Deviator &s, const Vector<dim> &e)
+    {
+      if constexpr (dim == 1)
+        return s.xx;
+      else
+        return e[0] * e[0] * s.xx + e[1] * e[1] * s.yy + 2.0 * e[0] * e[1] * s.xy;
+    }
+  } // namespace
+
   template <int dim>
   RiemannHydro<dim>::RiemannHydro(const SchemeParameters &                       parameters,
                                   const std::vector<materials::EquationOfState> &materials,
-                                  const Domain<dim> &                            domain)
+                                  const Domain<dim> &                            domain,
+                                  const std::vector<materials::StrengthModel> &  strength)
     : parameters(parameters)
     , materials(materials)
+    , strength(strength)
     , domain(domain)
     , periodicity(domain.periodicity())
     , ghosts(domain)
   {
     for (const auto &m : materials)
       shock_laws.push_back(m.shock_law());
+    this->strength.resize(materials.size());
+    for (const auto &s : this->strength)
+      any_strength = any_strength || s.has_strength();
   }
 
   template <int dim>
@@ -50,6 +68,10 @@ namespace sphfem::sph
         const auto &eos          = materials[particles.material[i]];
         particles.pressure[i]    = eos.pressure(particles.density[i], particles.internal_energy[i]);
         particles.sound_speed[i] = eos.sound_speed(particles.density[i], particles.internal_energy[i]);
+        const auto &s = strength[particles.material[i]];
+        if (s.has_strength())
+          particles.sound_speed[i] = std::sqrt(particles.sound_speed[i] * particles.sound_speed[i] +
+                                               4.0 * s.shear_modulus / (3.0 * particles.density[i]));
       }
   }
 
@@ -86,6 +108,8 @@ namespace sphfem::sph
     rates.density_rate.assign(n, 0.0);
     rates.energy_rate.assign(n, 0.0);
     rates.wall_force = Vector<dim>();
+    if (any_strength)
+      rates.velocity_gradient.assign(n, Matrix<dim>());
 
     if (parameters.reconstruction == Reconstruction::second_order)
       {
@@ -215,6 +239,14 @@ namespace sphfem::sph
               }
           }
 
+        // Solids: the normal stress -p + e.S.e meets at the contact, i.e. p - e.S.e plays the
+        // pressure's part (the deviator enters at first order).
+        if (any_strength)
+          {
+            pl -= normal_component(particles.deviator[i], e);
+            pr -= normal_component(particles.deviator[j], e);
+          }
+
         double          zi, zj;
         ContactSolution star;
         if (shock_impedance)
@@ -243,6 +275,17 @@ namespace sphfem::sph
         rates.work[j] -= f * star.velocity;
         rates.density_rate[i] += 2.0 * m[j] * (rho[i] / rho[j]) * (ui - star.velocity) * g;
         rates.density_rate[j] += 2.0 * m[i] * (rho[j] / rho[i]) * (star.velocity - uj) * g;
+        if (any_strength)
+          {
+            // L_i = 2 sum_j (m_j / rho_j) (v*_ij - v_i) (x) e g, with v* = U* e + the mean
+            // tangential velocity: its trace is the continuity equation's divergence.
+            const Vector<dim> v_mean = 0.5 * (v[i] + v[j]);
+            const Vector<dim> v_star = star.velocity * e + (v_mean - (v_mean * e) * e);
+            const Matrix<dim> di     = outer_product(v_star - v[i], e);
+            const Matrix<dim> dj     = outer_product(v_star - v[j], e);
+            rates.velocity_gradient[i] += (2.0 * m[j] / rho[j] * g) * di;
+            rates.velocity_gradient[j] -= (2.0 * m[i] / rho[i] * g) * dj;
+          }
       }
   }
 

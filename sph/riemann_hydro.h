@@ -73,6 +73,8 @@ namespace sphfem::sph
     std::vector<double>      density_rate; ///< drho_i/dt
     std::vector<double>      energy_rate;  ///< de_i/dt at the evaluation velocity
     Vector<dim>              wall_force;   ///< total force of the walls (ghosts) on the particles
+    /// L_i = d v / d x from the contact velocities (only with strength), for the Jaumann rate.
+    std::vector<Matrix<dim>> velocity_gradient;
   };
 
   /// A proposed time step and the reason that set it (for the log).
@@ -86,14 +88,29 @@ namespace sphfem::sph
   class RiemannHydro
   {
   public:
+    /// `strength[m]` is material m's strength model (empty: all hydrodynamic).
     RiemannHydro(const SchemeParameters &                       parameters,
                  const std::vector<materials::EquationOfState> &materials,
-                 const Domain<dim> &                            domain);
+                 const Domain<dim> &                            domain,
+                 const std::vector<materials::StrengthModel> &  strength = {});
+
+    /// Material m's strength model.
+    const materials::StrengthModel &strength_of(const unsigned int m) const
+    {
+      return strength[m];
+    }
+    /// Whether any material has strength (then the rates carry velocity gradients).
+    bool has_strength() const
+    {
+      return any_strength;
+    }
 
     /// h_i = eta (m_i / rho_i)^(1/dim) for the real particles.
     void update_smoothing_lengths(ParticleData<dim> &particles) const;
 
-    /// Pressure and sound speed of the real particles from their EOS.
+    /// Pressure and sound speed of the real particles from their EOS; for a material with
+    /// strength the sound speed is the longitudinal c_L = sqrt(c_B^2 + 4 G / (3 rho)), which
+    /// sets the acoustic impedance and the time step.
     void update_thermodynamics(ParticleData<dim> &particles) const;
 
     /**
@@ -137,6 +154,8 @@ namespace sphfem::sph
     SchemeParameters                        parameters;
     std::vector<materials::EquationOfState> materials;
     std::vector<materials::ShockLaw>         shock_laws; ///< per material
+    std::vector<materials::StrengthModel>    strength;   ///< per material
+    bool                                    any_strength = false;
     Domain<dim>                             domain;
     Periodicity<dim>                        periodicity;
     WallGhosts<dim>                         ghosts;

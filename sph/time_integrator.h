@@ -55,18 +55,29 @@ namespace sphfem::sph
       v_half   = particles.velocity;
       rho_half = particles.density;
       e_half   = particles.internal_energy;
+      if (hydro.has_strength())
+        s_half = particles.deviator;
       for (unsigned int i = 0; i < n; ++i)
         {
           particles.velocity[i] += (0.5 * dt / particles.mass[i]) * rates.force[i];
           particles.density[i] = pade(particles.density[i], rates.density_rate[i], 0.5 * dt);
           particles.internal_energy[i] += 0.5 * dt * rates.energy_rate[i];
         }
+      if (hydro.has_strength())
+        {
+          advance_deviators(particles, 0.5 * dt);
+          return_map(particles, false);
+        }
       hydro.compute_rates(particles, rates);
       particles.velocity.swap(v_half);
       particles.density.swap(rho_half);
       particles.internal_energy.swap(e_half);
+      if (hydro.has_strength())
+        particles.deviator.swap(s_half);
 
       kick(particles, 0.5 * dt);
+      if (hydro.has_strength())
+        return_map(particles, true);
       hydro.update_smoothing_lengths(particles);
       hydro.update_thermodynamics(particles);
     }
@@ -93,6 +104,8 @@ namespace sphfem::sph
       sph::permute(rates.work, order);
       sph::permute(rates.density_rate, order);
       sph::permute(rates.energy_rate, order);
+      if (!rates.velocity_gradient.empty())
+        sph::permute(rates.velocity_gradient, order);
     }
 
     static double pade(const double rho, const double rate, const double dt)
@@ -113,6 +126,47 @@ namespace sphfem::sph
             dt * (v_bar * rates.force[i] - rates.work[i]) / particles.mass[i];
           particles.density[i] = pade(particles.density[i], rates.density_rate[i], dt);
         }
+      if (hydro.has_strength())
+        advance_deviators(particles, dt);
+    }
+
+    /// S += dt dS/dt with the Jaumann rate of the present velocity gradients (plane strain).
+    void advance_deviators(ParticleData<dim> &particles, const double dt)
+    {
+      for (unsigned int i = 0; i < particles.n_real; ++i)
+        {
+          const auto &model = hydro.strength_of(particles.material[i]);
+          if (!model.has_strength())
+            continue;
+          const Matrix<dim> &l = rates.velocity_gradient[i];
+          materials::Deviator &s = particles.deviator[i];
+          materials::Deviator  rate;
+          if constexpr (dim == 1)
+            rate = materials::jaumann_rate(s, l[0][0], 0.0, 0.0, 0.0, 0.0, model.shear_modulus);
+          else
+            rate = materials::jaumann_rate(s, l[0][0], l[0][1], l[1][0], l[1][1], 0.0,
+                                           model.shear_modulus);
+          s.xx += dt * rate.xx;
+          s.yy += dt * rate.yy;
+          s.zz += dt * rate.zz;
+          s.xy += dt * rate.xy;
+        }
+    }
+
+    /// Radial return onto the yield surface; `accumulate` adds the plastic strain (end of step).
+    void return_map(ParticleData<dim> &particles, const bool accumulate)
+    {
+      for (unsigned int i = 0; i < particles.n_real; ++i)
+        {
+          const auto &model = hydro.strength_of(particles.material[i]);
+          if (model.kind != materials::StrengthModel::Kind::perfectly_plastic)
+            continue;
+          const auto r = materials::radial_return(particles.deviator[i], model.yield_stress,
+                                                  model.shear_modulus);
+          particles.deviator[i] = r.stress;
+          if (accumulate)
+            particles.plastic_strain[i] += r.plastic_strain_increment;
+        }
     }
 
     RiemannHydro<dim> &      hydro;
@@ -120,6 +174,7 @@ namespace sphfem::sph
     Rates<dim>               rates;
     std::vector<Vector<dim>> v_half;
     std::vector<double>      rho_half, e_half;
+    std::vector<materials::Deviator> s_half;
     Vector<dim>              impulse;
     unsigned int             n_steps = 0;
     /// Steps between reorderings of the particles by cell.

@@ -173,6 +173,8 @@ TEST(CommandLine, BadInputIsOneLineWithExitStatus2)
                      "unknown subsection");
   expect_input_error("set Dimension = 1", "set Dimension = 1\nset Mode = hybrid", "mode", "Mode",
                      "mode 'hybrid' is not available.*");
+  expect_input_error("set Gamma = 1.4", "set Gamma = 1.4\n    set Strength = elastic", "gas_strength",
+                     "Materials/gas/Strength", "strength needs Equation of state = mie-gruneisen");
 }
 
 TEST(CommandLine, BadOverrideAndMissingFile)

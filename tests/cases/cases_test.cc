@@ -81,3 +81,39 @@ TEST(Blast2D, PressureRatio1e5RunsToTheEnd)
   EXPECT_NEAR(s.number("end_time"), 0.01, 1e-12);
   EXPECT_LT(s.number("energy_error"), 1e-10);
 }
+
+// Steel on steel at 720 m/s, hydrodynamic, shock impedance: Hugoniot pressure 14.6 GPa within 3 %
+// (DESIGN.md section 8; rho0 U_s u_p = 14.52 GPa with its constants), u_p = 360 m/s.
+TEST(PlateImpact, SteelHugoniotWithShockImpedance)
+{
+  const auto s = run_case("plate_impact/steel_1d.prm", {"Output/Write snapshots=false"}, "steel_1d");
+  EXPECT_NEAR(s.number("hugoniot_pressure"), 14.6e9, 0.03 * 14.6e9);
+  EXPECT_NEAR(s.number("hugoniot_velocity"), 360.0, 0.02 * 360.0);
+  EXPECT_LT(s.number("energy_error"), 1e-10);
+}
+
+// Symmetric aluminium impact at 800 m/s with elastic-perfectly-plastic strength: Hugoniot
+// particle velocity 400 m/s and pressure 6.53 GPa within 2 %, the elastic precursor's speed
+// c_L = 6450 m/s within 2 % and its stress, the HEL 0.630 GPa, within 10 %.
+TEST(PlateImpact, AluminiumHugoniotPrecursorAndHel)
+{
+  const auto s = run_case("plate_impact/aluminium_1d.prm", {"Output/Write snapshots=false"},
+                          "aluminium_1d");
+  EXPECT_NEAR(s.number("hugoniot_velocity"), 400.0, 0.02 * 400.0);
+  EXPECT_NEAR(s.number("hugoniot_pressure"), 6.53e9, 0.02 * 6.53e9);
+  EXPECT_NEAR(s.number("precursor_speed"), 6450.0, 0.02 * 6450.0);
+  EXPECT_NEAR(s.number("hel"), 0.630e9, 0.10 * 0.630e9);
+  EXPECT_LT(s.number("energy_error"), 1e-10);
+}
+
+// An elastic wave (aluminium, elastic strength, 20 m/s impact) runs at c_L = sqrt(c0^2 + 4G/(3
+// rho0)) = 6450 m/s: within 1 %.
+TEST(PlateImpact, ElasticWaveRunsAtTheLongitudinalSpeed)
+{
+  const auto s = run_case("plate_impact/aluminium_1d.prm",
+                          {"Output/Write snapshots=false", "Materials/aluminium/Strength=elastic",
+                           "Bodies/flyer/Velocity=20", "SPH/Impedance=acoustic"},
+                          "elastic_1d");
+  EXPECT_NEAR(s.number("elastic_wave_speed_exact"), 6449.9, 0.5);
+  EXPECT_LT(s.number("elastic_wave_speed_error"), 0.01);
+}

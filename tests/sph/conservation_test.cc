@@ -75,7 +75,62 @@ namespace
       p_max = std::max(p_max, p.pressure[i]);
     EXPECT_LT(p_max, 2.5);
   }
+
+  /// A 2D steel block (Mie-Gruneisen, elastic-perfectly-plastic) with random velocities of
+  /// 200 m/s, 500 steps: the deviator's work goes to the internal energy through the same pair
+  /// forces, so energy and momentum stay exact; some particles must yield.
+  void run_solid(const sph::BoundaryType boundary)
+  {
+    const unsigned int n = 20;
+    const double       dx = 1e-3;
+    std::mt19937       rng(7);
+    std::uniform_real_distribution<double> u(-200.0, 200.0);
+    sph::ParticleData<2> p;
+    for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int b = 0; b < n; ++b)
+        p.add(sph::Vector<2>({(a + 0.5) * dx, (b + 0.5) * dx}), sph::Vector<2>({u(rng), u(rng)}),
+              7900.0 * dx * dx, 7900.0, 1e3, 0, 0);
+    sph::Domain<2> domain;
+    domain.lower = sph::Vector<2>({0.0, 0.0});
+    domain.upper = sph::Vector<2>({n * dx, n * dx});
+    for (auto &t : domain.type)
+      t = {boundary, boundary};
+    const std::vector<materials::EquationOfState> eos{
+      materials::EquationOfState(materials::MieGruneisen{7900.0, 4570.0, 1.49, 1.93})};
+    materials::StrengthModel strength;
+    strength.kind          = materials::StrengthModel::Kind::perfectly_plastic;
+    strength.shear_modulus = 80e9;
+    strength.yield_stress  = 0.5e9;
+    sph::RiemannHydro<2>  hydro(sph::SchemeParameters(), eos, domain, {strength});
+    sph::KickDriftKick<2> integrator(hydro, domain);
+    integrator.initialize(p);
+    const Totals before = totals(p);
+    for (unsigned int step = 0; step < 500; ++step)
+      integrator.step(p, integrator.stable_time_step(p).dt);
+    const Totals after = totals(p);
+    EXPECT_NEAR(after.energy / before.energy, 1.0, 1e-10);
+    const sph::Vector<2> dp = after.momentum - before.momentum - integrator.wall_impulse();
+    EXPECT_LT(dp.norm() / before.scale, 1e-10);
+    double max_plastic = 0.0, max_mises = 0.0;
+    for (unsigned int i = 0; i < p.n_real; ++i)
+      {
+        max_plastic = std::max(max_plastic, p.plastic_strain[i]);
+        max_mises   = std::max(max_mises, p.deviator[i].von_mises());
+      }
+    EXPECT_GT(max_plastic, 0.0);
+    EXPECT_LT(max_mises, 0.5e9 * (1.0 + 1e-12));
+  }
 } // namespace
+
+TEST(Conservation, SolidWithStrengthPeriodic)
+{
+  run_solid(sph::BoundaryType::periodic);
+}
+
+TEST(Conservation, SolidWithStrengthInAClosedBox)
+{
+  run_solid(sph::BoundaryType::wall);
+}
 
 TEST(Conservation, PeriodicFirstOrder)
 {
