@@ -42,6 +42,16 @@ CASES = [
          fixed=["Domain/Upper corner=1, 0.08", "Bodies/left/Upper corner=0.5, 0.08",
                 "Bodies/right/Upper corner=1, 0.08"],
          levels={"quick": [150, 200, 300, 400], "full": [150, 200, 300, 400, 800]}),
+    # The precursor speed shows the resolution; the Hugoniot pressure error has a 1 % floor: with
+    # strength the mean pressure behind the shock lies below the hydrodynamic p_H of DESIGN.md.
+    dict(name="plate_impact", title="Al plate impact, SPH + strength (precursor speed error)",
+         scene="cases/plate_impact/aluminium_1d.prm", error="precursor_speed_error",
+         extra=["hugoniot_velocity_error", "hugoniot_pressure_error", "hel_error"],
+         variants=[("sph 2nd/van-leer/shock", []),
+                   ("sph 1st/shock", ["SPH/Reconstruction=first-order"])],
+         spacing=["Bodies/flyer/Spacing", "Bodies/target/Spacing"], label="1/dx",
+         levels={"quick": [12500, 25000, 50000, 100000],
+                 "full": [12500, 25000, 50000, 100000, 200000]}),
     dict(name="plane_wave", title="Plane elastic wave (speed error)",
          scene="cases/plane_wave/fem.prm", error="wave_speed_error", extra=["amplitude_loss"],
          variants=[("fem Q1", ["FEM/Degree=1"]), ("fem Q2", ["FEM/Degree=2"])],
