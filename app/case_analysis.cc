@@ -121,11 +121,13 @@ namespace sphfem::app
         summary.set("hugoniot_pressure_exact", ph);
         summary.set("hugoniot_pressure_error", std::abs(pressure - ph) / ph);
         summary.set("hugoniot_stress", mean_over(p.stress_xx, a, b));
+        // With strength: the longitudinal modulus K + 4G/3 and speed c_L.
+        const double rho0    = m.reference_density, g = m.shear_modulus;
+        const double modulus = rho0 * m.bulk_sound_speed * m.bulk_sound_speed + 4.0 * g / 3.0;
+        const double c_l     = std::sqrt(modulus / rho0);
         if (m.strength == "elastic")
           {
             // One elastic wave at c_L: its front (half the particle velocity) against c_L t.
-            const double rho0 = m.reference_density, g = m.shear_modulus;
-            const double c_l  = std::sqrt(m.bulk_sound_speed * m.bulk_sound_speed + 4.0 * g / (3.0 * rho0));
             const double speed = (front(0.5 * up) - x0) / t;
             summary.set("elastic_wave_speed", speed);
             summary.set("elastic_wave_speed_exact", c_l);
@@ -133,10 +135,7 @@ namespace sphfem::app
           }
         if (m.strength == "elastic-perfectly-plastic")
           {
-            const double rho0 = m.reference_density, g = m.shear_modulus;
-            const double bulk = rho0 * m.bulk_sound_speed * m.bulk_sound_speed;
-            const double c_l  = std::sqrt((bulk + 4.0 * g / 3.0) / rho0);
-            const double hel  = (bulk + 4.0 * g / 3.0) * m.yield_stress / (2.0 * g);
+            const double hel  = modulus * m.yield_stress / (2.0 * g);
             const double u_hel = hel / (rho0 * c_l);
             const double precursor = front(0.5 * u_hel);
             const double plastic   = front(0.5 * (up + u_hel));

@@ -1,10 +1,16 @@
 include(GoogleTest)
 
-# sphfem_test(NAME SOURCE LIBRARIES... [LABELS label...])
+# sphfem_test(NAME SOURCE [MPI] LIBRARIES... [LABELS label...]); MPI: the test's main initialises
+# MPI (the FEM engine, whole FEM runs) instead of GoogleTest's plain main.
 function(sphfem_test name source)
-  cmake_parse_arguments(T "" "" "LIBRARIES;LABELS" ${ARGN})
-  add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE ${T_LIBRARIES} GTest::gtest GTest::gtest_main)
+  cmake_parse_arguments(T "MPI" "" "LIBRARIES;LABELS" ${ARGN})
+  if(T_MPI)
+    add_executable(${name} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_main.cc)
+    target_link_libraries(${name} PRIVATE ${T_LIBRARIES} sphfem_dealii GTest::gtest)
+  else()
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE ${T_LIBRARIES} GTest::gtest GTest::gtest_main)
+  endif()
   target_compile_definitions(${name} PRIVATE
     SPHFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     SPHFEM_BINARY="$<TARGET_FILE:sphfem>"
@@ -15,23 +21,6 @@ function(sphfem_test name source)
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
 endfunction()
-
-# Tests that need MPI initialised (the FEM engine, whole FEM runs).
-function(sphfem_mpi_test name source)
-  cmake_parse_arguments(T "" "" "LIBRARIES;LABELS" ${ARGN})
-  add_executable(${name} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_main.cc)
-  target_link_libraries(${name} PRIVATE ${T_LIBRARIES} sphfem_dealii GTest::gtest)
-  target_compile_definitions(${name} PRIVATE
-    SPHFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    SPHFEM_BINARY="$<TARGET_FILE:sphfem>"
-    MPIEXEC="${MPIEXEC_EXECUTABLE}")
-  set(labels unit)
-  if(T_LABELS)
-    set(labels ${T_LABELS})
-  endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
-endfunction()
-
 
 sphfem_test(kernel_test sph/kernel_test.cc LIBRARIES sphfem_sph)
 sphfem_test(neighbour_search_test sph/neighbour_search_test.cc LIBRARIES sphfem_sph)
@@ -43,13 +32,13 @@ sphfem_test(riemann_exact_test analytic/riemann_exact_test.cc LIBRARIES sphfem_a
 sphfem_test(scene_test base/scene_test.cc LIBRARIES sphfem_base)
 sphfem_test(cli_test app/cli_test.cc LIBRARIES sphfem_base)
 add_dependencies(cli_test sphfem)
-sphfem_mpi_test(cases_test cases/cases_test.cc LIBRARIES sphfem_app LABELS regression)
+sphfem_test(cases_test cases/cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 
-sphfem_mpi_test(elastodynamics_test fem/elastodynamics_test.cc LIBRARIES sphfem_fem)
+sphfem_test(elastodynamics_test fem/elastodynamics_test.cc MPI LIBRARIES sphfem_fem)
 # Runs mpirun itself, so it must not initialise MPI (a singleton's environment confuses mpirun).
 sphfem_test(mpi_test fem/mpi_test.cc LABELS mpi)
 add_dependencies(mpi_test sphfem)
-sphfem_mpi_test(fem_cases_test cases/fem_cases_test.cc LIBRARIES sphfem_app LABELS regression)
+sphfem_test(fem_cases_test cases/fem_cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 
 # The speed-against-error report (bench/speed_vs_error.py) in its smoke size: it must write the
 # table with one row per run and a PNG plot of the expected size.

@@ -171,7 +171,8 @@ TEST(Mesh, GradedStepsFillTheLengthAndGrow)
     EXPECT_NEAR(steps[k] / steps[k - 1], 1.1, 1e-12);
   const auto reversed = fem::graded_steps(1.0, 0.01, 1.1, true);
   EXPECT_NEAR(reversed.back(), steps.front(), 1e-15);
-  EXPECT_EQ(fem::graded_steps(1.0, 0.1, 1.0, false).size(), 10u);
+  const auto uniform = fem::graded_steps(1.0, 0.1, 1.0, false);
+  EXPECT_EQ(uniform.size(), 10u);
 }
 
 // The step from the smallest element and c_L must lie below the central-difference bound
