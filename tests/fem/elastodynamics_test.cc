@@ -95,7 +95,9 @@ TEST_P(PatchTest, ConstantStrainOnDistortedMesh)
   const double w = 0.02, h = 0.03;
   fem::BodyMesh body;
   body.kind = fem::BodyMesh::Kind::gmsh;
-  body.file = distorted_mesh("patch", 5, c.x0, w, h, 0.3);
+  // One file per test case: ctest runs the cases in parallel processes.
+  const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  body.file = distorted_mesh("patch_" + name.substr(name.find('/') + 1), 5, c.x0, w, h, 0.3);
   body.gmsh_faces[1] = fem::FaceType::free;
   fem::SolverParameters parameters;
   parameters.geometry = c.geometry;
