@@ -114,12 +114,8 @@ namespace sphfem::app
         const double a = interface + 0.25 * (shock - interface), b = interface + 0.75 * (shock - interface);
         const double u = mean_over(p.velocity, a, b) - target.velocity[0];
         const double pressure = mean_over(p.pressure, a, b);
-        summary.set("hugoniot_velocity", u);
-        summary.set("hugoniot_velocity_exact", up);
-        summary.set("hugoniot_velocity_error", std::abs(u - up) / up);
-        summary.set("hugoniot_pressure", pressure);
-        summary.set("hugoniot_pressure_exact", ph);
-        summary.set("hugoniot_pressure_error", std::abs(pressure - ph) / ph);
+        summary.set_compared("hugoniot_velocity", u, up);
+        summary.set_compared("hugoniot_pressure", pressure, ph);
         summary.set("hugoniot_stress", mean_over(p.stress_xx, a, b));
         // With strength: the longitudinal modulus K + 4G/3 and speed c_L.
         const double rho0    = m.reference_density, g = m.shear_modulus;
@@ -129,9 +125,7 @@ namespace sphfem::app
           {
             // One elastic wave at c_L: its front (half the particle velocity) against c_L t.
             const double speed = (front(0.5 * up) - x0) / t;
-            summary.set("elastic_wave_speed", speed);
-            summary.set("elastic_wave_speed_exact", c_l);
-            summary.set("elastic_wave_speed_error", std::abs(speed - c_l) / c_l);
+            summary.set_compared("elastic_wave_speed", speed, c_l);
           }
         if (m.strength == "elastic-perfectly-plastic")
           {
@@ -142,12 +136,8 @@ namespace sphfem::app
             const double speed     = (precursor - x0) / t;
             const double plateau = mean_over(p.stress_xx, plastic + 0.3 * (precursor - plastic),
                                              plastic + 0.7 * (precursor - plastic));
-            summary.set("precursor_speed", speed);
-            summary.set("precursor_speed_exact", c_l);
-            summary.set("precursor_speed_error", std::abs(speed - c_l) / c_l);
-            summary.set("hel", plateau);
-            summary.set("hel_exact", hel);
-            summary.set("hel_error", std::abs(plateau - hel) / hel);
+            summary.set_compared("precursor_speed", speed, c_l);
+            summary.set_compared("hel", plateau, hel);
             summary.set("plastic_shock_speed", (plastic - x0) / t);
           }
       }

@@ -60,9 +60,7 @@ namespace sphfem::app
         const double speed    = distance / (t2 - t1);
         const double peak1 = *std::max_element(v1.begin(), v1.end());
         const double peak2 = *std::max_element(v2.begin(), v2.end());
-        summary.set("wave_speed", speed);
-        summary.set("wave_speed_exact", c_l);
-        summary.set("wave_speed_error", std::abs(speed - c_l) / c_l);
+        summary.set_compared("wave_speed", speed, c_l);
         summary.set("gauge_distance", distance);
         summary.set("peak_velocity_gauge_1", peak1);
         summary.set("peak_velocity_gauge_2", peak2);
@@ -98,13 +96,8 @@ namespace sphfem::app
         const double stress       = count > 0 ? sum / count / area : 0.0;
         const double v0           = std::abs(body.velocity[direction]);
         const double stress_exact = rho * c_l * v0;
-        summary.set("contact_stress", stress);
-        summary.set("contact_stress_exact", stress_exact);
-        summary.set("contact_stress_error", std::abs(stress - stress_exact) / stress_exact);
-        summary.set("contact_time", contact_time);
-        summary.set("contact_time_exact", 2.0 * length / c_l);
-        summary.set("contact_time_error", std::abs(contact_time - 2.0 * length / c_l) /
-                                            (2.0 * length / c_l));
+        summary.set_compared("contact_stress", stress, stress_exact);
+        summary.set_compared("contact_time", contact_time, 2.0 * length / c_l);
       }
     else if (reference == "oscillating-plate")
       {
@@ -117,9 +110,7 @@ namespace sphfem::app
         const double period_exact = 2.0 * M_PI / omega;
         const double period       = mean_period(h.time, component(h, 0, 1));
         const auto   uy           = component(h, 0, 1);
-        summary.set("period", period);
-        summary.set("period_exact", period_exact);
-        summary.set("period_error", std::abs(period - period_exact) / period_exact);
+        summary.set_compared("period", period, period_exact);
         summary.set("tip_amplitude", *std::max_element(uy.begin(), uy.end()));
       }
     else if (reference == "lame")

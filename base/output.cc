@@ -44,6 +44,13 @@ namespace sphfem::base
     }
   } // namespace
 
+  void Summary::set_compared(const std::string &key, const double value, const double exact)
+  {
+    set(key, value);
+    set(key + "_exact", exact);
+    set(key + "_error", std::abs(value - exact) / std::abs(exact));
+  }
+
   void Summary::set(const std::string &key, const double value)
   {
     std::ostringstream s;

@@ -21,6 +21,9 @@ namespace sphfem::base
   public:
     void set(const std::string &key, double value);
     void set(const std::string &key, const std::string &value);
+    /// A measured figure against its reference: sets `key`, `key_exact` and `key_error`
+    /// = |value - exact| / |exact|.
+    void set_compared(const std::string &key, double value, double exact);
     std::string to_json() const;
     bool        has(const std::string &key) const;
     double      number(const std::string &key) const;
