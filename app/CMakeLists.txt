@@ -4,3 +4,5 @@ add_library(sphfem_app scene_parameters.cc bodies.cc sph_simulation.cc case_anal
 target_link_libraries(sphfem_app PUBLIC sphfem_base sphfem_sph sphfem_fem sphfem_analytic sphfem_coupling)
 add_executable(sphfem main.cc)
 target_link_libraries(sphfem PRIVATE sphfem_app)
+# The picture renderer (tools/render.py) is found from the source tree.
+target_compile_definitions(sphfem_app PRIVATE SPHFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

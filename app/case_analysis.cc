@@ -203,4 +203,85 @@ namespace sphfem::app
         summary.set("shock_position_exact", x_shock);
       }
   }
+
+  void analyse_penetration(const SceneParameters &scene, const ParticleSample &sample,
+                           base::Summary &summary)
+  {
+    const unsigned int    projectile = scene.body_index(scene.analysis.projectile);
+    const unsigned int    target     = scene.body_index(scene.analysis.target);
+    const BodyParameters &pb = scene.bodies[projectile], &tb = scene.bodies[target];
+    const double          v0 = pb.velocity[1] - tb.velocity[1];
+    const double          direction = v0 < 0.0 ? -1.0 : 1.0; // of the projectile's motion in z
+    // The plate's original faces: the impact face is the one the projectile comes from.
+    const double z_impact    = direction < 0.0 ? tb.upper_corner[1] : tb.lower_corner[1];
+    const double z_back      = direction < 0.0 ? tb.lower_corner[1] : tb.upper_corner[1];
+    const double spacing     = tb.spacing;
+
+    double       mass = 0.0, momentum = 0.0, head_radius = 0.0;
+    double       tip = -direction * 1e300; // the projectile's furthest point along its motion
+    std::vector<unsigned int> plate;
+    for (unsigned int i = 0; i < sample.r.size(); ++i)
+      if (sample.body[i] == projectile)
+        {
+          mass += sample.mass[i];
+          momentum += sample.mass[i] * sample.v_z[i] * direction;
+          head_radius = std::max(head_radius, sample.r[i]);
+          tip = direction < 0.0 ? std::min(tip, sample.z[i]) : std::max(tip, sample.z[i]);
+        }
+      else if (sample.body[i] == target)
+        plate.push_back(i);
+
+    // The plate that remains: the largest cluster of plate particles, two particles being
+    // connected when closer than 1.5 spacings (an ejected plug, spall and spray are other
+    // clusters). Its innermost particle is the hole's edge, its highest the crater lip.
+    const unsigned int        n_plate = plate.size();
+    std::vector<unsigned int> parent(n_plate);
+    for (unsigned int a = 0; a < n_plate; ++a)
+      parent[a] = a;
+    auto root = [&](unsigned int a) {
+      while (parent[a] != a)
+        a = parent[a] = parent[parent[a]];
+      return a;
+    };
+    const double reach2 = 2.25 * spacing * spacing;
+    for (unsigned int a = 0; a < n_plate; ++a)
+      for (unsigned int b = a + 1; b < n_plate; ++b)
+        {
+          const double dr = sample.r[plate[a]] - sample.r[plate[b]];
+          const double dz = sample.z[plate[a]] - sample.z[plate[b]];
+          if (dr * dr + dz * dz < reach2)
+            parent[root(a)] = root(b);
+        }
+    std::vector<unsigned int> cluster_size(n_plate, 0);
+    unsigned int              largest = 0;
+    for (unsigned int a = 0; a < n_plate; ++a)
+      if (++cluster_size[root(a)] > cluster_size[largest])
+        largest = root(a);
+    double       hole = 1e300, lip = 0.0;
+    unsigned int n_remaining = 0;
+    for (unsigned int a = 0; a < n_plate; ++a)
+      if (root(a) == largest)
+        {
+          const unsigned int i = plate[a];
+          ++n_remaining;
+          hole = std::min(hole, sample.r[i]);
+          lip  = std::max(lip, (sample.z[i] - z_impact) * -direction); // above the impact face
+        }
+    // The hole is open when no particle of the remaining plate lies within a spacing of the
+    // axis; perforated when, besides, the projectile's tip is beyond the back face.
+    const bool open       = n_plate > 0 && hole > spacing;
+    const bool perforated = open && (tip - z_back) * direction > 0.0;
+    summary.set("plate_particles_remaining", static_cast<double>(n_remaining));
+    summary.set("residual_velocity", mass > 0.0 ? momentum / mass : 0.0);
+    summary.set("impact_velocity", std::abs(v0));
+    summary.set("projectile_head_radius", head_radius);
+    summary.set("projectile_radius", pb.upper_corner[0]);
+    summary.set("hole_radius", open ? hole : 0.0);
+    double min_radius = 1e300;
+    for (const double r : sample.r)
+      min_radius = std::min(min_radius, r);
+    summary.set("min_radius", min_radius);
+    summary.set("crater_lip_height", lip);
+    summary.set("perforated", perforated ? 1.0 : 0.0);
+  }
 } // namespace sphfem::app

@@ -11,6 +11,18 @@
  * noh: planar Noh against a wall at the lower x face: `post_shock_density` is the mean density
  *   between 25 % and 75 % of the exact shock position t/3 (away from the wall-heating layer),
  *   `shock_position` where the density crosses the middle of the jump.
+ * penetration (2D, x = r, y = z, the projectile moving along -z or +z into the plate): figures of
+ *   the crater and the projectile, with no reference values (the founding paper gives
+ *   pictures only). The plate that remains is the largest cluster of plate particles, two being
+ *   connected when closer than 1.5 spacings (an ejected plug, spall and spray are not the plate).
+ *   - `residual_velocity`: the projectile's centre-of-mass velocity along its initial direction;
+ *   - `projectile_head_radius`: the largest r of a projectile particle;
+ *   - `hole_radius`: the smallest r of the remaining plate (0: no open hole, i.e. the plate
+ *     still reaches to within one spacing of the axis);
+ *   - `crater_lip_height`: how far the remaining plate's highest particle has risen above the
+ *     original impact face (the raised lip);
+ *   - `perforated`: 1 if the hole is open and the projectile's tip is beyond the back face;
+ *   - `min_radius`: the smallest r of any particle (never < 0: the axis reflects).
  */
 #include <app/scene_parameters.h>
 #include <base/output.h>
@@ -28,4 +40,14 @@ namespace sphfem::app
   };
 
   void analyse(const SceneParameters &scene, const Profile &profile, double t, base::Summary &summary);
+
+  /// The particles of a 2D run, for the penetration figures.
+  struct ParticleSample
+  {
+    std::vector<double>       r, z, v_r, v_z, mass;
+    std::vector<unsigned int> body;
+  };
+
+  void analyse_penetration(const SceneParameters &scene, const ParticleSample &sample,
+                           base::Summary &summary);
 } // namespace sphfem::app

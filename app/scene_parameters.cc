@@ -28,7 +28,7 @@ namespace sphfem::app
     const Double   non_negative(0.0);
     const Double   any_double;
     const List     coordinates(Double(), 1, 3, ",");
-    const List     boundary_list(Selection("free|wall|periodic"), 1, 3, ",");
+    const List     boundary_list(Selection("free|wall|periodic|axis"), 1, 3, ",");
     const Anything any_text;
   } // namespace
 
@@ -56,12 +56,69 @@ namespace sphfem::app
           "linear-elastic: Poisson's ratio nu (-), in [0, 0.5).", any_double);
     r.add("Strength", strength,
           "SPH: deviatoric strength: none (hydrodynamic, as the founding paper), elastic "
-          "(Jaumann-rate deviator, shear modulus) or elastic-perfectly-plastic (von Mises, "
-          "radial return to 'Yield stress'); needs a mie-gruneisen equation of state.",
-          Selection("none|elastic|elastic-perfectly-plastic"));
+          "(Jaumann-rate deviator, shear modulus), elastic-perfectly-plastic (von Mises, "
+          "radial return to 'Yield stress') or johnson-cook (von Mises with the flow stress "
+          "(A + B eps_p^n)(1 + C ln(rate / reference rate))(1 - T*^m)); needs a mie-gruneisen "
+          "equation of state.",
+          Selection("none|elastic|elastic-perfectly-plastic|johnson-cook"));
     r.add("Shear modulus", shear_modulus, "Strength: shear modulus G (Pa), > 0.", non_negative);
     r.add("Yield stress", yield_stress,
           "elastic-perfectly-plastic: von Mises yield stress Y (Pa), > 0.", non_negative);
+    r.add("Johnson-Cook A", jc_a, "johnson-cook: initial yield stress A (Pa), > 0.", non_negative);
+    r.add("Johnson-Cook B", jc_b, "johnson-cook: hardening modulus B (Pa), >= 0.", non_negative);
+    r.add("Johnson-Cook n", jc_n, "johnson-cook: hardening exponent n (-), >= 0.", non_negative);
+    r.add("Johnson-Cook C", jc_c, "johnson-cook: strain-rate coefficient C (-), >= 0.",
+          non_negative);
+    r.add("Johnson-Cook m", jc_m, "johnson-cook: thermal-softening exponent m (-), > 0.",
+          non_negative);
+    r.add("Reference strain rate", reference_strain_rate,
+          "johnson-cook: reference strain rate of the rate term and of the fracture law (1/s), > 0.",
+          non_negative);
+    r.add("Room temperature", room_temperature,
+          "Initial temperature, and T* = 0 of the Johnson-Cook laws (K), > 0.", non_negative);
+    r.add("Melting temperature", melting_temperature,
+          "johnson-cook: melting temperature, T* = 1 (K), > 'Room temperature'.", non_negative);
+    r.add("Specific heat", specific_heat,
+          "Specific heat c_p for the adiabatic heating by plastic work (J/(kg K)), >= 0; 0: "
+          "the temperature stays at 'Room temperature'.",
+          non_negative);
+    r.add("Taylor-Quinney coefficient", taylor_quinney,
+          "Fraction of the plastic work that heats (-), in [0, 1].", non_negative);
+    r.add("Failure", failure,
+          "Failure of a material point: none; plastic-strain (at 'Failure strain'); johnson-cook "
+          "(damage D = sum d eps_p / eps_f reaches 1, eps_f from 'Johnson-Cook fracture'). A "
+          "failed point carries no deviatoric and no tensile stress.",
+          Selection("none|plastic-strain|johnson-cook"));
+    r.add("Failure strain", failure_strain,
+          "plastic-strain: the equivalent plastic strain at failure (-), > 0.", non_negative);
+    r.add("Johnson-Cook fracture", jc_fracture,
+          "johnson-cook failure: 'D1, D2, D3, D4, D5' of eps_f = (D1 + D2 exp(D3 s*))(1 + D4 "
+          "ln rate*)(1 + D5 T*), s* = -p / sigma_eq (-).",
+          List(Double(), 5, 5, ","));
+  }
+
+  materials::StrengthModel strength_model(const MaterialParameters &m)
+  {
+    using Kind = materials::StrengthModel::Kind;
+    using Failure = materials::StrengthModel::Failure;
+    materials::StrengthModel model;
+    model.kind = m.strength == "elastic"                   ? Kind::elastic :
+                 m.strength == "elastic-perfectly-plastic" ? Kind::perfectly_plastic :
+                 m.strength == "johnson-cook"              ? Kind::johnson_cook :
+                                                             Kind::none;
+    model.shear_modulus = m.shear_modulus;
+    model.yield_stress  = m.yield_stress;
+    model.johnson_cook  = {m.jc_a, m.jc_b, m.jc_n, m.jc_c, m.jc_m, m.reference_strain_rate,
+                           m.room_temperature, m.melting_temperature};
+    model.failure = m.failure == "plastic-strain" ? Failure::plastic_strain :
+                    m.failure == "johnson-cook"   ? Failure::johnson_cook :
+                                                    Failure::none;
+    model.failure_strain = m.failure_strain;
+    model.fracture       = {m.jc_fracture[0], m.jc_fracture[1], m.jc_fracture[2], m.jc_fracture[3],
+                            m.jc_fracture[4], m.reference_strain_rate};
+    model.specific_heat  = m.specific_heat;
+    model.taylor_quinney = m.taylor_quinney;
+    return model;
   }
 
   void FemEntries::declare(base::ParameterRegistry &r)
@@ -146,7 +203,8 @@ namespace sphfem::app
           "Highest corner of the domain box, one coordinate per dimension (m).", coordinates);
     r.add("Lower boundary", lower_boundary,
           "Boundary on the lower face of each direction: free (free surface), wall (free-slip "
-          "mirror wall) or periodic (both faces of that direction).",
+          "mirror wall), periodic (both faces of that direction) or axis (r-z SPH: the symmetry "
+          "axis, lower x face at x = 0).",
           boundary_list);
     r.add("Upper boundary", upper_boundary, "As 'Lower boundary', for the upper faces.",
           boundary_list);
@@ -168,6 +226,15 @@ namespace sphfem::app
     r.add("Write snapshots", write_snapshots, "Write ParaView snapshots (.pvd + .vtu).", Bool());
     r.add("Progress interval", progress_interval,
           "Wall-clock seconds between progress lines on the terminal (s), >= 0.", non_negative);
+    r.add("Picture times", picture_times,
+          "SPH: simulated times of PNG pictures of the particles (s), comma-separated; a snapshot "
+          "is written at each and tools/render.py draws them into pictures/ (one PNG per time "
+          "and the sequence in one). Empty: no pictures.",
+          List(Double(0.0), 0, 100, ","));
+    r.add("Picture field", picture_field,
+          "The field that colours the pictures: density, pressure, speed, von_mises, "
+          "plastic_strain, temperature, damage or body.",
+          Selection("density|pressure|speed|von_mises|plastic_strain|temperature|damage|body"));
   }
 
   void SchemeEntries::declare(base::ParameterRegistry &r)
@@ -198,6 +265,13 @@ namespace sphfem::app
     r.add("CFL number", cfl, "C in dt = C min h / (c + |v|) (-), in (0, 1].", any_double);
     r.add("Density change", density_change,
           "Largest relative density change allowed in one step (-), in (0, 0.5].", any_double);
+    r.add("Artificial stress", artificial_stress,
+          "Tensile-instability remedy (Monaghan 2000): eps of the artificial pressure "
+          "(R_i + R_j) f^n added to the contact pressure, R = eps max(sigma_1, 0) (-), >= 0; "
+          "0 switches it off, 0.3 is the usual value.",
+          non_negative);
+    r.add("Artificial stress exponent", artificial_stress_exponent,
+          "n of the artificial stress, f = W(d, h) / W(h / eta, h) (-), > 0.", non_negative);
   }
 
   sph::SchemeParameters SchemeEntries::to_scheme() const
@@ -213,6 +287,8 @@ namespace sphfem::app
     s.smoothing_factor = smoothing_factor;
     s.cfl              = cfl;
     s.density_change   = density_change;
+    s.artificial_stress          = artificial_stress;
+    s.artificial_stress_exponent = artificial_stress_exponent;
     return s;
   }
 
@@ -222,6 +298,8 @@ namespace sphfem::app
     if (reconstruction == "second-order")
       d += "/" + limiter;
     d += "/" + dissipation + "-dissipation/" + impedance + "-impedance";
+    if (artificial_stress > 0.0)
+      d += "/artificial-stress";
     return d;
   }
 
@@ -237,8 +315,10 @@ namespace sphfem::app
           "'Body' strikes its rigid wall: contact stress against rho c_L v0, contact time "
           "against 2L/c_L); oscillating-plate (FEM: period of the clamped plate 'Body' at the "
           "first gauge against thin-plate theory); lame (FEM r-z: radial displacement of the "
-          "pressurised thick cylinder 'Body' at the gauges against Lame's solution).",
-          Selection("none|riemann|noh|plate-impact|plane-wave|bar-wall|oscillating-plate|lame"));
+          "pressurised thick cylinder 'Body' at the gauges against Lame's solution); penetration "
+          "(SPH: 'Projectile' into the plate 'Target': residual velocity, hole radius, projectile "
+          "head radius, crater lip height; no reference values).",
+          Selection("none|riemann|noh|plate-impact|plane-wave|bar-wall|oscillating-plate|lame|penetration"));
     r.add("Left body", left_body, "riemann: the body holding the left state.", any_text);
     r.add("Right body", right_body, "riemann: the body holding the right state.", any_text);
     r.add("Window", window,
@@ -248,6 +328,8 @@ namespace sphfem::app
           "FEM: points whose nearest node is recorded every step (gauges.csv), 'x, y; x, y' (m).",
           any_text);
     r.add("Pressure", pressure, "lame: the internal pressure (Pa).", any_double);
+    r.add("Projectile", projectile, "penetration: the projectile body.", any_text);
+    r.add("Target", target, "penetration: the plate body.", any_text);
   }
 
   void SceneParameters::declare(base::ParameterRegistry &r,
@@ -262,7 +344,7 @@ namespace sphfem::app
           Selection("sph|fem|hybrid"));
     r.add("Geometry", geometry,
           "2D geometry: plane (plane strain for solids) or axisymmetric (x = r >= 0, y = z; "
-          "FEM only so far).",
+          "SPH masses are per radian, the domain's lower x boundary is the axis).",
           Selection("plane|axisymmetric"));
     r.enter_subsection("Time");
     time.declare(r);
@@ -564,8 +646,18 @@ namespace sphfem::app
     const bool fem_mode = mode == "fem";
     if (geometry == "axisymmetric" && d != 2)
       scene.fail("Geometry", "axisymmetric geometry needs Dimension = 2");
-    if (geometry == "axisymmetric" && !fem_mode)
-      scene.fail("Geometry", "axisymmetric SPH is not available yet (issue 3); use Mode = fem");
+    if (geometry == "axisymmetric" && !fem_mode && d == 2)
+      {
+        if (domain.lower_boundary.size() != 2 || domain.lower_boundary[0] != "axis")
+          scene.fail("Domain/Lower boundary", "axisymmetric SPH needs 'axis' on the lower x face");
+        if (domain.lower_corner.size() == 2 && domain.lower_corner[0] != 0.0)
+          scene.fail("Domain/Lower corner", "the axis of axisymmetric SPH is at x = 0");
+      }
+    for (unsigned int k = 0; k < domain.lower_boundary.size(); ++k)
+      if ((domain.lower_boundary[k] == "axis" && (k != 0 || geometry != "axisymmetric")) ||
+          (k < domain.upper_boundary.size() && domain.upper_boundary[k] == "axis"))
+        scene.fail("Domain/Lower boundary",
+                   "'axis' is the lower x face of an axisymmetric scene only");
     if (fem_mode && d != 2)
       scene.fail("Dimension", "Mode = fem is two-dimensional (plane strain or axisymmetric)");
     if (fem_mode)
@@ -617,11 +709,26 @@ namespace sphfem::app
             if (m.equation_of_state != "mie-gruneisen")
               scene.fail(p + "Strength", "strength needs Equation of state = mie-gruneisen");
             if (d == 3)
-              scene.fail(p + "Strength", "strength is available in 1D and 2D (plane strain)");
+              scene.fail(p + "Strength", "strength is available in 1D and 2D (plane strain, r-z)");
             positive(p + "Shear modulus", m.shear_modulus);
             if (m.strength == "elastic-perfectly-plastic")
               positive(p + "Yield stress", m.yield_stress);
+            if (m.strength == "johnson-cook")
+              {
+                positive(p + "Johnson-Cook A", m.jc_a);
+                positive(p + "Johnson-Cook m", m.jc_m);
+                positive(p + "Reference strain rate", m.reference_strain_rate);
+                if (!(m.melting_temperature > m.room_temperature))
+                  scene.fail(p + "Melting temperature", "must be above 'Room temperature'");
+              }
+            if (m.taylor_quinney > 1.0)
+              scene.fail(p + "Taylor-Quinney coefficient", "must be in [0, 1]");
           }
+        if (m.failure != "none" && (m.strength == "none" || m.strength == "elastic"))
+          scene.fail(p + "Failure", "failure needs a plastic strength model "
+                                    "(elastic-perfectly-plastic or johnson-cook)");
+        if (m.failure == "plastic-strain")
+          positive(p + "Failure strain", m.failure_strain);
         if (m.equation_of_state == "linear-elastic")
           {
             positive(p + "Young modulus", m.young_modulus);
@@ -700,7 +807,25 @@ namespace sphfem::app
                          "body '" + bodies[b].name + "' overlaps body '" + bodies[a].name + "'");
 
     const bool fem_reference = analysis.reference != "none" && analysis.reference != "riemann" &&
-                               analysis.reference != "noh" && analysis.reference != "plate-impact";
+                               analysis.reference != "noh" && analysis.reference != "plate-impact" &&
+                               analysis.reference != "penetration";
+    if (analysis.reference == "penetration")
+      {
+        if (d != 2)
+          scene.fail("Analysis/Reference", "penetration needs Dimension = 2");
+        for (const auto *entry : {&analysis.projectile, &analysis.target})
+          {
+            const unsigned int b = body_index(*entry);
+            if (b == static_cast<unsigned int>(-1) || bodies[b].shape != "box")
+              scene.fail(entry == &analysis.projectile ? "Analysis/Projectile" : "Analysis/Target",
+                         "penetration needs the name of a box body, got '" + *entry + "'");
+          }
+      }
+    for (const double t : output.picture_times)
+      if (t > time.end_time)
+        scene.fail("Output/Picture times", "a picture time is after 'Time/End time'");
+    if (!output.picture_times.empty() && (fem_mode || d != 2))
+      scene.fail("Output/Picture times", "pictures are drawn for 2D SPH scenes");
     if (analysis.reference == "plate-impact")
       for (const auto *entry : {&analysis.left_body, &analysis.right_body})
         {

@@ -41,6 +41,17 @@ namespace sphfem::app
     std::string strength          = "none";
     double      shear_modulus     = 0.0;
     double      yield_stress      = 0.0;
+    // Johnson-Cook flow stress (defaults: OFHC copper, DESIGN.md section 4)
+    double jc_a = 90e6, jc_b = 292e6, jc_n = 0.31, jc_c = 0.025, jc_m = 1.09;
+    double reference_strain_rate = 1.0;
+    double room_temperature      = 293.0;
+    double melting_temperature   = 1356.0;
+    double specific_heat         = 0.0;
+    double taylor_quinney        = 0.9;
+    // Failure
+    std::string failure        = "none";
+    double      failure_strain = 0.0;
+    std::vector<double> jc_fracture{0.54, 4.89, -3.03, 0.014, 1.12};
 
     void declare(base::ParameterRegistry &registry);
   };
@@ -105,6 +116,8 @@ namespace sphfem::app
     double snapshot_interval = 0.0;
     bool   write_snapshots   = true;
     double progress_interval = 5.0;
+    std::vector<double> picture_times;
+    std::string         picture_field = "density";
 
     void declare(base::ParameterRegistry &registry);
   };
@@ -120,6 +133,8 @@ namespace sphfem::app
     double       smoothing_factor = 1.2;
     double       cfl              = 0.3;
     double       density_change   = 0.05;
+    double       artificial_stress = 0.0;
+    double       artificial_stress_exponent = 4.0;
 
     void                  declare(base::ParameterRegistry &registry);
     sph::SchemeParameters to_scheme() const;
@@ -135,6 +150,8 @@ namespace sphfem::app
     std::string         body;
     std::string         gauge_points;
     double              pressure = 0.0;
+    std::string         projectile = "projectile";
+    std::string         target     = "plate";
 
     void declare(base::ParameterRegistry &registry);
   };
@@ -183,6 +200,9 @@ namespace sphfem::app
                            const BodyParameters &    body,
                            const MaterialParameters &material) const;
   };
+
+  /// The strength and failure model a material's entries describe.
+  materials::StrengthModel strength_model(const MaterialParameters &material);
 
   /// Splits at `separator`, dropping blank items.
   std::vector<std::string> split(const std::string &text, char separator);

@@ -7,7 +7,9 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -114,7 +116,8 @@ namespace sphfem::app
       base::PointField    rho{"density", 1, {}}, pres{"pressure", 1, {}}, e{"internal_energy", 1, {}},
         h{"smoothing_length", 1, {}}, m{"mass", 1, {}}, id{"id", 1, {}}, body{"body", 1, {}},
         vel{"velocity", 3, std::vector<double>(3 * n, 0.0)}, sxx{"deviator_xx", 1, {}},
-        eps{"plastic_strain", 1, {}};
+        eps{"plastic_strain", 1, {}}, vm{"von_mises", 1, {}}, temp{"temperature", 1, {}},
+        dmg{"damage", 1, {}}, fail{"failed", 1, {}};
       for (unsigned int i = 0; i < n; ++i)
         {
           for (unsigned int d = 0; d < dim; ++d)
@@ -131,8 +134,40 @@ namespace sphfem::app
           body.values.push_back(p.body[i]);
           sxx.values.push_back(p.deviator[i].xx);
           eps.values.push_back(p.plastic_strain[i]);
+          vm.values.push_back(p.deviator[i].von_mises());
+          temp.values.push_back(p.temperature[i]);
+          dmg.values.push_back(p.damage[i]);
+          fail.values.push_back(p.failed[i]);
         }
-      return base::vtu_points(xyz, {rho, pres, e, vel, h, m, id, body, sxx, eps});
+      return base::vtu_points(xyz, {rho, pres, e, vel, h, m, id, body, sxx, eps, vm, temp, dmg, fail});
+    }
+
+    /**
+     * Draws the pictures of a finished run with tools/render.py (Debian's python3-matplotlib)
+     * into OUT/pictures/; returns where they are, or why there are none (a missing renderer
+     * does not fail the run, but it is said on stderr and in the summary).
+     */
+    std::string render_pictures(const SceneParameters &    scene,
+                                const std::string &        out_dir,
+                                const std::vector<double> &times,
+                                const bool                 quiet)
+    {
+      std::ostringstream command, list;
+      for (unsigned int k = 0; k < times.size(); ++k)
+        list << (k ? "," : "") << std::setprecision(10) << times[k];
+      const std::string script = std::string(SPHFEM_SOURCE_DIR) + "/tools/render.py";
+      command << "/usr/bin/python3 '" << script << "' '" << out_dir << "' --field "
+              << scene.output.picture_field << " --times " << list.str()
+              << (scene.geometry == "axisymmetric" ? " --mirror" : "") << " --title '"
+              << scene.scene_name << "'" << (quiet ? " > /dev/null" : "");
+      const int status = std::system(command.str().c_str());
+      if (status != 0)
+        {
+          std::cerr << "sphfem: warning: the pictures were not drawn (" << command.str()
+                    << " exited with " << status << ")" << std::endl;
+          return "failed: tools/render.py exited with status " + std::to_string(status);
+        }
+      return out_dir + "/pictures";
     }
 
     template <int dim>
@@ -143,13 +178,16 @@ namespace sphfem::app
 
       // Particles from the bodies.
       const auto              eos = make_materials(scene);
+      const bool              axisymmetric = dim == 2 && scene.geometry == "axisymmetric";
       sph::ParticleData<dim>  particles;
       for (unsigned int b = 0; b < scene.bodies.size(); ++b)
         {
           const auto &       body     = scene.bodies[b];
           const unsigned int material = scene.material_index(body.material);
-          const double       mass     = body.density * std::pow(body.spacing, dim);
-          const double       e        = eos[material].internal_energy(body.density, body.pressure);
+          // Plane: mass per unit length/area; r-z: per radian, rho r spacing^2.
+          const double mass = body.density * std::pow(body.spacing, dim);
+          const double e    = eos[material].internal_energy(body.density, body.pressure);
+          const double room = scene.materials[material].room_temperature;
           sph::Vector<dim>   v;
           for (unsigned int d = 0; d < dim; ++d)
             v[d] = body.velocity[d];
@@ -158,31 +196,30 @@ namespace sphfem::app
               sph::Vector<dim> x;
               for (unsigned int d = 0; d < dim; ++d)
                 x[d] = point[d];
-              particles.add(x, v, mass, body.density, e, material, b);
+              particles.add(x, v, axisymmetric ? mass * x[0] : mass, body.density, e, material, b);
+              particles.temperature.back() = room;
             }
         }
 
       const sph::Domain<dim>  domain = make_domain<dim>(scene);
       std::vector<materials::StrengthModel> strength;
       for (const auto &m : scene.materials)
-        {
-          materials::StrengthModel model;
-          model.kind = m.strength == "elastic" ? materials::StrengthModel::Kind::elastic :
-                       m.strength == "elastic-perfectly-plastic" ?
-                                                 materials::StrengthModel::Kind::perfectly_plastic :
-                                                 materials::StrengthModel::Kind::none;
-          model.shear_modulus = m.shear_modulus;
-          model.yield_stress  = m.yield_stress;
-          strength.push_back(model);
-        }
-      sph::RiemannHydro<dim>  hydro(scene.scheme.to_scheme(), eos, domain, strength);
+        strength.push_back(strength_model(m));
+      sph::SchemeParameters scheme = scene.scheme.to_scheme();
+      scheme.axisymmetric          = axisymmetric;
+      sph::RiemannHydro<dim>  hydro(scheme, eos, domain, strength);
       sph::KickDriftKick<dim> integrator(hydro, domain);
       integrator.initialize(particles);
 
+      std::vector<double> picture_times = scene.output.picture_times;
+      std::sort(picture_times.begin(), picture_times.end());
+      auto next_picture = picture_times.begin();
       base::SnapshotSeries snapshots(out_dir, "particles");
       const bool           write = scene.output.write_snapshots;
-      if (write)
+      if (write || next_picture != picture_times.end())
         snapshots.write(0.0, snapshot_text(particles));
+      while (next_picture != picture_times.end() && *next_picture <= 0.0)
+        ++next_picture;
 
       const Totals<dim> initial    = totals(particles);
       const double      end_time   = scene.time.end_time;
@@ -206,11 +243,16 @@ namespace sphfem::app
             throw InstabilityError("stopped at step " + std::to_string(n_steps) + ", t = " +
                                    std::to_string(t) + ": 'Time/Max steps' reached (dt = " +
                                    std::to_string(step.dt) + ", set by " + step.reason + ")");
-          if (write && interval > 0.0 && t >= next_snapshot && t < end_time * (1.0 - 1e-12))
-            {
-              snapshots.write(t, snapshot_text(particles));
+          const bool before_end = t < end_time * (1.0 - 1e-12);
+          bool       snapshot   = write && interval > 0.0 && t >= next_snapshot && before_end;
+          if (write && interval > 0.0)
+            while (t >= next_snapshot)
               next_snapshot += interval;
-            }
+          // A picture time gets a snapshot of its own (the first step at or after it).
+          for (; next_picture != picture_times.end() && t >= *next_picture; ++next_picture)
+            snapshot = snapshot || before_end;
+          if (snapshot)
+            snapshots.write(t, snapshot_text(particles));
           const double since = std::chrono::duration<double>(clock::now() - last_print).count();
           if (!quiet && scene.output.progress_interval > 0 && since > scene.output.progress_interval)
             {
@@ -219,7 +261,7 @@ namespace sphfem::app
                         << "  dt = " << step.dt << " (" << step.reason << ")" << std::endl;
             }
         }
-      if (write)
+      if (write || !picture_times.empty())
         snapshots.write(t, snapshot_text(particles));
 
       const double      wall  = std::chrono::duration<double>(clock::now() - start).count();
@@ -240,8 +282,13 @@ namespace sphfem::app
       summary.set("particle_steps_per_s", double(particles.n_real) * n_steps / wall);
       summary.set("last_dt_reason", last_reason);
       summary.set("mass_error", std::abs(final.mass - initial.mass) / initial.mass);
+      // In r-z only the axial momentum is conserved; the axis images' axial impulse counts as
+      // error (it is the flux the discretisation lets through r = 0).
+      sph::Vector<dim> momentum_change = final.momentum - initial.momentum - integrator.wall_impulse();
+      if (axisymmetric)
+        momentum_change[0] = 0.0;
       summary.set("momentum_error",
-                  (final.momentum - initial.momentum - integrator.wall_impulse()).norm() /
+                  momentum_change.norm() /
                     std::max({initial.momentum_scale, final.momentum_scale, 1e-300}));
       summary.set("energy_error", std::abs(final.energy - initial.energy) / std::abs(initial.energy));
 
@@ -260,6 +307,23 @@ namespace sphfem::app
           profile.volume.push_back(particles.mass[i] / particles.density[i]);
         }
       analyse(scene, profile, t, summary);
+      if constexpr (dim == 2)
+        if (scene.analysis.reference == "penetration")
+          {
+            ParticleSample sample;
+            for (unsigned int i = 0; i < particles.n_real; ++i)
+              {
+                sample.r.push_back(particles.position[i][0]);
+                sample.z.push_back(particles.position[i][1]);
+                sample.v_r.push_back(particles.velocity[i][0]);
+                sample.v_z.push_back(particles.velocity[i][1]);
+                sample.mass.push_back(particles.mass[i]);
+                sample.body.push_back(particles.body[i]);
+              }
+            analyse_penetration(scene, sample, summary);
+          }
+      if (!picture_times.empty())
+        summary.set("pictures", render_pictures(scene, out_dir, picture_times, quiet));
       return summary;
     }
   } // namespace

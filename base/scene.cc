@@ -152,7 +152,14 @@ namespace sphfem::base
 
   std::string SceneFile::scene_name() const
   {
-    return std::filesystem::path(name).stem().string();
+    // cases/plane_wave/fem.prm is "plane_wave_fem": a file named after a mode takes its
+    // folder's name in front.
+    const std::filesystem::path path(name);
+    const std::string           stem   = path.stem().string();
+    const std::string           folder = path.parent_path().filename().string();
+    if ((stem == "sph" || stem == "fem" || stem == "hybrid") && !folder.empty() && folder != ".")
+      return folder + "_" + stem;
+    return stem;
   }
 
   std::vector<std::string> SceneFile::subsections_of(const std::string &path) const

@@ -89,7 +89,8 @@ namespace sphfem::base
     {
       return name;
     }
-    /// The scene's name: the file name without directory and extension.
+    /// The scene's name: the file name without directory and extension, with the folder's name
+    /// in front for a file named after a mode (cases/plane_wave/fem.prm: plane_wave_fem).
     std::string scene_name() const;
 
     /// Names of the subsections directly inside `path` ("" is the top level), in file order.

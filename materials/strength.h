@@ -122,7 +122,7 @@ namespace sphfem::materials
     }
   };
 
-  /// A material's strength model, as a scene chooses it.
+  /// A material's strength and failure model, as a scene chooses it.
   struct StrengthModel
   {
     enum class Kind
@@ -130,13 +130,32 @@ namespace sphfem::materials
       none,               ///< hydrodynamic: no deviatoric stress
       elastic,            ///< S from the Jaumann rate, no yield
       perfectly_plastic,  ///< elastic-perfectly-plastic, von Mises yield stress Y
+      johnson_cook,       ///< von Mises with the Johnson-Cook flow stress
     } kind = Kind::none;
-    double shear_modulus = 0.0; ///< G (Pa)
-    double yield_stress  = 0.0; ///< Y (Pa), perfectly_plastic
+    double      shear_modulus = 0.0; ///< G (Pa)
+    double      yield_stress  = 0.0; ///< Y (Pa), perfectly_plastic
+    JohnsonCook johnson_cook;        ///< the flow stress, johnson_cook
+
+    enum class Failure
+    {
+      none,           ///< never fails
+      plastic_strain, ///< fails when eps_p reaches failure_strain
+      johnson_cook,   ///< fails when the Johnson-Cook damage reaches 1
+    } failure = Failure::none;
+    double              failure_strain = 0.0; ///< plastic_strain
+    JohnsonCookFracture fracture;             ///< johnson_cook
+
+    /// Adiabatic heating: dT = taylor_quinney * (plastic work per volume) / (rho c_p).
+    double specific_heat  = 0.0; ///< c_p (J/(kg K)); 0: no heating
+    double taylor_quinney = 0.9; ///< fraction of the plastic work that heats
 
     bool has_strength() const
     {
       return kind != Kind::none;
+    }
+    bool is_plastic() const
+    {
+      return kind == Kind::perfectly_plastic || kind == Kind::johnson_cook;
     }
   };
 
@@ -195,5 +214,72 @@ namespace sphfem::materials
       }
     const double y = law.yield_stress(plastic_strain + d, strain_rate, temperature);
     return {trial.scaled(y / q), d, y, 0.5 * (y0 + y) * d};
+  }
+  /// Equivalent (von Mises) strain rate sqrt(2/3 D':D') of the 2D rate of deformation.
+  inline double equivalent_strain_rate(const double d_xx, const double d_yy, const double d_zz,
+                                       const double d_xy)
+  {
+    const double t = (d_xx + d_yy + d_zz) / 3.0;
+    const double a = d_xx - t, b = d_yy - t, c = d_zz - t;
+    return std::sqrt(2.0 / 3.0 * (a * a + b * b + c * c + 2.0 * d_xy * d_xy));
+  }
+
+  /// What one plastic correction of a material point changed.
+  struct PointUpdate
+  {
+    Deviator stress;                        ///< the corrected deviator
+    double   plastic_strain_increment = 0.0;
+    double   temperature_increment    = 0.0; ///< adiabatic heating (K)
+    double   damage_increment         = 0.0; ///< Johnson-Cook damage
+  };
+
+  /**
+   * The plastic correction of a trial deviator for the model: radial return (constant Y or
+   * Johnson-Cook at the point's plastic strain, strain rate and temperature), the adiabatic
+   * heating by the plastic work, and the Johnson-Cook damage increment d eps_p / eps_f at the
+   * triaxiality -p / sigma_eq. Elastic and hydrodynamic models return the trial unchanged.
+   */
+  inline PointUpdate plastic_correction(const StrengthModel &model, const Deviator &trial,
+                                        const double plastic_strain, const double strain_rate,
+                                        const double temperature, const double pressure,
+                                        const double density)
+  {
+    PointUpdate   u{trial};
+    ReturnMapping r;
+    if (model.kind == StrengthModel::Kind::perfectly_plastic)
+      r = radial_return(trial, model.yield_stress, model.shear_modulus);
+    else if (model.kind == StrengthModel::Kind::johnson_cook)
+      r = radial_return(trial, model.johnson_cook, model.shear_modulus, plastic_strain, strain_rate,
+                        temperature);
+    else
+      return u;
+    u.stress                   = r.stress;
+    u.plastic_strain_increment = r.plastic_strain_increment;
+    if (model.specific_heat > 0.0)
+      u.temperature_increment = model.taylor_quinney * r.plastic_work / (density * model.specific_heat);
+    if (model.failure == StrengthModel::Failure::johnson_cook && r.plastic_strain_increment > 0.0)
+      {
+        const double q           = std::max(r.stress.von_mises(), 1e-300);
+        const double homologous  = model.kind == StrengthModel::Kind::johnson_cook ?
+                                     model.johnson_cook.homologous(temperature) :
+                                     0.0;
+        const double eps_f       = model.fracture.failure_strain(-pressure / q, strain_rate, homologous);
+        u.damage_increment       = r.plastic_strain_increment / eps_f;
+      }
+    return u;
+  }
+
+  /// Whether a point with this plastic strain and damage has failed under the model.
+  inline bool has_failed(const StrengthModel &model, const double plastic_strain, const double damage)
+  {
+    switch (model.failure)
+      {
+        case StrengthModel::Failure::plastic_strain:
+          return plastic_strain >= model.failure_strain;
+        case StrengthModel::Failure::johnson_cook:
+          return damage >= 1.0;
+        default:
+          return false;
+      }
   }
 } // namespace sphfem::materials

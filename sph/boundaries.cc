@@ -13,6 +13,8 @@ namespace sphfem::sph
       return BoundaryType::wall;
     if (name == "periodic")
       return BoundaryType::periodic;
+    if (name == "axis")
+      return BoundaryType::axis;
     throw std::invalid_argument("unknown boundary type '" + name + "'");
   }
 
@@ -34,7 +36,7 @@ namespace sphfem::sph
   {
     for (unsigned int d = 0; d < dim; ++d)
       for (unsigned int s = 0; s < 2; ++s)
-        if (type[d][s] == BoundaryType::wall)
+        if (is_mirror(type[d][s]))
           return true;
     return false;
   }
@@ -55,9 +57,9 @@ namespace sphfem::sph
           {
             side[d]         = -1;
             const double xd = particles.position[i][d];
-            if (domain.type[d][0] == BoundaryType::wall && xd - domain.lower[d] < range)
+            if (is_mirror(domain.type[d][0]) && xd - domain.lower[d] < range)
               side[d] = 0;
-            else if (domain.type[d][1] == BoundaryType::wall && domain.upper[d] - xd < range)
+            else if (is_mirror(domain.type[d][1]) && domain.upper[d] - xd < range)
               side[d] = 1;
             if (side[d] >= 0)
               near_mask |= 1u << d;
@@ -77,7 +79,9 @@ namespace sphfem::sph
             if constexpr (dim >= 2)
               if (((mask & 1u) != 0) != ((mask & 2u) != 0))
                 particles.deviator[g].xy = -particles.deviator[g].xy;
-            ghost_images.push_back({i, mask});
+            const bool axis_only =
+              mask == 1u && side[0] == 0 && domain.type[0][0] == BoundaryType::axis;
+            ghost_images.push_back({i, mask, axis_only});
           }
       }
     return static_cast<unsigned int>(ghost_images.size());
@@ -114,12 +118,12 @@ namespace sphfem::sph
           double &     x     = particles.position[i][d];
           double &     v     = particles.velocity[i][d];
           const double v_old = v;
-          if (domain.type[d][0] == BoundaryType::wall && x < domain.lower[d])
+          if (is_mirror(domain.type[d][0]) && x < domain.lower[d])
             {
               x = 2.0 * domain.lower[d] - x;
               v = std::abs(v);
             }
-          else if (domain.type[d][1] == BoundaryType::wall && x > domain.upper[d])
+          else if (is_mirror(domain.type[d][1]) && x > domain.upper[d])
             {
               x = 2.0 * domain.upper[d] - x;
               v = -std::abs(v);

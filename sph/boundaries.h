@@ -6,7 +6,10 @@
  *  - wall:     a free-slip reflecting wall, modelled by mirror (ghost) particles: position and the
  *              normal velocity component are reflected, all scalars copied. The Riemann contact
  *              with a mirror image has U* = 0, so the wall does no work;
- *  - periodic: both faces of the direction; handled by the neighbour search's minimum image.
+ *  - periodic: both faces of the direction; handled by the neighbour search's minimum image;
+ *  - axis:     the symmetry axis r = 0 of the r-z geometry (lower x face at x = 0): mirrored like a
+ *              wall, so fields are extended across it with their symmetry (v_r, S_rz odd), but
+ *              it is not a wall: the pair forces of its images are not part of the wall force.
  */
 #include <sph/neighbour_search.h>
 #include <sph/particles.h>
@@ -21,8 +24,15 @@ namespace sphfem::sph
   {
     free,
     wall,
-    periodic
+    periodic,
+    axis
   };
+
+  /// Whether the face is modelled by mirror images (a wall or the axis).
+  inline bool is_mirror(const BoundaryType type)
+  {
+    return type == BoundaryType::wall || type == BoundaryType::axis;
+  }
 
   BoundaryType boundary_type_from_string(const std::string &name);
 
@@ -41,6 +51,7 @@ namespace sphfem::sph
   {
     unsigned int source;
     unsigned int mirror_mask; ///< bit d set: reflected across a wall normal to direction d
+    bool         axis_only;   ///< the image across the r-z axis alone (not a wall image)
   };
 
   template <int dim>

@@ -39,6 +39,9 @@ namespace sphfem::sph
     std::vector<double>      internal_energy; ///< specific, J/kg
     std::vector<materials::Deviator> deviator;  ///< deviatoric stress S (Pa), zero for fluids
     std::vector<double>      plastic_strain;    ///< equivalent plastic strain
+    std::vector<double>      temperature;       ///< K (strength models that soften with heat)
+    std::vector<double>      damage;            ///< Johnson-Cook damage D in [0, 1]
+    std::vector<unsigned char> failed;          ///< 1: failed (no deviatoric, no tensile stress)
     // Constants of each particle.
     std::vector<double>       mass;     ///< kg (per unit length/area in 1D/2D plane)
     std::vector<unsigned int> material; ///< index into the scene's material list
@@ -48,6 +51,8 @@ namespace sphfem::sph
     std::vector<double> smoothing_length; ///< h_i = eta (m_i / rho_i)^(1/dim)
     std::vector<double> pressure;
     std::vector<double> sound_speed;
+    /// Volume in the plane of the particles: m / rho (plane), m / (rho max(r, h/4)) in r-z.
+    std::vector<double> volume;
 
     unsigned int n_real = 0; ///< number of real (non-ghost) particles
 
@@ -73,11 +78,15 @@ namespace sphfem::sph
       internal_energy.push_back(e);
       deviator.emplace_back();
       plastic_strain.push_back(0.0);
+      temperature.push_back(0.0);
+      damage.push_back(0.0);
+      failed.push_back(0);
       material.push_back(material_id);
       body.push_back(body_id);
       smoothing_length.push_back(0.0);
       pressure.push_back(0.0);
       sound_speed.push_back(0.0);
+      volume.push_back(m / rho);
       n_real = size();
     }
 
@@ -91,12 +100,16 @@ namespace sphfem::sph
       internal_energy.push_back(internal_energy[source]);
       deviator.push_back(deviator[source]);
       plastic_strain.push_back(plastic_strain[source]);
+      temperature.push_back(temperature[source]);
+      damage.push_back(damage[source]);
+      failed.push_back(failed[source]);
       material.push_back(material[source]);
       body.push_back(body[source]);
       id.push_back(id[source]);
       smoothing_length.push_back(smoothing_length[source]);
       pressure.push_back(pressure[source]);
       sound_speed.push_back(sound_speed[source]);
+      volume.push_back(volume[source]);
       return size() - 1;
     }
 
@@ -114,6 +127,9 @@ namespace sphfem::sph
       sph::permute(internal_energy, order);
       sph::permute(deviator, order);
       sph::permute(plastic_strain, order);
+      sph::permute(temperature, order);
+      sph::permute(damage, order);
+      sph::permute(failed, order);
       sph::permute(mass, order);
       sph::permute(material, order);
       sph::permute(body, order);
@@ -121,6 +137,7 @@ namespace sphfem::sph
       sph::permute(smoothing_length, order);
       sph::permute(pressure, order);
       sph::permute(sound_speed, order);
+      sph::permute(volume, order);
     }
 
   private:
@@ -132,6 +149,9 @@ namespace sphfem::sph
       internal_energy.resize(n);
       deviator.resize(n);
       plastic_strain.resize(n);
+      temperature.resize(n);
+      damage.resize(n);
+      failed.resize(n);
       mass.resize(n);
       material.resize(n);
       body.resize(n);
@@ -139,6 +159,7 @@ namespace sphfem::sph
       smoothing_length.resize(n);
       pressure.resize(n);
       sound_speed.resize(n);
+      volume.resize(n);
     }
   };
 } // namespace sphfem::sph

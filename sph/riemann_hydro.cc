@@ -2,6 +2,7 @@
 #include <sph/riemann_contact.h>
 #include <sph/riemann_hydro.h>
 
+#include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
 
 #include <cmath>
@@ -12,14 +13,21 @@ namespace sphfem::sph
 {
   namespace
   {
-    /// e . S . e of the 2D-form deviator (xx, yy, zz, xy) for a unit vector e.
+    /// S e for the 2D-form deviator (xx, yy, zz, xy) and a unit vector e in the plane.
     template <int dim>
-    double normal_component(const materials::Deviator &s, const Vector<dim> &e)
+    Vector<dim> traction_of(const materials::Deviator &s, const Vector<dim> &e)
     {
+      Vector<dim> t;
       if constexpr (dim == 1)
-        return s.xx;
+        t[0] = s.xx * e[0];
       else
-        return e[0] * e[0] * s.xx + e[1] * e[1] * s.yy + 2.0 * e[0] * e[1] * s.xy;
+        {
+          t[0] = s.xx * e[0] + s.xy * e[1];
+          t[1] = s.xy * e[0] + s.yy * e[1];
+          if constexpr (dim == 3)
+            t[2] = s.zz * e[2];
+        }
+      return t;
     }
   } // namespace
 
@@ -46,10 +54,19 @@ namespace sphfem::sph
   void RiemannHydro<dim>::update_smoothing_lengths(ParticleData<dim> &particles) const
   {
     const double eta = parameters.smoothing_factor;
+    const bool   rz  = dim == 2 && parameters.axisymmetric;
     for (unsigned int i = 0; i < particles.n_real; ++i)
       {
-        const double volume = particles.mass[i] / particles.density[i];
-        double       dx;
+        double volume = particles.mass[i] / particles.density[i];
+        if (rz)
+          {
+            // A = m / (rho max(r, h/4)) with h = eta sqrt(A): the floor r_min solves
+            // r_min = eta sqrt(m / (rho r_min)) / 4.
+            const double r_min = std::cbrt(0.0625 * eta * eta * volume);
+            volume /= std::max(std::abs(particles.position[i][0]), r_min);
+          }
+        particles.volume[i] = volume;
+        double dx;
         if constexpr (dim == 1)
           dx = volume;
         else if constexpr (dim == 2)
@@ -68,6 +85,8 @@ namespace sphfem::sph
         const auto &eos          = materials[particles.material[i]];
         particles.pressure[i]    = eos.pressure(particles.density[i], particles.internal_energy[i]);
         particles.sound_speed[i] = eos.sound_speed(particles.density[i], particles.internal_energy[i]);
+        if (particles.failed[i])
+          particles.pressure[i] = std::max(particles.pressure[i], 0.0);
         const auto &s = strength[particles.material[i]];
         if (s.has_strength())
           particles.sound_speed[i] = std::sqrt(particles.sound_speed[i] * particles.sound_speed[i] +
@@ -103,11 +122,37 @@ namespace sphfem::sph
         }
     }
 
+    // Per-particle factors of the solid contact and of the tensile remedy (ghosts included).
+    if (any_strength)
+      {
+        shear_impedance.assign(n, 0.0);
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const auto &model = strength[particles.material[i]];
+            if (model.has_strength() && !particles.failed[i])
+              shear_impedance[i] = std::sqrt(particles.density[i] * model.shear_modulus);
+          }
+      }
+    if (parameters.artificial_stress > 0.0)
+      {
+        artificial.assign(n, 0.0);
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const auto & s  = particles.deviator[i];
+            const double p  = particles.pressure[i];
+            double       s1 = s.xx - p;
+            if constexpr (dim >= 2)
+              s1 = 0.5 * (s.xx + s.yy) - p + std::hypot(0.5 * (s.xx - s.yy), s.xy);
+            artificial[i] = parameters.artificial_stress * std::max(s1, 0.0);
+          }
+      }
+
     rates.force.assign(n, Vector<dim>());
     rates.work.assign(n, 0.0);
     rates.density_rate.assign(n, 0.0);
     rates.energy_rate.assign(n, 0.0);
     rates.wall_force = Vector<dim>();
+    rates.axis_force = Vector<dim>();
     if (any_strength)
       rates.velocity_gradient.assign(n, Matrix<dim>());
 
@@ -119,6 +164,40 @@ namespace sphfem::sph
     else
       compute_forces<false>(particles, rates);
 
+    // The velocity gradient of the Jaumann rate with the kernel correction L M^-1, so that a
+    // linear velocity field gives its exact gradient on any particle arrangement (the lattice
+    // sums are off by up to 1 % otherwise, which the deviator, a difference, doubles).
+    if (any_strength)
+      {
+        if (parameters.reconstruction != Reconstruction::second_order)
+          compute_moments(particles);
+        for (unsigned int i = 0; i < particles.n_real; ++i)
+          {
+            Matrix<dim> inv;
+            if (invert_moment(i, inv))
+              rates.velocity_gradient[i] = rates.velocity_gradient[i] * inv;
+          }
+      }
+
+    // r-z: the hoop force A (p - S_thth) e_r and the hoop terms of continuity and strain rate.
+    if constexpr (dim == 2)
+      if (parameters.axisymmetric)
+        {
+          if (any_strength)
+            rates.hoop_strain_rate.assign(particles.n_real, 0.0);
+          for (unsigned int i = 0; i < particles.n_real; ++i)
+            {
+              const double r_eff = std::max(std::abs(particles.position[i][0]),
+                                            0.25 * particles.smoothing_length[i]);
+              const double hoop  = particles.velocity[i][0] / r_eff;
+              rates.force[i][0] +=
+                particles.volume[i] * (particles.pressure[i] - particles.deviator[i].zz);
+              rates.density_rate[i] -= particles.density[i] * hoop;
+              if (any_strength)
+                rates.hoop_strain_rate[i] = hoop;
+            }
+        }
+
     for (unsigned int i = 0; i < particles.n_real; ++i)
       rates.energy_rate[i] =
         -(particles.velocity[i] * rates.force[i] - rates.work[i]) / particles.mass[i];
@@ -128,6 +207,36 @@ namespace sphfem::sph
     rates.work.resize(particles.n_real);
     rates.density_rate.resize(particles.n_real);
     rates.energy_rate.resize(particles.n_real);
+    if (any_strength)
+      rates.velocity_gradient.resize(particles.n_real);
+  }
+
+  template <int dim>
+  void RiemannHydro<dim>::compute_moments(const ParticleData<dim> &particles)
+  {
+    moment.assign(particles.size(), Matrix<dim>());
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      {
+        const unsigned int i = pairs[k].i, j = pairs[k].j;
+        const Matrix<dim>  ee =
+          dealii::outer_product(geometry[k].e, geometry[k].e) * (geometry[k].d * geometry[k].g);
+        moment[i] += particles.volume[j] * ee;
+        moment[j] += particles.volume[i] * ee;
+      }
+  }
+
+  template <int dim>
+  bool RiemannHydro<dim>::invert_moment(const unsigned int i, Matrix<dim> &inverse) const
+  {
+    const Matrix<dim> &m     = moment[i];
+    const double       trace = dealii::trace(m);
+    if (!(trace > 0.0))
+      return false;
+    if (std::abs(dealii::determinant(m)) > 1e-3 * std::pow(trace / dim, dim))
+      inverse = dealii::invert(m);
+    else
+      inverse = (dim / trace) * Matrix<dim>(dealii::unit_symmetric_tensor<dim>());
+    return true;
   }
 
   template <int dim>
@@ -136,7 +245,7 @@ namespace sphfem::sph
     const unsigned int n = particles.size();
     grad_p.assign(n, Vector<dim>());
     grad_v.assign(n, Matrix<dim>());
-    moment.assign(n, Matrix<dim>());
+    compute_moments(particles);
 
     const auto &v = particles.velocity;
     const auto &p = particles.pressure;
@@ -144,15 +253,11 @@ namespace sphfem::sph
       {
         const unsigned int i = pairs[k].i, j = pairs[k].j;
         const Vector<dim> &e  = geometry[k].e;
-        const double       d  = geometry[k].d;
         const double       g  = geometry[k].g;
         const Vector<dim>  gw = g * e; // grad_i W_ij = -grad_j W_ij
-        const double       vi = particles.mass[i] / particles.density[i];
-        const double       vj = particles.mass[j] / particles.density[j];
+        const double       vi = particles.volume[i];
+        const double       vj = particles.volume[j];
 
-        const Matrix<dim> ee = dealii::outer_product(e, e) * (d * g);
-        moment[i] += vj * ee;
-        moment[j] += vi * ee;
         const double dp = p[j] - p[i];
         grad_p[i] += (vj * dp) * gw;
         grad_p[j] += (vi * dp) * gw;
@@ -163,19 +268,11 @@ namespace sphfem::sph
 
     for (unsigned int i = 0; i < particles.n_real; ++i)
       {
-        const Matrix<dim> &m     = moment[i];
-        const double       trace = dealii::trace(m);
-        const double       det   = dealii::determinant(m);
-        if (trace > 0.0 && std::abs(det) > 1e-3 * std::pow(trace / dim, dim))
+        Matrix<dim> inv;
+        if (invert_moment(i, inv))
           {
-            const Matrix<dim> inv = dealii::invert(m);
-            grad_p[i]             = inv * grad_p[i];
-            grad_v[i]             = grad_v[i] * inv;
-          }
-        else if (trace > 0.0)
-          {
-            grad_p[i] *= dim / trace;
-            grad_v[i] *= dim / trace;
+            grad_p[i] = inv * grad_p[i];
+            grad_v[i] = grad_v[i] * inv;
           }
       }
     // Ghosts carry the mirrored gradients of their sources.
@@ -192,17 +289,23 @@ namespace sphfem::sph
   template <bool second_order>
   void RiemannHydro<dim>::compute_forces(const ParticleData<dim> &particles, Rates<dim> &rates) const
   {
+    const auto &x   = particles.position;
     const auto &v   = particles.velocity;
     const auto &p   = particles.pressure;
     const auto &c   = particles.sound_speed;
     const auto &rho = particles.density;
-    const auto &m   = particles.mass;
+    const auto &vol = particles.volume;
+    const auto &h   = particles.smoothing_length;
 
     const bool   shock_impedance = parameters.impedance == Impedance::shock;
     const bool   low_dissipation = parameters.dissipation == Dissipation::low;
     const bool   use_minmod      = parameters.limiter == Limiter::minmod;
+    const bool   rz              = dim == 2 && parameters.axisymmetric;
+    const bool   remedy          = parameters.artificial_stress > 0.0;
+    const double eta             = parameters.smoothing_factor;
     const double shock_switch    = parameters.shock_switch;
     const unsigned int n_real    = particles.n_real;
+    const auto &       images    = ghosts.images();
 
     for (std::size_t k = 0; k < pairs.size(); ++k)
       {
@@ -240,11 +343,17 @@ namespace sphfem::sph
           }
 
         // Solids: the normal stress -p + e.S.e meets at the contact, i.e. p - e.S.e plays the
-        // pressure's part (the deviator enters at first order).
+        // pressure's part (the deviator enters at first order); tau = S e - (e.S.e) e.
+        Vector<dim> tau_i, tau_j;
         if (any_strength)
           {
-            pl -= normal_component(particles.deviator[i], e);
-            pr -= normal_component(particles.deviator[j], e);
+            const Vector<dim> se_i = traction_of(particles.deviator[i], e);
+            const Vector<dim> se_j = traction_of(particles.deviator[j], e);
+            const double      sn_i = se_i * e, sn_j = se_j * e;
+            pl -= sn_i;
+            pr -= sn_j;
+            tau_i = se_i - sn_i * e;
+            tau_j = se_j - sn_j * e;
           }
 
         double          zi, zj;
@@ -263,28 +372,63 @@ namespace sphfem::sph
           }
         if (low_dissipation)
           star.pressure = low_dissipation_pressure(ul, pl, zi, ur, pr, zj, 0.5 * (c[i] + c[j]));
+        if (remedy)
+          {
+            const double h_ij = 0.5 * (h[i] + h[j]);
+            const double f    = CubicSpline<dim>::value(geometry[k].d, h_ij) /
+                             CubicSpline<dim>::value(h_ij / eta, h_ij);
+            star.pressure += (artificial[i] + artificial[j]) * std::pow(f, parameters.artificial_stress_exponent);
+          }
 
-        const double      f  = -2.0 * m[i] * m[j] * star.pressure * g / (rho[i] * rho[j]);
-        const Vector<dim> fe = f * e;
-        rates.force[i] += fe;
-        rates.force[j] -= fe;
-        // A pair of a real particle and a mirror image is a wall force.
-        if ((i < n_real) != (j < n_real))
-          rates.wall_force += (i < n_real) ? fe : -fe;
-        rates.work[i] += f * star.velocity;
-        rates.work[j] -= f * star.velocity;
-        rates.density_rate[i] += 2.0 * m[j] * (rho[i] / rho[j]) * (ui - star.velocity) * g;
-        rates.density_rate[j] += 2.0 * m[i] * (rho[j] / rho[i]) * (star.velocity - uj) * g;
+        // Different bodies, or a failed particle: compression only, no shear.
+        const bool unbonded = particles.body[i] != particles.body[j] || particles.failed[i] ||
+                              particles.failed[j];
+        if (unbonded && star.pressure < 0.0)
+          star.pressure = 0.0;
+
+        Vector<dim> traction = -star.pressure * e;
+        Vector<dim> v_star   = star.velocity * e;
         if (any_strength)
           {
-            // L_i = 2 sum_j (m_j / rho_j) (v*_ij - v_i) (x) e g, with v* = U* e + the mean
-            // tangential velocity: its trace is the continuity equation's divergence.
-            const Vector<dim> v_mean = 0.5 * (v[i] + v[j]);
-            const Vector<dim> v_star = star.velocity * e + (v_mean - (v_mean * e) * e);
-            const Matrix<dim> di     = outer_product(v_star - v[i], e);
-            const Matrix<dim> dj     = outer_product(v_star - v[j], e);
-            rates.velocity_gradient[i] += (2.0 * m[j] / rho[j] * g) * di;
-            rates.velocity_gradient[j] -= (2.0 * m[i] / rho[i] * g) * dj;
+            const Vector<dim> wi = v[i] - ui * e, wj = v[j] - uj * e;
+            const double      zsi = shear_impedance[i], zsj = shear_impedance[j];
+            if (!unbonded && zsi + zsj > 0.0)
+              {
+                const double inv = 1.0 / (zsi + zsj);
+                v_star += (zsi * wi + zsj * wj + tau_j - tau_i) * inv;
+                traction += (zsj * tau_i + zsi * tau_j + zsi * zsj * (wj - wi)) * inv;
+              }
+            else
+              v_star += 0.5 * (wi + wj);
+          }
+
+        double weight = 2.0 * vol[i] * vol[j] * g;
+        if (rz)
+          weight *= 0.5 * (x[i][0] + x[j][0]); // the contact radius r*, signed across the axis
+        const Vector<dim> f = weight * traction;
+        rates.force[i] += f;
+        rates.force[j] -= f;
+        // A pair of a real particle and a mirror image is a wall force (or the axis' force).
+        if ((i < n_real) != (j < n_real))
+          {
+            const unsigned int ghost = std::max(i, j);
+            const Vector<dim>  fr    = (i < n_real) ? f : -f;
+            if (images[ghost - n_real].axis_only)
+              rates.axis_force += fr;
+            else
+              rates.wall_force += fr;
+          }
+        const double power = f * v_star;
+        rates.work[i] += power;
+        rates.work[j] -= power;
+        rates.density_rate[i] += 2.0 * rho[i] * vol[j] * (ui - star.velocity) * g;
+        rates.density_rate[j] += 2.0 * rho[j] * vol[i] * (star.velocity - uj) * g;
+        if (any_strength)
+          {
+            // L_i = 2 sum_j V_j (v*_ij - v_i) (x) e g: its trace is the continuity equation's
+            // divergence.
+            rates.velocity_gradient[i] += (2.0 * vol[j] * g) * outer_product(v_star - v[i], e);
+            rates.velocity_gradient[j] -= (2.0 * vol[i] * g) * outer_product(v_star - v[j], e);
           }
       }
   }

@@ -20,6 +20,35 @@
  * particle's (kernel-corrected) gradients, limited against the pair difference (minmod or van
  * Leer); the continuity and energy equations keep the particle velocities, only (U*, p*) see the
  * reconstruction.
+ *
+ * Solids (DESIGN.md §3). The stress is sigma = -p I + S. The normal stress e.S.e - p meets the
+ * longitudinal impedance rho c_L in the normal Riemann problem; the tangential traction
+ * tau = S e - (e.S.e) e and the tangential velocity w = v - (v.e) e meet the shear impedance
+ * Z_s = rho c_s = sqrt(rho G) in the tangential one:
+ *
+ *   w*   = (Z_si w_i + Z_sj w_j + tau_j - tau_i) / (Z_si + Z_sj),
+ *   tau* = (Z_sj tau_i + Z_si tau_j + Z_si Z_sj (w_j - w_i)) / (Z_si + Z_sj).
+ *
+ * The pair force is f_ij = 2 V_i V_j g t*, t* = -p* e + tau* the contact traction, the work term
+ * Q_i = sum_j f_ij . v*, v* = U* e + w*, and the velocity gradient for the Jaumann rate is
+ * L_i = 2 sum_j V_j g (v* - v_i) (x) e (its trace is the continuity equation's divergence). A pair
+ * of different bodies, or with a failed particle, carries no tension and no shear (the bodies may
+ * separate and slide; they cannot interpenetrate, since compression is carried).
+ *
+ * Axisymmetric (r-z) geometry, x = r, y = z (DESIGN.md §5). A particle's mass is per radian,
+ * m = rho r A with A its area in the r-z plane; V_i = A_i = m_i / (rho_i max(r_i, h_i/4)). The
+ * momentum equation per radian is m dv/dt = div_rz(r sigma) - A sigma_thth e_r: the pair forces
+ * take the contact radius r* = (r_i + r_j)/2 as a factor, and a hoop force A_i (p_i - S_thth,i)
+ * acts along r. Continuity gains -rho v_r / max(r, h/4), the Jaumann rate the hoop strain rate
+ * d_thth = v_r / max(r, h/4). Mirror images across the axis extend the fields with their
+ * symmetry (v_r, S_rz odd; r sigma_rr odd through the signed r*), which makes the sums near the
+ * axis as accurate as inside. z-momentum is conserved except for the (small) flux the axis
+ * images carry, which the rates report as `axis_force`.
+ *
+ * Tensile instability remedy (Monaghan 2000; Gray, Monaghan & Swift 2001), off by default: an
+ * artificial pressure (R_i + R_j) (W(d, h)/W(h/eta, h))^n is added to p*, R_i = eps max(sigma_1, 0)
+ * with sigma_1 the largest principal stress, so that particles under tension repel at short
+ * range instead of clumping.
  */
 #include <materials/eos.h>
 #include <sph/boundaries.h>
@@ -63,6 +92,9 @@ namespace sphfem::sph
     double         smoothing_factor = 1.2; ///< eta in h = eta (m/rho)^(1/dim)
     double         cfl              = 0.3;
     double         density_change   = 0.05; ///< largest |drho/rho| allowed in one step
+    bool           axisymmetric     = false; ///< 2D r-z (x = r) instead of plane strain
+    double         artificial_stress = 0.0;  ///< eps of the tensile-instability remedy; 0: off
+    double         artificial_stress_exponent = 4.0; ///< n
   };
 
   template <int dim>
@@ -75,6 +107,10 @@ namespace sphfem::sph
     Vector<dim>              wall_force;   ///< total force of the walls (ghosts) on the particles
     /// L_i = d v / d x from the contact velocities (only with strength), for the Jaumann rate.
     std::vector<Matrix<dim>> velocity_gradient;
+    /// r-z: the hoop strain rate v_r / max(r, h/4) (only with strength).
+    std::vector<double> hoop_strain_rate;
+    /// r-z: the total force the axis images exert (its z part is the axis' momentum error).
+    Vector<dim> axis_force;
   };
 
   /// A proposed time step and the reason that set it (for the log).
@@ -105,12 +141,13 @@ namespace sphfem::sph
       return any_strength;
     }
 
-    /// h_i = eta (m_i / rho_i)^(1/dim) for the real particles.
+    /// V_i (m_i / rho_i, or in r-z m_i / (rho_i max(r_i, h_i / 4))) and h_i = eta V_i^(1/dim)
+    /// for the real particles.
     void update_smoothing_lengths(ParticleData<dim> &particles) const;
 
     /// Pressure and sound speed of the real particles from their EOS; for a material with
     /// strength the sound speed is the longitudinal c_L = sqrt(c_B^2 + 4 G / (3 rho)), which
-    /// sets the acoustic impedance and the time step.
+    /// sets the acoustic impedance and the time step. A failed particle's pressure is >= 0.
     void update_thermodynamics(ParticleData<dim> &particles) const;
 
     /**
@@ -148,6 +185,10 @@ namespace sphfem::sph
 
   private:
     void compute_gradients(const ParticleData<dim> &particles);
+    /// M_i = sum_j V_j g d e (x) e, the kernel-gradient moment (the identity for exact sums).
+    void compute_moments(const ParticleData<dim> &particles);
+    /// M_i^-1, or (dim / tr M) I where M is near singular; false where particle i is alone.
+    bool invert_moment(unsigned int i, Matrix<dim> &inverse) const;
     template <bool second_order>
     void compute_forces(const ParticleData<dim> &particles, Rates<dim> &rates) const;
 
@@ -172,5 +213,7 @@ namespace sphfem::sph
     std::vector<Vector<dim>>                grad_p;
     std::vector<Matrix<dim>>                grad_v; ///< grad_v[a][b] = d v_a / d x_b
     std::vector<Matrix<dim>>                moment; ///< kernel-gradient correction matrix
+    std::vector<double> artificial;     ///< R_i of the tensile-instability remedy
+    std::vector<double> shear_impedance; ///< Z_s,i = sqrt(rho_i G), 0 if fluid or failed
   };
 } // namespace sphfem::sph

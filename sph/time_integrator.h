@@ -92,6 +92,11 @@ namespace sphfem::sph
     {
       return impulse;
     }
+    /// r-z: the impulse of the axis images so far (its z part is a momentum error).
+    const Vector<dim> &axis_impulse() const
+    {
+      return impulse_axis;
+    }
 
   private:
     /// Sorts particles (and the rates that belong to them) into the order `order`.
@@ -106,6 +111,8 @@ namespace sphfem::sph
       sph::permute(rates.energy_rate, order);
       if (!rates.velocity_gradient.empty())
         sph::permute(rates.velocity_gradient, order);
+      if (!rates.hoop_strain_rate.empty())
+        sph::permute(rates.hoop_strain_rate, order);
     }
 
     static double pade(const double rho, const double rate, const double dt)
@@ -117,6 +124,7 @@ namespace sphfem::sph
     void kick(ParticleData<dim> &particles, const double dt)
     {
       impulse += dt * rates.wall_force;
+      impulse_axis += dt * rates.axis_force;
       for (unsigned int i = 0; i < particles.n_real; ++i)
         {
           const Vector<dim> v_old = particles.velocity[i];
@@ -130,13 +138,15 @@ namespace sphfem::sph
         advance_deviators(particles, dt);
     }
 
-    /// S += dt dS/dt with the Jaumann rate of the present velocity gradients (plane strain).
+    /// S += dt dS/dt with the Jaumann rate of the present velocity gradients (and, in r-z, the
+    /// hoop strain rate as the out-of-plane component).
     void advance_deviators(ParticleData<dim> &particles, const double dt)
     {
+      const bool rz = !rates.hoop_strain_rate.empty();
       for (unsigned int i = 0; i < particles.n_real; ++i)
         {
           const auto &model = hydro.strength_of(particles.material[i]);
-          if (!model.has_strength())
+          if (!model.has_strength() || particles.failed[i])
             continue;
           const Matrix<dim> &l = rates.velocity_gradient[i];
           materials::Deviator &s = particles.deviator[i];
@@ -144,7 +154,8 @@ namespace sphfem::sph
           if constexpr (dim == 1)
             rate = materials::jaumann_rate(s, l[0][0], 0.0, 0.0, 0.0, 0.0, model.shear_modulus);
           else
-            rate = materials::jaumann_rate(s, l[0][0], l[0][1], l[1][0], l[1][1], 0.0,
+            rate = materials::jaumann_rate(s, l[0][0], l[0][1], l[1][0], l[1][1],
+                                           rz ? rates.hoop_strain_rate[i] : 0.0,
                                            model.shear_modulus);
           s.xx += dt * rate.xx;
           s.yy += dt * rate.yy;
@@ -153,19 +164,45 @@ namespace sphfem::sph
         }
     }
 
-    /// Radial return onto the yield surface; `accumulate` adds the plastic strain (end of step).
+    /// The equivalent strain rate of particle i from its velocity gradient.
+    double strain_rate(const unsigned int i) const
+    {
+      const Matrix<dim> &l    = rates.velocity_gradient[i];
+      const double       hoop = rates.hoop_strain_rate.empty() ? 0.0 : rates.hoop_strain_rate[i];
+      if constexpr (dim == 1)
+        return materials::equivalent_strain_rate(l[0][0], 0.0, 0.0, 0.0);
+      else
+        return materials::equivalent_strain_rate(l[0][0], l[1][1], hoop, 0.5 * (l[0][1] + l[1][0]));
+    }
+
+    /**
+     * The plastic correction (radial return, Johnson-Cook with the particle's rate and
+     * temperature). At the end of a step (`accumulate`) it also adds the plastic strain, the
+     * adiabatic heating and the damage, and fails the particles that reach the failure limit:
+     * they keep no deviator (and carry no tension from then on).
+     */
     void return_map(ParticleData<dim> &particles, const bool accumulate)
     {
       for (unsigned int i = 0; i < particles.n_real; ++i)
         {
           const auto &model = hydro.strength_of(particles.material[i]);
-          if (model.kind != materials::StrengthModel::Kind::perfectly_plastic)
+          if (!model.is_plastic() || particles.failed[i])
             continue;
-          const auto r = materials::radial_return(particles.deviator[i], model.yield_stress,
-                                                  model.shear_modulus);
-          particles.deviator[i] = r.stress;
-          if (accumulate)
-            particles.plastic_strain[i] += r.plastic_strain_increment;
+          const auto u = materials::plastic_correction(model, particles.deviator[i],
+                                                       particles.plastic_strain[i], strain_rate(i),
+                                                       particles.temperature[i],
+                                                       particles.pressure[i], particles.density[i]);
+          particles.deviator[i] = u.stress;
+          if (!accumulate)
+            continue;
+          particles.plastic_strain[i] += u.plastic_strain_increment;
+          particles.temperature[i] += u.temperature_increment;
+          particles.damage[i] = std::min(particles.damage[i] + u.damage_increment, 1.0);
+          if (materials::has_failed(model, particles.plastic_strain[i], particles.damage[i]))
+            {
+              particles.failed[i]   = 1;
+              particles.deviator[i] = materials::Deviator();
+            }
         }
     }
 
@@ -175,7 +212,7 @@ namespace sphfem::sph
     std::vector<Vector<dim>> v_half;
     std::vector<double>      rho_half, e_half;
     std::vector<materials::Deviator> s_half;
-    Vector<dim>              impulse;
+    Vector<dim>              impulse, impulse_axis;
     unsigned int             n_steps = 0;
     /// Steps between reorderings of the particles by cell.
     static constexpr unsigned int reorder_interval = 25;

@@ -186,3 +186,48 @@ TEST(Jaumann, StretchingAndRigidRotation)
         }
     }
 }
+
+// The point update a particle or quadrature point makes at the end of a step: plastic strain,
+// adiabatic heating chi Y d eps_p / (rho c_p) and Johnson-Cook damage d eps_p / eps_f, by hand.
+TEST(PlasticCorrection, HeatingAndDamageOfOneStep)
+{
+  StrengthModel model;
+  model.kind           = StrengthModel::Kind::perfectly_plastic;
+  model.shear_modulus  = 80e9;
+  model.yield_stress   = 1e9;
+  model.specific_heat  = 477.0;
+  model.taylor_quinney = 0.9;
+  model.failure        = StrengthModel::Failure::johnson_cook;
+  model.fracture       = {0.05, 3.44, -2.12, 0.002, 0.61, 1.0};
+  const double   rho = 7900.0, pressure = 1e9;
+  const Deviator trial = uniaxial(1.6e9);
+  const auto     u     = plastic_correction(model, trial, 0.0, 1.0, 293.0, pressure, rho);
+  const double   d_eps = (1.6e9 - 1e9) / (3.0 * 80e9); // 2.5e-3
+  EXPECT_NEAR(u.plastic_strain_increment, d_eps, 1e-15);
+  EXPECT_NEAR(u.stress.von_mises(), 1e9, 1e-3);
+  EXPECT_NEAR(u.temperature_increment, 0.9 * 1e9 * d_eps / (rho * 477.0), 1e-12); // 0.597 K
+  // Triaxiality -p / sigma_eq = -1: eps_f = 0.05 + 3.44 exp(2.12) at rate* = 1, T* = 0.
+  const double eps_f = 0.05 + 3.44 * std::exp(2.12);
+  EXPECT_NEAR(u.damage_increment, d_eps / eps_f, 1e-15);
+  EXPECT_FALSE(has_failed(model, 0.5, 0.99));
+  EXPECT_TRUE(has_failed(model, 0.5, 1.0));
+  model.failure        = StrengthModel::Failure::plastic_strain;
+  model.failure_strain = 0.3;
+  EXPECT_FALSE(has_failed(model, 0.29, 5.0));
+  EXPECT_TRUE(has_failed(model, 0.3, 0.0));
+  // Elastic models leave the trial stress alone.
+  model.kind = StrengthModel::Kind::elastic;
+  const auto e = plastic_correction(model, trial, 0.0, 1.0, 293.0, pressure, rho);
+  EXPECT_NEAR(e.stress.von_mises(), 1.6e9, 1e-3);
+  EXPECT_NEAR(e.plastic_strain_increment, 0.0, 1e-300);
+}
+
+TEST(EquivalentStrainRate, UniaxialAndShear)
+{
+  // Incompressible uniaxial extension d = (1, -1/2, -1/2): equivalent rate 1.
+  EXPECT_NEAR(equivalent_strain_rate(1.0, -0.5, -0.5, 0.0), 1.0, 1e-15);
+  // Simple shear with d_xy = g / 2: sqrt(2/3 * 2 (g/2)^2) = g / sqrt(3).
+  EXPECT_NEAR(equivalent_strain_rate(0.0, 0.0, 0.0, 0.5), 1.0 / std::sqrt(3.0), 1e-15);
+  // A pure volume change has no deviatoric rate.
+  EXPECT_NEAR(equivalent_strain_rate(2.0, 2.0, 2.0, 0.0), 0.0, 1e-15);
+}

@@ -1,0 +1,130 @@
+// The founding paper's case, cases/paper_penetration/sph.prm (label: regression): steel on steel
+// at 720 m/s in r-z, hydrodynamic as the paper and with Johnson-Cook strength, and the hard
+// cases at 300 and 2000 m/s. There are no published numbers for the figures (the paper shows
+// pictures only), so the checks are the physics that must hold: energy conserved to 1 % (2 % for
+// the hard cases), no particle at r < 0, a mushroomed head and a raised lip without strength,
+// perforation at 720 m/s, none at 300 m/s with strength, and the pictures written.
+#include <app/scene_parameters.h>
+#include <app/sph_simulation.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+
+using namespace sphfem;
+
+namespace
+{
+  constexpr double projectile_radius = 2e-4, plate_thickness = 1e-4;
+
+  base::Summary run_paper_case(const std::vector<std::string> &overrides, const std::string &tag)
+  {
+    const auto params = app::SceneParameters::read(
+      std::string(SPHFEM_SOURCE_DIR) + "/cases/paper_penetration/sph.prm", overrides);
+    app::RunOptions options;
+    options.quiet            = true;
+    options.output_directory = testing::TempDir() + "penetration_" + tag;
+    std::filesystem::remove_all(options.output_directory);
+    return app::run_scene(params, options);
+  }
+
+  /// Width and height of a PNG file from its IHDR chunk (0, 0 if it is not a PNG).
+  std::pair<std::uint32_t, std::uint32_t> png_size(const std::string &file)
+  {
+    std::ifstream in(file, std::ios::binary);
+    unsigned char header[24] = {};
+    in.read(reinterpret_cast<char *>(header), 24);
+    if (!in || header[1] != 'P' || header[2] != 'N' || header[3] != 'G')
+      return {0, 0};
+    auto be32 = [&](const int k) {
+      return (std::uint32_t(header[k]) << 24) | (std::uint32_t(header[k + 1]) << 16) |
+             (std::uint32_t(header[k + 2]) << 8) | std::uint32_t(header[k + 3]);
+    };
+    return {be32(16), be32(20)};
+  }
+
+  void expect_sane_hard_case(const base::Summary &s)
+  {
+    EXPECT_NEAR(s.number("end_time"), 3e-6, 1e-12);
+    EXPECT_LE(s.number("energy_error"), 0.02);
+    EXPECT_LT(s.number("mass_error"), 1e-12);
+    EXPECT_GE(s.number("min_radius"), 0.0);
+  }
+} // namespace
+
+TEST(PaperPenetration, ShippedSceneHydrodynamicAsThePaper)
+{
+  const auto s = run_paper_case({}, "shipped");
+  EXPECT_NEAR(s.number("n_particles"), 1800, 0.5); // 40 x 20 + 10 x 100
+  EXPECT_LE(s.number("energy_error"), 0.01);
+  EXPECT_LT(s.number("mass_error"), 1e-12);
+  EXPECT_GE(s.number("min_radius"), 0.0);
+  EXPECT_NEAR(s.number("perforated"), 1.0, 1e-12);
+  // Perforation slows the projectile but it goes on.
+  EXPECT_GT(s.number("residual_velocity"), 0.0);
+  EXPECT_LT(s.number("residual_velocity"), 720.0);
+  // The mushroomed head, a hole wider than the projectile, the raised lip (Fig. 1).
+  EXPECT_GT(s.number("projectile_head_radius"), 2.5 * projectile_radius);
+  EXPECT_GT(s.number("hole_radius"), projectile_radius);
+  EXPECT_GT(s.number("crater_lip_height"), 0.5 * plate_thickness);
+  // Four frames and the sequence, 800 x 800 pixels each frame.
+  const std::string pictures = testing::TempDir() + "penetration_shipped/pictures/";
+  for (int k = 0; k < 4; ++k)
+    {
+      const auto size = png_size(pictures + "density_00" + std::to_string(k) + ".png");
+      EXPECT_EQ(size.first, 800u);
+      EXPECT_EQ(size.second, 800u);
+    }
+  EXPECT_GT(png_size(pictures + "density_sequence.png").first, 1000u);
+}
+
+TEST(PaperPenetration, JohnsonCookSteelPerforatesWithoutMushrooming)
+{
+  const auto s = run_paper_case(
+    {"Materials/steel/Strength=johnson-cook", "Output/Picture times=", "Output/Write snapshots=false"},
+    "johnson_cook");
+  EXPECT_LE(s.number("energy_error"), 0.01);
+  EXPECT_NEAR(s.number("perforated"), 1.0, 1e-12);
+  EXPECT_GT(s.number("residual_velocity"), 0.0);
+  EXPECT_LT(s.number("residual_velocity"), 720.0);
+  // A 4340 projectile mushrooms far less than the hydrodynamic one (measured 1.25x against
+  // 3.3x the initial radius).
+  EXPECT_LT(s.number("projectile_head_radius"), 1.5 * projectile_radius);
+}
+
+TEST(PaperPenetrationHardCases, At300MetresPerSecondWithStrengthNoPerforation)
+{
+  const auto s = run_paper_case({"Bodies/projectile/Velocity=0, -300", "Materials/steel/Strength=johnson-cook",
+                                 "Output/Picture times=", "Output/Write snapshots=false"},
+                                "300_jc");
+  expect_sane_hard_case(s);
+  EXPECT_NEAR(s.number("perforated"), 0.0, 1e-12);
+  EXPECT_NEAR(s.number("hole_radius"), 0.0, 1e-12);
+}
+
+TEST(PaperPenetrationHardCases, At300MetresPerSecondHydrodynamic)
+{
+  expect_sane_hard_case(run_paper_case({"Bodies/projectile/Velocity=0, -300", "Output/Picture times=",
+                                        "Output/Write snapshots=false"},
+                                       "300_hydro"));
+}
+
+TEST(PaperPenetrationHardCases, At2000MetresPerSecondHydrodynamic)
+{
+  const auto s = run_paper_case({"Bodies/projectile/Velocity=0, -2000", "Output/Picture times=",
+                                 "Output/Write snapshots=false"},
+                                "2000_hydro");
+  expect_sane_hard_case(s);
+  EXPECT_NEAR(s.number("perforated"), 1.0, 1e-12);
+}
+
+TEST(PaperPenetrationHardCases, At2000MetresPerSecondWithStrength)
+{
+  const auto s = run_paper_case({"Bodies/projectile/Velocity=0, -2000", "Materials/steel/Strength=johnson-cook",
+                                 "Output/Picture times=", "Output/Write snapshots=false"},
+                                "2000_jc");
+  expect_sane_hard_case(s);
+  EXPECT_NEAR(s.number("perforated"), 1.0, 1e-12);
+}

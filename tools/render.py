@@ -1,0 +1,203 @@
+#!/usr/bin/python3
+"""Pictures of sphfem particle snapshots: PNG frames coloured by a field, with a colour bar,
+the time stamp and a length scale; and the frames side by side in one sequence picture.
+
+    tools/render.py OUTDIR [--field density] [--times t1,t2,...] [--mirror] [--size 800x800]
+                           [--title TEXT]
+
+OUTDIR is a run's output folder (it holds particles.pvd and the particles_NNNNN.vtu files the
+run wrote). For each requested time the snapshot nearest to it is drawn; without --times every
+snapshot is. --mirror draws the r-z half-plane reflected about the axis as well (the full
+section, as the founding paper's Fig. 1). Output: OUTDIR/pictures/FIELD_NNN.png (one per time,
+WIDTHxHEIGHT pixels) and OUTDIR/pictures/FIELD_sequence.png.
+
+Uses Debian's python3-matplotlib (Agg, no display needed) and the standard library only.
+"""
+import argparse
+import math
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import EllipseCollection  # noqa: E402
+
+LABELS = {
+    "density": ("density", "kg/m$^3$"),
+    "pressure": ("pressure", "GPa"),
+    "speed": ("speed", "m/s"),
+    "von_mises": ("von Mises stress", "GPa"),
+    "plastic_strain": ("equivalent plastic strain", "-"),
+    "temperature": ("temperature", "K"),
+    "damage": ("damage", "-"),
+    "body": ("body", "-"),
+}
+
+
+def read_pvd(path):
+    """(time, file) pairs of a PVD collection, in time order."""
+    root = ET.parse(path).getroot()
+    out = []
+    for d in root.iter("DataSet"):
+        out.append((float(d.get("timestep")), os.path.join(os.path.dirname(path), d.get("file"))))
+    return sorted(out)
+
+
+def read_vtu(path):
+    """Points (x, y) and the point fields of one of sphfem's ASCII VTU snapshots."""
+    root = ET.parse(path).getroot()
+    piece = root.find("UnstructuredGrid/Piece")
+    values = [float(v) for v in piece.find("Points/DataArray").text.split()]
+    x, y = values[0::3], values[1::3]
+    fields = {}
+    for arr in piece.find("PointData").findall("DataArray"):
+        data = [float(v) for v in arr.text.split()]
+        n = int(arr.get("NumberOfComponents", "1"))
+        fields[arr.get("Name")] = data if n == 1 else [data[k::n] for k in range(n)]
+    return x, y, fields
+
+
+def field_values(fields, name):
+    if name == "speed":
+        v = fields["velocity"]
+        return [math.hypot(a, b) for a, b in zip(v[0], v[1])]
+    values = fields[name]
+    if name in ("pressure", "von_mises"):
+        return [a * 1e-9 for a in values]
+    return values
+
+
+def nice_length(span):
+    """A round length near a fifth of span, and its label."""
+    target = span / 5.0
+    exponent = math.floor(math.log10(target))
+    for m in (5, 2, 1):
+        if m * 10**exponent <= target:
+            length = m * 10**exponent
+            break
+    if length >= 1e-3:
+        return length, "%g mm" % (length * 1e3)
+    return length, "%g $\\mu$m" % (length * 1e6)
+
+
+def draw(ax, snapshot, field, limits, mirror, vmin, vmax):
+    x, y, fields = read_vtu(snapshot[1])
+    c = field_values(fields, field)
+    # Disc diameter: the particle spacing in the plane, sqrt of the area m / (rho r) in r-z or
+    # m / rho in the plane, estimated from the smoothing length h = eta dx (eta unknown here:
+    # 1.5 is the shipped value near the axis); the discs only need to touch.
+    d = [h / 1.5 for h in fields["smoothing_length"]]
+    xs, ys, cs, ds = list(x), list(y), list(c), list(d)
+    if mirror:
+        xs += [-a for a in x]
+        ys += list(y)
+        cs += list(c)
+        ds += list(d)
+    coll = EllipseCollection(ds, ds, [0.0] * len(ds), units="xy", offsets=list(zip(xs, ys)),
+                             offset_transform=ax.transData, cmap="viridis")
+    coll.set_array(cs)
+    coll.set_clim(vmin, vmax)
+    ax.add_collection(coll)
+    ax.set_xlim(limits[0], limits[1])
+    ax.set_ylim(limits[2], limits[3])
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title("t = %.3g $\\mu$s" % (snapshot[0] * 1e6), fontsize=11)
+    # Length scale in the lower left corner.
+    length, label = nice_length(limits[1] - limits[0])
+    x0 = limits[0] + 0.05 * (limits[1] - limits[0])
+    y0 = limits[2] + 0.05 * (limits[3] - limits[2])
+    ax.plot([x0, x0 + length], [y0, y0], color="black", linewidth=3)
+    ax.text(x0 + 0.5 * length, y0 + 0.02 * (limits[3] - limits[2]), label, ha="center",
+            va="bottom", fontsize=9)
+    return coll
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("outdir")
+    parser.add_argument("--field", default="density", choices=sorted(LABELS))
+    parser.add_argument("--times", default="", help="comma-separated times (s)")
+    parser.add_argument("--mirror", action="store_true", help="reflect about x = 0 (r-z)")
+    parser.add_argument("--size", default="800x800", help="WIDTHxHEIGHT of a frame (pixels)")
+    parser.add_argument("--title", default="")
+    args = parser.parse_args(argv)
+
+    pvd = os.path.join(args.outdir, "particles.pvd")
+    if not os.path.exists(pvd):
+        sys.exit("render.py: %s: no particles.pvd (was the run written with snapshots?)" % args.outdir)
+    series = read_pvd(pvd)
+    if args.times:
+        wanted = [float(t) for t in args.times.split(",") if t.strip()]
+        chosen = [min(series, key=lambda s, t=t: abs(s[0] - t)) for t in wanted]
+    else:
+        chosen = series
+    width, height = (int(v) for v in args.size.lower().split("x"))
+
+    # One view and one colour range for all frames: the bounding box of every chosen snapshot,
+    # clipped to 5x the first one's extent (spray far away is left out of the picture).
+    data = [read_vtu(s[1]) for s in chosen]
+    x0, y0, _ = data[0]
+    span0 = max(max(x0) - min(x0), max(y0) - min(y0))
+    cx, cy = 0.5 * (max(x0) + min(x0)), 0.5 * (max(y0) + min(y0))
+    lo_x, hi_x, lo_y, hi_y = [], [], [], []
+    for x, y, _ in data:
+        lo_x.append(max(min(x), cx - 2.5 * span0))
+        hi_x.append(min(max(x), cx + 2.5 * span0))
+        lo_y.append(max(min(y), cy - 2.5 * span0))
+        hi_y.append(min(max(y), cy + 2.5 * span0))
+    xmin, xmax, ymin, ymax = min(lo_x), max(hi_x), min(lo_y), max(hi_y)
+    if args.mirror:
+        xmax = max(xmax, -xmin)
+        xmin = -xmax
+    pad = 0.05 * max(xmax - xmin, ymax - ymin)
+    limits = (xmin - pad, xmax + pad, ymin - pad, ymax + pad)
+    values = [v for _, _, f in data for v in field_values(f, args.field)]
+    vmin, vmax = min(values), max(values)
+    if args.field == "density":  # the interesting range: around the reference density
+        vals = sorted(values)
+        vmin, vmax = vals[int(0.01 * (len(vals) - 1))], vals[int(0.99 * (len(vals) - 1))]
+    if vmax <= vmin:
+        vmax = vmin + 1.0
+
+    folder = os.path.join(args.outdir, "pictures")
+    os.makedirs(folder, exist_ok=True)
+    name, unit = LABELS[args.field]
+    dpi = 100
+    written = []
+    for k, snapshot in enumerate(chosen):
+        fig, ax = plt.subplots(figsize=(width / dpi, height / dpi), dpi=dpi, layout="constrained")
+        coll = draw(ax, snapshot, args.field, limits, args.mirror, vmin, vmax)
+        fig.colorbar(coll, ax=ax, fraction=0.046, pad=0.04, label="%s (%s)" % (name, unit))
+        if args.title:
+            fig.suptitle(args.title, fontsize=12)
+        path = os.path.join(folder, "%s_%03d.png" % (args.field, k))
+        fig.savefig(path, dpi=dpi)
+        plt.close(fig)
+        written.append(path)
+
+    n = len(chosen)
+    aspect = (limits[3] - limits[2]) / (limits[1] - limits[0])
+    panel = 3.2
+    fig, axes = plt.subplots(1, n, figsize=(panel * n + 1.2, min(max(panel * aspect, 1.2), 8.0) + 0.9),
+                             dpi=dpi, squeeze=False, layout="constrained")
+    for ax, snapshot in zip(axes[0], chosen):
+        coll = draw(ax, snapshot, args.field, limits, args.mirror, vmin, vmax)
+    fig.colorbar(coll, ax=list(axes[0]), fraction=0.02, pad=0.01, shrink=0.9,
+                 label="%s (%s)" % (name, unit))
+    if args.title:
+        fig.suptitle(args.title, fontsize=12)
+    path = os.path.join(folder, "%s_sequence.png" % args.field)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    written.append(path)
+    for p in written:
+        print(p)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
