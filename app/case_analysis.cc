@@ -272,6 +272,16 @@ namespace sphfem::app
     const bool open       = n_plate > 0 && hole > spacing;
     const bool perforated = open && (tip - z_back) * direction > 0.0;
     summary.set("plate_particles_remaining", static_cast<double>(n_remaining));
+    // The bodies never interpenetrate: the closest projectile-plate pair, in plate spacings.
+    double closest2 = 1e300;
+    for (unsigned int i = 0; i < sample.r.size(); ++i)
+      if (sample.body[i] == projectile)
+        for (const unsigned int j : plate)
+          {
+            const double dr = sample.r[i] - sample.r[j], dz = sample.z[i] - sample.z[j];
+            closest2        = std::min(closest2, dr * dr + dz * dz);
+          }
+    summary.set("closest_approach", std::sqrt(closest2) / spacing);
     summary.set("residual_velocity", mass > 0.0 ? momentum / mass : 0.0);
     summary.set("impact_velocity", std::abs(v0));
     summary.set("projectile_head_radius", head_radius);

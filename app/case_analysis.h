@@ -22,7 +22,9 @@
  *   - `crater_lip_height`: how far the remaining plate's highest particle has risen above the
  *     original impact face (the raised lip);
  *   - `perforated`: 1 if the hole is open and the projectile's tip is beyond the back face;
- *   - `min_radius`: the smallest r of any particle (never < 0: the axis reflects).
+ *   - `min_radius`: the smallest r of any particle (never < 0: the axis reflects);
+ *   - `closest_approach`: the smallest projectile-plate particle distance, in plate spacings
+ *     (the bodies touch in compression only and must not interpenetrate).
  */
 #include <app/scene_parameters.h>
 #include <base/output.h>

@@ -291,6 +291,19 @@ namespace sphfem::app
                   momentum_change.norm() /
                     std::max({initial.momentum_scale, final.momentum_scale, 1e-300}));
       summary.set("energy_error", std::abs(final.energy - initial.energy) / std::abs(initial.energy));
+      if (hydro.has_strength())
+        {
+          double n_failed = 0, max_plastic_strain = 0, max_temperature = 0;
+          for (unsigned int i = 0; i < particles.n_real; ++i)
+            {
+              n_failed += particles.failed[i];
+              max_plastic_strain = std::max(max_plastic_strain, particles.plastic_strain[i]);
+              max_temperature    = std::max(max_temperature, particles.temperature[i]);
+            }
+          summary.set("n_failed", n_failed);
+          summary.set("max_plastic_strain", max_plastic_strain);
+          summary.set("max_temperature", max_temperature);
+        }
 
       Profile profile;
       double  max_spacing = 0;

@@ -73,6 +73,18 @@ CASES = [
          variants=[("fem Q1", ["FEM/Degree=1"]), ("fem Q2", ["FEM/Degree=2"])],
          spacing=["Bodies/cylinder/Spacing"], label="1/h",
          levels={"quick": [250, 500, 1000, 2000], "full": [250, 500, 1000, 2000, 4000]}),
+    # The founding paper's case has no reference numbers: its figures are compared with the
+    # finest pure-SPH run of the same variant ("reference" resolution, run first).
+    dict(name="paper_penetration", title="Paper penetration, r-z (residual velocity vs finest)",
+         scene="cases/paper_penetration/sph.prm", error="residual_velocity",
+         error_label="residual_velocity vs finest",
+         extra=["hole_radius", "projectile_head_radius", "energy_error"],
+         variants=[("sph 2nd/shock, hydrodynamic", []),
+                   ("sph 2nd/shock, johnson-cook", ["Materials/steel/Strength=johnson-cook"])],
+         spacing=["Bodies/plate/Spacing", "Bodies/projectile/Spacing"], label="1/dx",
+         fixed=["Output/Picture times="],
+         reference={"quick": 160000, "full": 200000},
+         levels={"quick": [50000, 80000, 100000], "full": [50000, 80000, 100000, 160000]}),
 ]
 
 
@@ -115,20 +127,35 @@ def main():
             if level not in case["levels"]:
                 continue
             for label, overrides in case["variants"]:
-                for n in case["levels"][level]:
+                reference = None
+                resolutions = list(case["levels"][level])
+                if "reference" in case:
+                    resolutions = [case["reference"][level]] + resolutions
+                for n in resolutions:
                     if case.get("skip") and case["skip"](label, n):
                         continue
                     spacing = ["%s=%.10g" % (entry, 1.0 / n) for entry in case["spacing"]]
                     s = run_case(args.binary, case["scene"],
                                  case.get("fixed", []) + overrides + spacing,
                                  os.path.join(tmp, "run"))
+                    if "reference" in case:
+                        # Figures against the finest run: relative differences.
+                        if reference is None:
+                            reference = dict(s)
+                        for key in [case["error"]] + case["extra"]:
+                            if key != "energy_error":
+                                s[key] = abs(s[key] - reference[key]) / abs(reference[key])
                     size = s.get("n_particles", s.get("n_dofs"))
                     rate = s.get("particle_steps_per_s", s.get("dof_steps_per_s_per_core"))
+                    is_reference = "reference" in case and n == case["reference"][level] and \
+                        reference is not None and s[case["error"]] == 0.0
                     row = dict(case=case["name"], title=case["title"], mode=s["mode"],
-                               variant=label, resolution="%s = %d" % (case["label"], n),
+                               variant=label,
+                               resolution="%s = %d%s" % (case["label"], n,
+                                                         " (reference)" if is_reference else ""),
                                size=size, unit="particles" if "n_particles" in s else "DoFs",
                                steps=s["n_steps"], error=s[case["error"]],
-                               error_name=case["error"],
+                               error_name=case.get("error_label", case["error"]),
                                extra=", ".join("%s %.3g" % (k, s[k]) for k in case["extra"]),
                                wall=s["wall_time_s"], rate=rate)
                     rows.append(row)
@@ -167,7 +194,7 @@ def main():
                 ax.loglog([p[0] for p in points], [p[1] for p in points], "o-", label=label)
         ax.set_title(case["title"])
         ax.set_xlabel("wall time (s, one core)")
-        ax.set_ylabel(case["error"])
+        ax.set_ylabel(case.get("error_label", case["error"]))
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     for k in range(len(cases), lines_of_panels * columns):

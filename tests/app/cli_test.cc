@@ -258,3 +258,31 @@ TEST(CommandLine, BadFemInputIsOneLineWithExitStatus2)
   expect_input_error("set Dimension = 1", "set Dimension = 1\nset Geometry = axisymmetric",
                      "sph_axisymmetric", "Geometry", "axisymmetric geometry needs Dimension = 2");
 }
+
+// The solid and r-z entries, on the paper's penetration scene.
+TEST(CommandLine, BadSolidInputIsOneLineWithExitStatus2)
+{
+  std::ifstream     in(std::string(SPHFEM_SOURCE_DIR) + "/cases/paper_penetration/sph.prm");
+  const std::string base((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(base.empty());
+  expect_input_error("set Lower boundary = axis, free", "set Lower boundary = wall, free", "rz_no_axis",
+                     "Domain/Lower boundary", "axisymmetric SPH needs 'axis' on the lower x face", base);
+  expect_input_error("set Geometry  = axisymmetric", "", "axis_in_plane", "Domain/Lower boundary",
+                     "'axis' is the lower x face of an axisymmetric scene only", base);
+  expect_input_error("set Failure                = none", "set Failure                = plastic-strain",
+                     "failure_without_plasticity", "Materials/steel/Failure",
+                     "failure needs a plastic strength model .*", base);
+  expect_input_error("set Strength               = none", "set Strength               = johnson-cook",
+                     "jc_melting", "Materials/steel/Melting temperature",
+                     "must be above 'Room temperature'",
+                     base.substr(0, base.find("set Melting temperature    = 1793")) +
+                       "set Melting temperature    = 200" +
+                       base.substr(base.find("set Melting temperature    = 1793") + 33));
+  expect_input_error("set End time = 3e-6", "set End time = 1e-6", "picture_after_end",
+                     "Output/Picture times", "a picture time is after 'Time/End time'", base);
+  expect_input_error("set Picture field     = density", "set Picture field     = densty",
+                     "picture_field_typo", "Output/Picture field", "'densty' is not .*", base);
+  expect_input_error("set Projectile = projectile", "set Projectile = projectil", "projectile_typo",
+                     "Analysis/Projectile", "penetration needs the name of a box body, got 'projectil'",
+                     base);
+}

@@ -69,6 +69,7 @@ TEST(PaperPenetration, ShippedSceneHydrodynamicAsThePaper)
   EXPECT_GT(s.number("projectile_head_radius"), 2.5 * projectile_radius);
   EXPECT_GT(s.number("hole_radius"), projectile_radius);
   EXPECT_GT(s.number("crater_lip_height"), 0.5 * plate_thickness);
+  EXPECT_GT(s.number("closest_approach"), 0.25); // no interpenetration
   // Four frames and the sequence, 800 x 800 pixels each frame.
   const std::string pictures = testing::TempDir() + "penetration_shipped/pictures/";
   for (int k = 0; k < 4; ++k)
@@ -89,9 +90,25 @@ TEST(PaperPenetration, JohnsonCookSteelPerforatesWithoutMushrooming)
   EXPECT_NEAR(s.number("perforated"), 1.0, 1e-12);
   EXPECT_GT(s.number("residual_velocity"), 0.0);
   EXPECT_LT(s.number("residual_velocity"), 720.0);
+  EXPECT_GT(s.number("closest_approach"), 0.25);
+  EXPECT_GT(s.number("max_plastic_strain"), 1.0); // the plug's shear band
+  EXPECT_GT(s.number("max_temperature"), 400.0);  // adiabatic heating there
+  EXPECT_NEAR(s.number("n_failed"), 0.0, 1e-12);  // no failure model in this variant
   // A 4340 projectile mushrooms far less than the hydrodynamic one (measured 1.25x against
   // 3.3x the initial radius).
   EXPECT_LT(s.number("projectile_head_radius"), 1.5 * projectile_radius);
+}
+
+// Johnson-Cook fracture: particles fail in the plug's shear band and the plug comes out.
+TEST(PaperPenetration, JohnsonCookFracture)
+{
+  const auto s = run_paper_case({"Materials/steel/Strength=johnson-cook", "Materials/steel/Failure=johnson-cook",
+                                 "Output/Picture times=", "Output/Write snapshots=false"},
+                                "johnson_cook_fracture");
+  EXPECT_LE(s.number("energy_error"), 0.01);
+  EXPECT_GT(s.number("n_failed"), 10.0);
+  EXPECT_NEAR(s.number("perforated"), 1.0, 1e-12);
+  EXPECT_GT(s.number("closest_approach"), 0.25);
 }
 
 TEST(PaperPenetrationHardCases, At300MetresPerSecondWithStrengthNoPerforation)
