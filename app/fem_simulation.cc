@@ -1,11 +1,13 @@
 #include <app/fem_analysis.h>
 #include <app/fem_simulation.h>
+#include <app/run_management.h>
 #include <app/sph_simulation.h>
 #include <fem/elastodynamics.h>
 
 #include <deal.II/base/mpi.h>
 
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -116,8 +118,9 @@ namespace sphfem::app
     if (write)
       solver->write_snapshot(dir, "fem");
     double       next_snapshot = interval, max_energy = 0.0, worst_balance = 0.0;
-    auto         last_print    = clock::now();
     const auto   loop_start    = clock::now();
+    SignalGuard  signals;
+    Progress     progress(talk ? scene.output.progress_interval : 0.0, 0.0, end_time);
     while (solver->time() < end_time * (1.0 - 1e-12))
       {
         const double dt = std::min(stable.dt, end_time - solver->time());
@@ -149,15 +152,26 @@ namespace sphfem::app
             solver->write_snapshot(dir, "fem");
             next_snapshot += interval;
           }
-        const double since = std::chrono::duration<double>(clock::now() - last_print).count();
-        if (talk && scene.output.progress_interval > 0 && since > scene.output.progress_interval)
+        // SIGINT / SIGTERM on any rank stops all of them after this step, with a final snapshot.
+        int signal = signals.caught();
+        if (solver->n_ranks() > 1)
+          signal = dealii::Utilities::MPI::max(signal, MPI_COMM_WORLD);
+        if (signal != 0)
           {
-            last_print = clock::now();
-            std::cout << "  t = " << std::setprecision(6) << solver->time() << "  step "
-                      << solver->n_steps() << "  dt = " << dt << "  energy balance "
-                      << e.balance() / std::max(max_energy, 1e-300) << std::endl;
+            progress.finish();
+            solver->write_snapshot(dir, "fem");
+            throw InterruptedError(std::string("stopped by ") +
+                                     (signal == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
+                                     std::to_string(solver->time()) + ", step " +
+                                     std::to_string(solver->n_steps()) + "; final snapshot in " +
+                                     dir + "/fem.pvd (FEM runs cannot be restarted yet)",
+                                   signal);
           }
+        if (progress.due())
+          progress.show(solver->time(), solver->n_steps(), {dt, stable.reason},
+                        std::abs(e.balance()) / std::max(max_energy, 1e-300));
       }
+    progress.finish();
     const double loop_wall = std::chrono::duration<double>(clock::now() - loop_start).count();
     if (write)
       solver->write_snapshot(dir, "fem");

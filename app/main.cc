@@ -1,11 +1,12 @@
 /**
  * sphfem: Riemann-SPH (and, later, deal.II FEM and the hybrid) for high-velocity impact.
  *
- *   sphfem SCENE.prm [--output DIR] [--set "Subsection/entry=value"]... [--help]
+ *   sphfem SCENE.prm [--output DIR] [--set "Subsection/entry=value"]... [--restart FILE] [--help]
  *   sphfem --print-parameters
  *
  * Exit status: 0 success, 2 bad input (one line FILE:LINE: ENTRY: reason on stderr), 3 the run
- * went unstable (diagnosis on stderr; the last good snapshot is kept, no summary.json).
+ * went unstable (diagnosis on stderr; the snapshots and checkpoints written so far are kept, no
+ * summary.json), 130 / 143 stopped by SIGINT / SIGTERM after writing a checkpoint.
  */
 #include <app/scene_parameters.h>
 #include <app/sph_simulation.h>
@@ -22,11 +23,16 @@ namespace
 {
   const char *usage =
     "usage: sphfem SCENE.prm [--output DIR] [--set \"Subsection/entry=value\"]... [--quiet]\n"
+    "                        [--restart CHECKPOINT.h5] [--inject-nan STEP]\n"
     "       sphfem --print-parameters      (a complete default scene, every entry documented)\n"
     "       sphfem --help\n"
     "Runs the scene and writes used_parameters.prm, git_revision.txt, particles.pvd + .vtu\n"
-    "snapshots and summary.json to DIR (default output/<scene name>).\n"
-    "Exit status: 0 done, 2 bad input, 3 the run went unstable.\n";
+    "snapshots, history.csv, HDF5 checkpoints and summary.json to DIR (default\n"
+    "output/<scene name>). --restart continues an SPH run from one of its checkpoints (same\n"
+    "scene; End time and Output entries may differ). --inject-nan puts a NaN into the state\n"
+    "after STEP (to see the instability guard at work).\n"
+    "Exit status: 0 done, 2 bad input, 3 the run went unstable, 130/143 stopped by\n"
+    "SIGINT/SIGTERM (a checkpoint is written first).\n";
 }
 
 int main(int argc, char **argv)
@@ -55,7 +61,8 @@ int main(int argc, char **argv)
           app::SceneParameters::print_defaults(std::cout);
           return 0;
         }
-      if ((arg == "--output" || arg == "--set") && k + 1 >= argc)
+      if ((arg == "--output" || arg == "--set" || arg == "--restart" || arg == "--inject-nan") &&
+          k + 1 >= argc)
         {
           std::cerr << "sphfem: " << arg << " needs a value\n" << usage;
           return 2;
@@ -66,6 +73,19 @@ int main(int argc, char **argv)
         overrides.push_back(argv[++k]);
       else if (arg == "--quiet")
         options.quiet = true;
+      else if (arg == "--restart")
+        options.restart_file = argv[++k];
+      else if (arg == "--inject-nan")
+        {
+          const std::string value = argv[++k];
+          if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos ||
+              std::stoul(value) == 0)
+            {
+              std::cerr << "sphfem: --inject-nan needs a step number >= 1, got '" << value << "'\n";
+              return 2;
+            }
+          options.inject_nan_step = std::stoul(value);
+        }
       else if (!arg.empty() && arg[0] == '-')
         {
           std::cerr << "sphfem: unknown option " << arg << "\n" << usage;
@@ -89,6 +109,12 @@ int main(int argc, char **argv)
   try
     {
       const app::SceneParameters scene = app::SceneParameters::read(scene_file, overrides);
+      if (!options.restart_file.empty() && scene.mode != "sph")
+        {
+          std::cerr << "sphfem: --restart continues SPH runs (Mode = sph); FEM restart is not "
+                       "available yet\n";
+          return 2;
+        }
       if (!mpi && scene.mode == "fem")
         mpi.emplace(argc, argv, 1);
       if (!root)
@@ -113,6 +139,11 @@ int main(int argc, char **argv)
     {
       std::cerr << "sphfem: " << e.what() << std::endl;
       return 3;
+    }
+  catch (const app::InterruptedError &e)
+    {
+      std::cerr << "sphfem: " << e.what() << std::endl;
+      return 128 + e.signal;
     }
   catch (const std::exception &e)
     {

@@ -235,6 +235,15 @@ namespace sphfem::app
           "The field that colours the pictures: density, pressure, speed, von_mises, "
           "plastic_strain, temperature, damage or body.",
           Selection("density|pressure|speed|von_mises|plastic_strain|temperature|damage|body"));
+    r.add("Checkpoint interval", checkpoint_interval,
+          "SPH: simulated time between HDF5 checkpoints checkpoint_NNNNN.h5 (s), >= 0; a run "
+          "continues from one with 'sphfem SCENE --restart FILE'. 0: only the final state "
+          "(checkpoint_final.h5) and the one SIGINT / SIGTERM write.",
+          non_negative);
+    r.add("History every", history_every,
+          "SPH: steps between the rows of history.csv (time, energies, energy error, each "
+          "body's mean velocity) (-), >= 1.",
+          Integer(1));
   }
 
   void SchemeEntries::declare(base::ParameterRegistry &r)

@@ -118,6 +118,8 @@ namespace sphfem::app
     double progress_interval = 5.0;
     std::vector<double> picture_times;
     std::string         picture_field = "density";
+    double              checkpoint_interval = 0.0;
+    unsigned int        history_every       = 10;
 
     void declare(base::ParameterRegistry &registry);
   };

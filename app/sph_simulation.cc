@@ -1,6 +1,8 @@
 #include <app/bodies.h>
 #include <app/case_analysis.h>
 #include <app/fem_simulation.h>
+#include <app/sph_checkpoint.h>
+#include <app/run_management.h>
 #include <app/sph_simulation.h>
 #include <sph/riemann_hydro.h>
 #include <sph/time_integrator.h>
@@ -12,6 +14,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -67,6 +70,80 @@ namespace sphfem::app
         }
       return t;
     }
+
+    /**
+     * history.csv: one row every 'Output/History every' steps: time, step, kinetic, internal
+     * and total energy, the energy error, and each body's mean (mass-weighted) velocity. Kept in
+     * memory and written atomically by flush(); after a restart the rows up to the checkpoint's
+     * step are kept and the rest is the continued run's.
+     */
+    template <int dim>
+    class History
+    {
+    public:
+      History(const std::string &file, const SceneParameters &scene, const unsigned int from_step,
+              const bool restarted)
+        : file(file)
+        , n_bodies(scene.bodies.size())
+      {
+        std::ostringstream h;
+        h << "time,step,kinetic_energy,internal_energy,total_energy,energy_error";
+        for (const auto &b : scene.bodies)
+          for (unsigned int d = 0; d < dim; ++d)
+            h << ",velocity_" << b.name << "_" << "xyz"[d];
+        header = h.str();
+        if (!restarted)
+          return;
+        std::ifstream in(file);
+        std::string   line;
+        std::getline(in, line); // the header
+        while (std::getline(in, line))
+          {
+            const auto comma = line.find(',');
+            if (comma != std::string::npos &&
+                std::stoul(line.substr(comma + 1, line.find(',', comma + 1) - comma - 1)) <= from_step)
+              rows.push_back(line);
+          }
+      }
+
+      void add(const double t, const unsigned int step, const sph::ParticleData<dim> &p,
+               const double initial_energy)
+      {
+        double                        kinetic = 0, internal = 0;
+        std::vector<double>           mass(n_bodies, 0.0);
+        std::vector<sph::Vector<dim>> momentum(n_bodies);
+        for (unsigned int i = 0; i < p.n_real; ++i)
+          {
+            kinetic += 0.5 * p.mass[i] * p.velocity[i].norm_square();
+            internal += p.mass[i] * p.internal_energy[i];
+            mass[p.body[i]] += p.mass[i];
+            momentum[p.body[i]] += p.mass[i] * p.velocity[i];
+          }
+        std::ostringstream row;
+        row << std::setprecision(12) << t << "," << step << "," << kinetic << "," << internal << ","
+            << kinetic + internal << ","
+            << std::abs(kinetic + internal - initial_energy) / std::abs(initial_energy);
+        for (unsigned int b = 0; b < n_bodies; ++b)
+          for (unsigned int d = 0; d < dim; ++d)
+            row << "," << (mass[b] > 0.0 ? momentum[b][d] / mass[b] : 0.0);
+        if (!rows.empty() && rows.back().rfind(row.str().substr(0, row.str().find(',', row.str().find(',') + 1)), 0) == 0)
+          return; // the same step twice (the last row of a run)
+        rows.push_back(row.str());
+      }
+
+      void flush() const
+      {
+        std::string text = header + "\n";
+        for (const auto &r : rows)
+          text += r + "\n";
+        base::write_file_atomically(file, text);
+      }
+
+    private:
+      std::string              file, header;
+      unsigned int             n_bodies;
+      std::vector<std::string> rows;
+    };
 
     /// Stops the run with a diagnosis if the state is not physical.
     template <int dim>
@@ -171,8 +248,10 @@ namespace sphfem::app
     }
 
     template <int dim>
-    base::Summary run_sph(const SceneParameters &scene, const std::string &out_dir, const bool quiet)
+    base::Summary run_sph(const SceneParameters &scene, const std::string &out_dir,
+                          const RunOptions &options)
     {
+      const bool quiet = options.quiet;
       using clock      = std::chrono::steady_clock;
       const auto start = clock::now();
 
@@ -209,60 +288,144 @@ namespace sphfem::app
       scheme.axisymmetric          = axisymmetric;
       sph::RiemannHydro<dim>  hydro(scheme, eos, domain, strength);
       sph::KickDriftKick<dim> integrator(hydro, domain);
-      integrator.initialize(particles);
 
       std::vector<double> picture_times = scene.output.picture_times;
       std::sort(picture_times.begin(), picture_times.end());
-      auto next_picture = picture_times.begin();
       base::SnapshotSeries snapshots(out_dir, "particles");
-      const bool           write = scene.output.write_snapshots;
-      if (write || next_picture != picture_times.end())
-        snapshots.write(0.0, snapshot_text(particles));
-      while (next_picture != picture_times.end() && *next_picture <= 0.0)
-        ++next_picture;
+      const bool           write    = scene.output.write_snapshots;
+      const double         end_time = scene.time.end_time;
+      const double         interval = scene.output.snapshot_interval;
+      RunState<dim>        run;
+      if (options.restart_file.empty())
+        {
+          integrator.initialize(particles);
+          const Totals<dim> initial  = totals(particles);
+          run.initial_mass           = initial.mass;
+          run.initial_energy         = initial.energy;
+          run.initial_momentum       = initial.momentum;
+          run.initial_momentum_scale = initial.momentum_scale;
+          run.next_snapshot          = interval;
+          run.next_checkpoint        = scene.output.checkpoint_interval;
+          if (write || !picture_times.empty())
+            snapshots.write(0.0, snapshot_text(particles));
+          while (run.n_pictures_done < picture_times.size() &&
+                 picture_times[run.n_pictures_done] <= 0.0)
+            ++run.n_pictures_done;
+        }
+      else
+        {
+          Checkpoint<dim> c = read_checkpoint<dim>(options.restart_file);
+          const std::string difference = scene_difference(c.used_parameters, scene.used_parameters);
+          if (!difference.empty())
+            throw base::InputError(options.restart_file + ": the checkpoint was written for another "
+                                   "scene (first difference: '" + difference + "')");
+          if (c.particles.n_real != particles.n_real)
+            throw base::InputError(options.restart_file + ": the checkpoint has " +
+                                   std::to_string(c.particles.n_real) + " particles, the scene " +
+                                   std::to_string(particles.n_real));
+          particles = std::move(c.particles);
+          integrator.restore(c.integrator);
+          run = c.run;
+          snapshots.resume(run.snapshot_times);
+          if (!quiet)
+            std::cout << "sphfem: continuing from " << options.restart_file << " at t = " << run.time
+                      << ", step " << run.n_steps << std::endl;
+        }
 
-      const Totals<dim> initial    = totals(particles);
-      const double      end_time   = scene.time.end_time;
-      const double      interval   = scene.output.snapshot_interval;
-      double            t          = 0.0, next_snapshot = interval;
-      unsigned int      n_steps    = 0;
-      std::string       last_reason;
-      auto              last_print = clock::now();
+      // Run management: checkpoints, the history file, signals, the progress line.
+      auto checkpoint = [&](const std::string &name) {
+        Checkpoint<dim> c{run, particles, integrator.state(), scene.used_parameters};
+        c.run.snapshot_times = snapshots.times();
+        const std::string file = out_dir + "/" + name;
+        write_checkpoint(file, c);
+        ++run.n_checkpoints;
+        return file;
+      };
+      std::string last_checkpoint;
+      History<dim> history(out_dir + "/history.csv", scene, run.n_steps, !options.restart_file.empty());
+      if (options.restart_file.empty())
+        history.add(run.time, run.n_steps, particles, run.initial_energy);
+      SignalGuard  signals;
+      Progress     progress(quiet ? 0.0 : scene.output.progress_interval, run.time, end_time);
+      std::string  last_reason;
 
-      while (t < end_time * (1.0 - 1e-12))
+      while (run.time < end_time * (1.0 - 1e-12))
         {
           sph::TimeStep step = integrator.stable_time_step(particles);
-          if (t + step.dt >= end_time)
-            step = {end_time - t, "end time"};
+          if (run.time + step.dt >= end_time)
+            step = {end_time - run.time, "end time"};
           integrator.step(particles, step.dt);
-          t += step.dt;
-          ++n_steps;
+          run.time += step.dt;
+          ++run.n_steps;
           last_reason = step.reason;
-          check_state(particles, scene, domain, t, n_steps);
-          if (n_steps >= scene.time.max_steps)
-            throw InstabilityError("stopped at step " + std::to_string(n_steps) + ", t = " +
-                                   std::to_string(t) + ": 'Time/Max steps' reached (dt = " +
-                                   std::to_string(step.dt) + ", set by " + step.reason + ")");
-          const bool before_end = t < end_time * (1.0 - 1e-12);
-          bool       snapshot   = write && interval > 0.0 && t >= next_snapshot && before_end;
+          if (options.inject_nan_step == run.n_steps)
+            particles.density[particles.n_real / 2] = std::nan("");
+          try
+            {
+              check_state(particles, scene, domain, run.time, run.n_steps);
+              if (run.n_steps >= scene.time.max_steps)
+                throw InstabilityError("stopped at step " + std::to_string(run.n_steps) + ", t = " +
+                                       std::to_string(run.time) + ": 'Time/Max steps' reached (dt = " +
+                                       std::to_string(step.dt) + ", set by " + step.reason + ")");
+            }
+          catch (const InstabilityError &e)
+            {
+              throw InstabilityError(std::string(e.what()) +
+                                     (last_checkpoint.empty() ? "; no checkpoint was written" :
+                                                                "; last good checkpoint " +
+                                                                  last_checkpoint));
+            }
+          const bool before_end = run.time < end_time * (1.0 - 1e-12);
+          bool       snapshot   = write && interval > 0.0 && run.time >= run.next_snapshot && before_end;
           if (write && interval > 0.0)
-            while (t >= next_snapshot)
-              next_snapshot += interval;
+            while (run.time >= run.next_snapshot)
+              run.next_snapshot += interval;
           // A picture time gets a snapshot of its own (the first step at or after it).
-          for (; next_picture != picture_times.end() && t >= *next_picture; ++next_picture)
+          for (; run.n_pictures_done < picture_times.size() &&
+                 run.time >= picture_times[run.n_pictures_done];
+               ++run.n_pictures_done)
             snapshot = snapshot || before_end;
           if (snapshot)
-            snapshots.write(t, snapshot_text(particles));
-          const double since = std::chrono::duration<double>(clock::now() - last_print).count();
-          if (!quiet && scene.output.progress_interval > 0 && since > scene.output.progress_interval)
+            snapshots.write(run.time, snapshot_text(particles));
+          if (run.n_steps % scene.output.history_every == 0)
+            history.add(run.time, run.n_steps, particles, run.initial_energy);
+          const double ci = scene.output.checkpoint_interval;
+          if (ci > 0.0 && run.time >= run.next_checkpoint && before_end)
             {
-              last_print = clock::now();
-              std::cout << "  t = " << std::setprecision(6) << t << "  step " << n_steps
-                        << "  dt = " << step.dt << " (" << step.reason << ")" << std::endl;
+              while (run.time >= run.next_checkpoint)
+                run.next_checkpoint += ci;
+              std::ostringstream name;
+              name << "checkpoint_" << std::setw(5) << std::setfill('0') << run.n_checkpoints << ".h5";
+              last_checkpoint = checkpoint(name.str());
             }
+          if (signals.caught())
+            {
+              history.flush();
+              const std::string file = checkpoint("checkpoint_interrupted.h5");
+              throw InterruptedError("stopped by " + std::string(signals.name()) + " at t = " +
+                                       std::to_string(run.time) + ", step " +
+                                       std::to_string(run.n_steps) + "; checkpoint " + file +
+                                       " (continue with --restart " + file + ")",
+                                     signals.caught());
+            }
+          if (progress.due())
+            progress.show(run.time, run.n_steps, step,
+                          std::abs(totals(particles).energy - run.initial_energy) /
+                            std::abs(run.initial_energy));
         }
+      progress.finish();
+      history.add(run.time, run.n_steps, particles, run.initial_energy);
+      history.flush();
       if (write || !picture_times.empty())
-        snapshots.write(t, snapshot_text(particles));
+        snapshots.write(run.time, snapshot_text(particles));
+      checkpoint("checkpoint_final.h5");
+      const double       t       = run.time;
+      const unsigned int n_steps = run.n_steps;
+      Totals<dim>        initial;
+      initial.mass           = run.initial_mass;
+      initial.energy         = run.initial_energy;
+      initial.momentum       = run.initial_momentum;
+      initial.momentum_scale = run.initial_momentum_scale;
 
       const double      wall  = std::chrono::duration<double>(clock::now() - start).count();
       const Totals<dim> final = totals(particles);
@@ -274,6 +437,8 @@ namespace sphfem::app
       summary.set("scheme", scene.scheme.describe());
       summary.set("git_revision", base::git_revision());
       summary.set("end_time", t);
+      summary.set("state_checksum", state_checksum(particles));
+      summary.set("restarted_from", options.restart_file);
       summary.set("wall_time_s", wall);
       summary.set("n_steps", n_steps);
       summary.set("n_particles", particles.n_real);
@@ -369,13 +534,13 @@ namespace sphfem::app
       switch (scene.dimension)
         {
           case 1:
-            summary = run_sph<1>(scene, dir, options.quiet);
+            summary = run_sph<1>(scene, dir, options);
             break;
           case 2:
-            summary = run_sph<2>(scene, dir, options.quiet);
+            summary = run_sph<2>(scene, dir, options);
             break;
           default:
-            summary = run_sph<3>(scene, dir, options.quiet);
+            summary = run_sph<3>(scene, dir, options);
         }
     summary.set("output_directory", dir);
     if (root)

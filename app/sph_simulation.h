@@ -19,10 +19,23 @@ namespace sphfem::app
     using std::runtime_error::runtime_error;
   };
 
+  /// The run was stopped by SIGINT or SIGTERM after writing a checkpoint. Exit status 128 + signal.
+  class InterruptedError : public std::runtime_error
+  {
+  public:
+    InterruptedError(const std::string &what, const int signal)
+      : std::runtime_error(what)
+      , signal(signal)
+    {}
+    int signal;
+  };
+
   struct RunOptions
   {
-    std::string output_directory; ///< empty: output/<scene name>
-    bool        quiet = false;    ///< no progress lines (tests)
+    std::string  output_directory; ///< empty: output/<scene name>
+    bool         quiet = false;    ///< no progress lines (tests)
+    std::string  restart_file;     ///< continue from this checkpoint (SPH)
+    unsigned int inject_nan_step = 0; ///< testing the guard: a NaN density after this step; 0: off
   };
 
   /// Runs the scene in its mode and dimension; returns the summary it also wrote to disk.

@@ -142,6 +142,25 @@ namespace sphfem::base
     , base_name(base_name)
   {}
 
+  std::vector<double> SnapshotSeries::times() const
+  {
+    std::vector<double> t;
+    for (const auto &e : entries)
+      t.push_back(e.first);
+    return t;
+  }
+
+  void SnapshotSeries::resume(const std::vector<double> &times)
+  {
+    entries.clear();
+    for (unsigned int k = 0; k < times.size(); ++k)
+      {
+        std::ostringstream file;
+        file << base_name << "_" << std::setw(5) << std::setfill('0') << k << ".vtu";
+        entries.emplace_back(times[k], file.str());
+      }
+  }
+
   std::string SnapshotSeries::write(const double t, const std::string &vtu_text)
   {
     std::ostringstream file;

@@ -54,6 +54,10 @@ namespace sphfem::base
     {
       return static_cast<unsigned int>(entries.size());
     }
+    /// The times written so far (a checkpoint keeps them to continue the series).
+    std::vector<double> times() const;
+    /// Continues a series whose files for `times` exist already (after a restart).
+    void resume(const std::vector<double> &times);
 
   private:
     std::string                                 directory, base_name;

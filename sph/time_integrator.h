@@ -43,8 +43,6 @@ namespace sphfem::sph
     void step(ParticleData<dim> &particles, const double dt)
     {
       const unsigned int n = particles.n_real;
-      if (n_steps++ % reorder_interval == 0)
-        reorder(particles, hydro.cell_order(n));
       kick(particles, 0.5 * dt);
       for (unsigned int i = 0; i < n; ++i)
         particles.position[i] += dt * particles.velocity[i];
@@ -80,6 +78,31 @@ namespace sphfem::sph
         return_map(particles, true);
       hydro.update_smoothing_lengths(particles);
       hydro.update_thermodynamics(particles);
+      // Every few steps the particles (and their rates) are sorted by the cells of this step's
+      // neighbour search, which keeps neighbours close in memory. Done here, at the end of the
+      // step, the state between steps is complete: particles, rates, impulses and the count.
+      if (++n_steps % reorder_interval == 0)
+        reorder(particles, hydro.cell_order(n));
+    }
+
+    /// What the integrator carries between steps besides the particles (for a restart).
+    struct State
+    {
+      Rates<dim>   rates;
+      Vector<dim>  wall_impulse, axis_impulse;
+      unsigned int n_steps = 0;
+    };
+    State state() const
+    {
+      return {rates, impulse, impulse_axis, n_steps};
+    }
+    /// Continues from a saved state (instead of initialize()).
+    void restore(const State &saved)
+    {
+      rates        = saved.rates;
+      impulse      = saved.wall_impulse;
+      impulse_axis = saved.axis_impulse;
+      n_steps      = saved.n_steps;
     }
 
     const Rates<dim> &current_rates() const

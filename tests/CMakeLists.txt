@@ -34,6 +34,8 @@ sphfem_test(riemann_exact_test analytic/riemann_exact_test.cc LIBRARIES sphfem_a
 sphfem_test(scene_test base/scene_test.cc LIBRARIES sphfem_base)
 sphfem_test(cli_test app/cli_test.cc LIBRARIES sphfem_base)
 add_dependencies(cli_test sphfem)
+sphfem_test(restart_test app/restart_test.cc LABELS regression)
+add_dependencies(restart_test sphfem)
 sphfem_test(cases_test cases/cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 sphfem_test(penetration_test cases/penetration_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 

@@ -4,6 +4,7 @@ the time stamp and a length scale; and the frames side by side in one sequence p
 
     tools/render.py OUTDIR [--field density] [--times t1,t2,...] [--mirror] [--size 800x800]
                            [--title TEXT]
+    tools/render.py OUTDIR --history [--size 1000x800]
 
 OUTDIR is a run's output folder (it holds particles.pvd and the particles_NNNNN.vtu files the
 run wrote). For each requested time the snapshot nearest to it is drawn; without --times every
@@ -11,8 +12,13 @@ snapshot is. --mirror draws the r-z half-plane reflected about the axis as well 
 section, as the founding paper's Fig. 1). Output: OUTDIR/pictures/FIELD_NNN.png (one per time,
 WIDTHxHEIGHT pixels) and OUTDIR/pictures/FIELD_sequence.png.
 
+--history draws the time histories instead: from history.csv (SPH: energies, energy error,
+each body's mean velocity) or gauges.csv (FEM: gauge displacements and velocities, wall
+forces), one panel per group, into OUTDIR/pictures/history.png.
+
 Uses Debian's python3-matplotlib (Agg, no display needed) and the standard library only.
 """
+import csv
 import argparse
 import math
 import os
@@ -117,6 +123,52 @@ def draw(ax, snapshot, field, limits, mirror, vmin, vmax):
     return coll
 
 
+def plot_history(outdir, width, height, title):
+    """Time histories of history.csv (SPH) or gauges.csv (FEM) into pictures/history.png."""
+    for name in ("history.csv", "gauges.csv"):
+        path = os.path.join(outdir, name)
+        if os.path.exists(path):
+            break
+    else:
+        sys.exit("render.py: %s: neither history.csv nor gauges.csv" % outdir)
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    header, data = rows[0], [[float(v) for v in r] for r in rows[1:] if r]
+    columns = {h: [r[k] for r in data] for k, h in enumerate(header)}
+    time = columns.get("time", columns.get("t"))
+    if name == "history.csv":
+        groups = [("energy (J per radian or per unit depth)",
+                   ["kinetic_energy", "internal_energy", "total_energy"]),
+                  ("relative energy error", ["energy_error"]),
+                  ("mean velocity (m/s)", [h for h in header if h.startswith("velocity_")])]
+    else:
+        groups = [("displacement (m)", [h for h in header if "displacement" in h or h.startswith("u")]),
+                  ("velocity (m/s)", [h for h in header if "velocity" in h or h.startswith("v")]),
+                  ("wall force (N)", [h for h in header if "force" in h])]
+    groups = [(label, [c for c in cols if c in columns]) for label, cols in groups]
+    groups = [g for g in groups if g[1]]
+    dpi = 100
+    fig, axes = plt.subplots(len(groups), 1, figsize=(width / dpi, height / dpi), dpi=dpi,
+                             squeeze=False, sharex=True, layout="constrained")
+    for ax, (label, cols) in zip(axes[:, 0], groups):
+        for c in cols:
+            ax.plot([t * 1e6 for t in time], columns[c], label=c)
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+        if label.startswith("relative"):
+            ax.set_yscale("symlog", linthresh=1e-12)
+    axes[-1, 0].set_xlabel("time ($\\mu$s)")
+    if title:
+        fig.suptitle(title)
+    folder = os.path.join(outdir, "pictures")
+    os.makedirs(folder, exist_ok=True)
+    out = os.path.join(folder, "history.png")
+    fig.savefig(out, dpi=dpi)
+    plt.close(fig)
+    print(out)
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("outdir")
@@ -125,7 +177,12 @@ def main(argv):
     parser.add_argument("--mirror", action="store_true", help="reflect about x = 0 (r-z)")
     parser.add_argument("--size", default="800x800", help="WIDTHxHEIGHT of a frame (pixels)")
     parser.add_argument("--title", default="")
+    parser.add_argument("--history", action="store_true", help="plot history.csv / gauges.csv")
     args = parser.parse_args(argv)
+    if args.history:
+        width, height = (int(v) for v in args.size.lower().split("x"))
+        plot_history(args.outdir, width, height, args.title)
+        return
 
     pvd = os.path.join(args.outdir, "particles.pvd")
     if not os.path.exists(pvd):

@@ -1,0 +1,205 @@
+// Run management end to end, through the command line (label regression):
+//  - a run restarted from a mid-run HDF5 checkpoint ends bit for bit as the uninterrupted run
+//    (summary.json's state_checksum), history and snapshot index included;
+//  - a writer killed half-way through a checkpoint leaves no file under the real name, and the
+//    previous checkpoint stays valid (the run continues from it to the same end);
+//  - the instability guard fires on an injected NaN: exit status 3, one diagnosis line naming
+//    the particle, the quantity and the last good checkpoint, no summary.json;
+//  - SIGTERM: a checkpoint is written, exit status 143, and the run continues from it to the
+//    same end;
+//  - the renderer draws a history plot of the requested size.
+// The scene: the paper's penetration case at half its resolution with Johnson-Cook strength and
+// fracture (every state array in use), to 1.5 us.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace
+{
+  const std::string scene = std::string(SPHFEM_SOURCE_DIR) + "/cases/paper_penetration/sph.prm";
+  const std::string settings =
+    " --quiet --set 'Bodies/plate/Spacing=2e-5' --set 'Bodies/projectile/Spacing=2e-5'"
+    " --set 'Materials/steel/Strength=johnson-cook' --set 'Materials/steel/Failure=johnson-cook'"
+    " --set 'Time/End time=1.5e-6' --set 'Output/Picture times=' --set 'Output/Snapshot interval=0.5e-6'"
+    " --set 'Output/Checkpoint interval=0.5e-6'";
+
+  struct Result
+  {
+    int         status;
+    std::string output;
+  };
+
+  Result run(const std::string &arguments, const std::string &environment = "")
+  {
+    const std::string command =
+      environment + " " + std::string(SPHFEM_BINARY) + " " + arguments + " 2>&1";
+    Result r{-1, ""};
+    FILE * pipe = popen(command.c_str(), "r");
+    char   buffer[4096];
+    while (fgets(buffer, sizeof(buffer), pipe))
+      r.output += buffer;
+    const int raw = pclose(pipe);
+    r.status      = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    return r;
+  }
+
+  std::string read(const fs::path &file)
+  {
+    std::ifstream      in(file);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  std::string checksum(const fs::path &dir)
+  {
+    std::smatch       m;
+    const std::string text = read(dir / "summary.json");
+    if (!std::regex_search(text, m, std::regex("\"state_checksum\": \"([0-9a-f]+)\"")))
+      return "none";
+    return m[1];
+  }
+
+  fs::path fresh(const std::string &name)
+  {
+    const fs::path dir = fs::path(testing::TempDir()) / ("restart_" + name);
+    fs::remove_all(dir);
+    return dir;
+  }
+
+  /// The uninterrupted run, once per test (ctest runs the tests in parallel processes: each
+  /// has a folder of its own).
+  const fs::path &reference()
+  {
+    static const fs::path dir = [] {
+      const fs::path d =
+        fresh(std::string("reference_") + testing::UnitTest::GetInstance()->current_test_info()->name());
+      const Result   r = run(scene + settings + " --output " + d.string());
+      EXPECT_EQ(r.status, 0) << r.output;
+      return d;
+    }();
+    return dir;
+  }
+} // namespace
+
+TEST(Restart, FromAMidRunCheckpointEndsBitForBitIdentical)
+{
+  const fs::path &ref = reference();
+  ASSERT_TRUE(fs::exists(ref / "checkpoint_00001.h5"));
+  ASSERT_NE(checksum(ref), "none");
+  // Continue from the second checkpoint (t = 1 us) in a copy of the output folder.
+  const fs::path dir = fresh("continued");
+  fs::copy(ref, dir);
+  fs::remove(dir / "summary.json");
+  const Result r = run(scene + settings + " --output " + dir.string() + " --restart " +
+                       (dir / "checkpoint_00001.h5").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(checksum(dir), checksum(ref));
+  EXPECT_EQ(read(dir / "history.csv"), read(ref / "history.csv"));
+  EXPECT_EQ(read(dir / "particles.pvd"), read(ref / "particles.pvd"));
+}
+
+TEST(Restart, ARestartOfAnotherSceneIsRefused)
+{
+  const fs::path dir = fresh("other_scene");
+  const Result   r   = run(scene + settings + " --set 'Bodies/projectile/Velocity=0, -700' --output " +
+                           dir.string() + " --restart " + (reference() / "checkpoint_00000.h5").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("the checkpoint was written for another scene"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("Velocity *= 0, -700"))) << r.output;
+}
+
+TEST(Restart, AKilledWriterLeavesThePreviousCheckpointValid)
+{
+  const fs::path dir = fresh("killed");
+  // The process aborts half-way through writing its second checkpoint.
+  const Result r = run(scene + settings + " --output " + dir.string(),
+                       "SPHFEM_TEST_ABORT_IN_CHECKPOINT=1");
+  EXPECT_NE(r.status, 0);
+  EXPECT_TRUE(fs::exists(dir / "checkpoint_00000.h5"));
+  EXPECT_FALSE(fs::exists(dir / "checkpoint_00001.h5"));
+  EXPECT_TRUE(fs::exists(dir / "checkpoint_00001.h5.tmp"));
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  // The previous one is complete: the run continues from it to the uninterrupted end.
+  const Result c = run(scene + settings + " --output " + dir.string() + " --restart " +
+                       (dir / "checkpoint_00000.h5").string());
+  ASSERT_EQ(c.status, 0) << c.output;
+  EXPECT_EQ(checksum(dir), checksum(reference()));
+}
+
+TEST(InstabilityGuard, FiresOnAnInjectedNaN)
+{
+  const fs::path dir = fresh("nan");
+  // Checkpoints every 0.5 us (about 390 steps at this resolution), the NaN after step 900.
+  const Result r = run(scene + settings + " --output " + dir.string() + " --inject-nan 900");
+  EXPECT_EQ(r.status, 3) << r.output;
+  const std::regex line("^sphfem: unstable at step 900, t = [0-9.e-]+: particle [0-9]+ \\(body "
+                        "'(plate|projectile)'\\) at x = \\([-0-9.e ]+\\) has a non-finite value "
+                        "\\(NaN or Inf\\); last good checkpoint .*checkpoint_0000[12]\\.h5\n$");
+  EXPECT_TRUE(std::regex_match(r.output, line)) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "checkpoint_00001.h5"));
+  EXPECT_TRUE(fs::exists(dir / "particles_00002.vtu")); // the snapshots so far are kept
+}
+
+TEST(Signals, SigtermWritesACheckpointToContinueFrom)
+{
+  const fs::path dir = fresh("sigterm");
+  fs::create_directories(dir);
+  // The full-resolution scene (about 7 s to 1.5 us); SIGTERM after 2 s.
+  const std::string slow = " --quiet --set 'Time/End time=1.5e-6' --set 'Output/Picture times='"
+                           " --set 'Output/Write snapshots=false'";
+  const pid_t       pid  = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0)
+    {
+      const std::string command = std::string(SPHFEM_BINARY) + " " + scene + slow + " --output " +
+                                  dir.string() + " > " + (dir / "log.txt").string() + " 2>&1";
+      execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char *>(nullptr));
+      _exit(127);
+    }
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  kill(pid, SIGTERM);
+  int raw = 0;
+  waitpid(pid, &raw, 0);
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 143) << read(dir / "log.txt");
+  EXPECT_NE(read(dir / "log.txt").find("stopped by SIGTERM"), std::string::npos) << read(dir / "log.txt");
+  ASSERT_TRUE(fs::exists(dir / "checkpoint_interrupted.h5"));
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  const Result c = run(scene + slow + " --output " + dir.string() + " --restart " +
+                       (dir / "checkpoint_interrupted.h5").string());
+  ASSERT_EQ(c.status, 0) << c.output;
+  // Against the same run uninterrupted.
+  const fs::path whole = fresh("sigterm_reference");
+  ASSERT_EQ(run(scene + slow + " --output " + whole.string()).status, 0);
+  EXPECT_EQ(checksum(dir), checksum(whole));
+}
+
+TEST(Renderer, HistoryPlotHasTheRequestedSize)
+{
+  const fs::path &ref     = reference();
+  const std::string command = "/usr/bin/python3 " + std::string(SPHFEM_SOURCE_DIR) +
+                              "/tools/render.py " + ref.string() + " --history --size 900x700 > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  std::ifstream in(ref / "pictures" / "history.png", std::ios::binary);
+  unsigned char h[24] = {};
+  in.read(reinterpret_cast<char *>(h), 24);
+  ASSERT_TRUE(in && h[1] == 'P' && h[2] == 'N' && h[3] == 'G');
+  const unsigned int width  = (h[16] << 24) | (h[17] << 16) | (h[18] << 8) | h[19];
+  const unsigned int height = (h[20] << 24) | (h[21] << 16) | (h[22] << 8) | h[23];
+  EXPECT_EQ(width, 900u);
+  EXPECT_EQ(height, 700u);
+}
