@@ -10,6 +10,7 @@
 #include <iostream>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <ostream>
 #include <sstream>
@@ -89,6 +90,12 @@ namespace sphfem::app
           "(damage D = sum d eps_p / eps_f reaches 1, eps_f from 'Johnson-Cook fracture'). A "
           "failed point carries no deviatoric and no tensile stress.",
           Selection("none|plastic-strain|johnson-cook"));
+    r.add("Minimum pressure", minimum_pressure,
+          "SPH: tensile limit of the pressure (spall cutoff), p >= this (Pa), <= 0; -1e30 (the "
+          "default) is no limit. A hydrodynamic solid needs one: without it a stretched "
+          "Mie-Gruneisen particle pair can feed its kinetic energy from an ever more negative "
+          "internal energy (measured in the paper case at 2000 m/s).",
+          any_double);
     r.add("Failure strain", failure_strain,
           "plastic-strain: the equivalent plastic strain at failure (-), > 0.", non_negative);
     r.add("Johnson-Cook fracture", jc_fracture,
@@ -114,6 +121,8 @@ namespace sphfem::app
                     m.failure == "johnson-cook"   ? Failure::johnson_cook :
                                                     Failure::none;
     model.failure_strain = m.failure_strain;
+    model.minimum_pressure = m.minimum_pressure <= -1e30 ? -std::numeric_limits<double>::infinity() :
+                                                           m.minimum_pressure;
     model.fracture       = {m.jc_fracture[0], m.jc_fracture[1], m.jc_fracture[2], m.jc_fracture[3],
                             m.jc_fracture[4], m.reference_strain_rate};
     model.specific_heat  = m.specific_heat;
@@ -738,6 +747,9 @@ namespace sphfem::app
                                     "(elastic-perfectly-plastic or johnson-cook)");
         if (m.failure == "plastic-strain")
           positive(p + "Failure strain", m.failure_strain);
+        if (m.minimum_pressure > 0.0)
+          scene.fail(p + "Minimum pressure", "must be <= 0 (a tensile limit), got " +
+                                               std::to_string(m.minimum_pressure));
         if (m.equation_of_state == "linear-elastic")
           {
             positive(p + "Young modulus", m.young_modulus);

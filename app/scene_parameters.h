@@ -50,6 +50,7 @@ namespace sphfem::app
     double taylor_quinney        = 0.9;
     // Failure
     std::string failure        = "none";
+    double      minimum_pressure = -1e30;
     double      failure_strain = 0.0;
     std::vector<double> jc_fracture{0.54, 4.89, -3.03, 0.014, 1.12};
 

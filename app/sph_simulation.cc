@@ -370,7 +370,11 @@ namespace sphfem::app
             }
           catch (const InstabilityError &e)
             {
-              throw InstabilityError(std::string(e.what()) +
+              // For the diagnosis: the history so far and the failed state itself (under a name
+              // no result has).
+              history.flush();
+              base::write_file_atomically(out_dir + "/unstable_state.vtu", snapshot_text(particles));
+              throw InstabilityError(std::string(e.what()) + "; failed state in unstable_state.vtu" +
                                      (last_checkpoint.empty() ? "; no checkpoint was written" :
                                                                 "; last good checkpoint " +
                                                                   last_checkpoint));

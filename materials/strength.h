@@ -23,6 +23,7 @@
  */
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sphfem::materials
 {
@@ -144,6 +145,8 @@ namespace sphfem::materials
     } failure = Failure::none;
     double              failure_strain = 0.0; ///< plastic_strain
     JohnsonCookFracture fracture;             ///< johnson_cook
+    /// Tensile limit of the pressure (spall): p is held >= this (Pa, <= 0); -inf: no limit.
+    double minimum_pressure = -std::numeric_limits<double>::infinity();
 
     /// Adiabatic heating: dT = taylor_quinney * (plastic work per volume) / (rho c_p).
     double specific_heat  = 0.0; ///< c_p (J/(kg K)); 0: no heating

@@ -83,11 +83,10 @@ namespace sphfem::sph
     for (unsigned int i = 0; i < particles.n_real; ++i)
       {
         const auto &eos          = materials[particles.material[i]];
-        particles.pressure[i]    = eos.pressure(particles.density[i], particles.internal_energy[i]);
+        const auto &s            = strength[particles.material[i]];
+        particles.pressure[i]    = std::max(eos.pressure(particles.density[i], particles.internal_energy[i]),
+                                         particles.failed[i] ? 0.0 : s.minimum_pressure);
         particles.sound_speed[i] = eos.sound_speed(particles.density[i], particles.internal_energy[i]);
-        if (particles.failed[i])
-          particles.pressure[i] = std::max(particles.pressure[i], 0.0);
-        const auto &s = strength[particles.material[i]];
         if (s.has_strength())
           particles.sound_speed[i] = std::sqrt(particles.sound_speed[i] * particles.sound_speed[i] +
                                                4.0 * s.shear_modulus / (3.0 * particles.density[i]));

@@ -147,7 +147,8 @@ TEST(InstabilityGuard, FiresOnAnInjectedNaN)
   EXPECT_EQ(r.status, 3) << r.output;
   const std::regex line("^sphfem: unstable at step 900, t = [0-9.e-]+: particle [0-9]+ \\(body "
                         "'(plate|projectile)'\\) at x = \\([-0-9.e ]+\\) has a non-finite value "
-                        "\\(NaN or Inf\\); last good checkpoint .*checkpoint_0000[12]\\.h5\n$");
+                        "\\(NaN or Inf\\); failed state in unstable_state.vtu; last good checkpoint "
+                        ".*checkpoint_0000[12]\\.h5\n$");
   EXPECT_TRUE(std::regex_match(r.output, line)) << r.output;
   EXPECT_FALSE(fs::exists(dir / "summary.json"));
   EXPECT_TRUE(fs::exists(dir / "checkpoint_00001.h5"));
