@@ -1,5 +1,7 @@
 // The command line end to end: bad input gives one line FILE:LINE: ENTRY: reason, exit status 2
 // and no summary.json; a good scene writes every output file.
+#include <tests/run_sphfem.h>
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -12,23 +14,10 @@ namespace fs = std::filesystem;
 
 namespace
 {
-  struct Result
+  using sphfem::testing_support::Result;
+  Result run(const std::string &arguments, const std::string &environment = "")
   {
-    int         status;
-    std::string output;
-  };
-
-  Result run(const std::string &arguments)
-  {
-    const std::string command = std::string(SPHFEM_BINARY) + " " + arguments + " 2>&1";
-    Result            r{-1, ""};
-    FILE *            pipe = popen(command.c_str(), "r");
-    char              buffer[4096];
-    while (fgets(buffer, sizeof(buffer), pipe))
-      r.output += buffer;
-    const int raw = pclose(pipe);
-    r.status      = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return r;
+    return sphfem::testing_support::run_sphfem(arguments, environment);
   }
 
   const std::string good_scene = R"(set Dimension = 1

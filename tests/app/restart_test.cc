@@ -10,6 +10,8 @@
 //  - the renderer draws a history plot of the requested size.
 // The scene: the paper's penetration case at half its resolution with Johnson-Cook strength and
 // fracture (every state array in use), to 1.5 us.
+#include <tests/run_sphfem.h>
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -35,24 +37,10 @@ namespace
     " --set 'Time/End time=1.5e-6' --set 'Output/Picture times=' --set 'Output/Snapshot interval=0.5e-6'"
     " --set 'Output/Checkpoint interval=0.5e-6'";
 
-  struct Result
-  {
-    int         status;
-    std::string output;
-  };
-
+  using sphfem::testing_support::Result;
   Result run(const std::string &arguments, const std::string &environment = "")
   {
-    const std::string command =
-      environment + " " + std::string(SPHFEM_BINARY) + " " + arguments + " 2>&1";
-    Result r{-1, ""};
-    FILE * pipe = popen(command.c_str(), "r");
-    char   buffer[4096];
-    while (fgets(buffer, sizeof(buffer), pipe))
-      r.output += buffer;
-    const int raw = pclose(pipe);
-    r.status      = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return r;
+    return sphfem::testing_support::run_sphfem(arguments, environment);
   }
 
   std::string read(const fs::path &file)
