@@ -167,6 +167,11 @@ namespace sphfem::app
           non_negative, true);
     r.add("Lattice origin", lattice_origin,
           "A lattice node is at origin + (k + 1/2) spacing in every direction (m).", coordinates);
+    r.add("Position noise", position_noise,
+          "SPH: each particle is moved off its lattice node by a uniform random amount of up to "
+          "this fraction of the spacing in every direction (-), in [0, 0.25) (a fixed seed: the "
+          "same scene gives the same particles). 0: the perfect lattice.",
+          non_negative);
     r.add("Density", density, "Initial density (kg/m^3), > 0 (mandatory).", any_double, true);
     r.add("Pressure", pressure,
           "Initial pressure (Pa); the internal energy follows from the EOS.", any_double);
@@ -767,6 +772,9 @@ namespace sphfem::app
         if (material_index(b.material) == static_cast<unsigned int>(-1))
           scene.fail(p + "Material", "unknown material '" + b.material + "'");
         positive(p + "Spacing", b.spacing);
+        if (b.position_noise >= 0.25)
+          scene.fail(p + "Position noise", "must be below 0.25 (got " +
+                                             std::to_string(b.position_noise) + ")");
         positive(p + "Density", b.density);
         check_dim(p + "Velocity", b.velocity);
         check_dim(p + "Lattice origin", b.lattice_origin);

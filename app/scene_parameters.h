@@ -69,6 +69,7 @@ namespace sphfem::app
     std::vector<std::string> carve_out;
     double              spacing = 0.01;
     std::vector<double> lattice_origin{0.0};
+    double              position_noise = 0.0;
     double              density  = 1.0;
     double              pressure = 0.0;
     std::vector<double> velocity{0.0};

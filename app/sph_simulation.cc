@@ -17,6 +17,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <random>
 #include <sstream>
 
 namespace sphfem::app
@@ -270,11 +271,13 @@ namespace sphfem::app
           sph::Vector<dim>   v;
           for (unsigned int d = 0; d < dim; ++d)
             v[d] = body.velocity[d];
+          std::mt19937                           noise(12345u + b);
+          std::uniform_real_distribution<double> offset(-body.position_noise, body.position_noise);
           for (const auto &point : fill_body(scene, b))
             {
               sph::Vector<dim> x;
               for (unsigned int d = 0; d < dim; ++d)
-                x[d] = point[d];
+                x[d] = point[d] + (body.position_noise > 0.0 ? offset(noise) * body.spacing : 0.0);
               particles.add(x, v, axisymmetric ? mass * x[0] : mass, body.density, e, material, b);
               particles.temperature.back() = room;
             }
@@ -447,6 +450,14 @@ namespace sphfem::app
       summary.set("n_steps", n_steps);
       summary.set("n_particles", particles.n_real);
       summary.set("n_pairs", static_cast<double>(hydro.n_pairs()));
+      {
+        double spacing = 1e300;
+        for (const auto &b : scene.bodies)
+          spacing = std::min(spacing, b.spacing);
+        const double d_min = hydro.min_pair_distance(particles.n_real);
+        summary.set("min_pair_distance", std::isfinite(d_min) ? d_min : 0.0);
+        summary.set("min_pair_distance_per_spacing", std::isfinite(d_min) ? d_min / spacing : 0.0);
+      }
       summary.set("n_threads", 1.0);
       summary.set("particle_steps_per_s", double(particles.n_real) * n_steps / wall);
       summary.set("last_dt_reason", last_reason);

@@ -55,6 +55,8 @@
 #include <sph/neighbour_search.h>
 #include <sph/particles.h>
 
+#include <algorithm>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -177,6 +179,16 @@ namespace sphfem::sph
     std::size_t n_pairs() const
     {
       return pairs.size();
+    }
+    /// The smallest distance of two real particles in the last evaluation (a measure of the
+    /// clumping the tensile instability causes).
+    double min_pair_distance(const unsigned int n_real) const
+    {
+      double d = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < pairs.size(); ++k)
+        if (pairs[k].i < n_real && pairs[k].j < n_real)
+          d = std::min(d, geometry[k].d);
+      return d;
     }
     const SchemeParameters &get_parameters() const
     {

@@ -117,3 +117,17 @@ TEST(PlateImpact, ElasticWaveRunsAtTheLongitudinalSpeed)
   EXPECT_NEAR(s.number("elastic_wave_speed_exact"), 6449.9, 0.5);
   EXPECT_LT(s.number("elastic_wave_speed_error"), 0.01);
 }
+
+// cases/tension/sph.prm: the tensile instability shows as clumping (measured minimum pair
+// distance 0.79 spacings), the artificial stress keeps the lattice (0.98); energy is conserved.
+TEST(Tension, ShippedSceneClumpsAndTheRemedyPreventsIt)
+{
+  const auto plain  = run_case("tension/sph.prm", {"Output/Write snapshots=false"}, "tension_plain");
+  const auto remedy = run_case("tension/sph.prm",
+                               {"Output/Write snapshots=false", "SPH/Artificial stress=0.3"},
+                               "tension_remedy");
+  EXPECT_LT(plain.number("min_pair_distance_per_spacing"), 0.85);
+  EXPECT_GT(remedy.number("min_pair_distance_per_spacing"), 0.95);
+  EXPECT_LT(plain.number("energy_error"), 1e-10);
+  EXPECT_LT(remedy.number("energy_error"), 1e-10);
+}
