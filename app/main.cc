@@ -115,7 +115,7 @@ int main(int argc, char **argv)
                        "available yet\n";
           return 2;
         }
-      if (!mpi && scene.mode == "fem")
+      if (!mpi && scene.mode != "sph")
         mpi.emplace(argc, argv, 1);
       if (!root)
         options.quiet = true;

@@ -1,5 +1,6 @@
 #include <app/bodies.h>
 #include <app/scene_parameters.h>
+#include <fem/mesh.h>
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
@@ -104,6 +105,14 @@ namespace sphfem::app
           List(Double(), 5, 5, ","));
   }
 
+  materials::LinearElastic elastic_constants(const MaterialParameters &m)
+  {
+    if (m.equation_of_state == "linear-elastic")
+      return materials::LinearElastic::from_young_poisson(m.young_modulus, m.poisson_ratio);
+    return materials::LinearElastic::from_bulk_shear(
+      m.reference_density * m.bulk_sound_speed * m.bulk_sound_speed, m.shear_modulus);
+  }
+
   materials::StrengthModel strength_model(const MaterialParameters &m)
   {
     using Kind = materials::StrengthModel::Kind;
@@ -127,6 +136,11 @@ namespace sphfem::app
                             m.jc_fracture[4], m.reference_strain_rate};
     model.specific_heat  = m.specific_heat;
     model.taylor_quinney = m.taylor_quinney;
+    if (m.equation_of_state == "linear-elastic" && m.strength == "none")
+      {
+        model.kind          = Kind::elastic;
+        model.shear_modulus = elastic_constants(m).mu;
+      }
     return model;
   }
 
@@ -160,6 +174,11 @@ namespace sphfem::app
     r.add("Carve out", carve_out,
           "Comma-separated names of other bodies whose regions are removed from this one "
           "(for a body with an inclusion). Empty: none.",
+          List(Anything(), 0, 100, ","));
+    r.add("Welded to", welded_to,
+          "Comma-separated names of other bodies this one is welded to: their particles' pairs "
+          "carry tension and shear like those inside one body (a bonded material interface). "
+          "Empty: the bodies only touch (compression, no friction).",
           List(Anything(), 0, 100, ","));
     r.add("Spacing", spacing,
           "Particle spacing of the cubic lattice (m), > 0 (mandatory). Particle mass = density * "
@@ -341,7 +360,7 @@ namespace sphfem::app
           "pressurised thick cylinder 'Body' at the gauges against Lame's solution); penetration "
           "(SPH: 'Projectile' into the plate 'Target': residual velocity, hole radius, projectile "
           "head radius, crater lip height; no reference values).",
-          Selection("none|riemann|noh|plate-impact|plane-wave|bar-wall|oscillating-plate|lame|penetration"));
+          Selection("none|riemann|noh|plate-impact|plane-wave|bar-wall|oscillating-plate|lame|penetration|interface-wave"));
     r.add("Left body", left_body, "riemann: the body holding the left state.", any_text);
     r.add("Right body", right_body, "riemann: the body holding the right state.", any_text);
     r.add("Window", window,
@@ -353,6 +372,36 @@ namespace sphfem::app
     r.add("Pressure", pressure, "lame: the internal pressure (Pa).", any_double);
     r.add("Projectile", projectile, "penetration: the projectile body.", any_text);
     r.add("Target", target, "penetration: the plate body.", any_text);
+    r.add("Time window", time_window,
+          "interface-wave: 't0, t1' (s): the incident pulse passes gauge 1 before t0, the "
+          "reflected one between t0 and t1; the transmitted peak is taken at gauge 2 before t1.",
+          List(Double(), 2, 2, ","));
+  }
+
+  void HybridParameters::declare(base::ParameterRegistry &r)
+  {
+    r.add("SPH zone lower corner", zone_lower,
+          "Mode = hybrid: lower corner 'x, y' (m) of the box in which the bodies are SPH "
+          "particles; outside it they are finite elements. A body that reaches out of the box "
+          "must be a box itself, and the zone must cross it from face to face in one direction; "
+          "the cut lies on the body's lattice lines, so the elements continue the particle "
+          "lattice.",
+          List(Double(), 2, 2, ","));
+    r.add("SPH zone upper corner", zone_upper, "Mode = hybrid: upper corner 'x, y' (m).",
+          List(Double(), 2, 2, ","));
+    r.add("Interface layer", layer_thickness,
+          "Mode = hybrid: thickness of the interface particle layer inside the FE region, in "
+          "kernel supports 2h (-), >= 1 (DESIGN.md section 7).",
+          any_double);
+    r.add("Force return", force_return,
+          "Mode = hybrid: where the SPH forces on the interface particles go back to the FE. "
+          "face: at the particles' projections P_p on the FE region's face, F_a = sum_p "
+          "N_a(P_p) f_p, with the pairs' power taken at v(P_p) (the transpose of that gather: "
+          "no work of the coupling's own); the elements keep their full stiffness. layer: at "
+          "the particles themselves, N_a(X_p), with the layer's elements keeping only the "
+          "stiffness fraction the pairs leave them; first order in the spacing (plane wave: "
+          "R = 5.9 % at 29 particles per pulse width, against 0.9 % for face).",
+          Selection("layer|face"));
   }
 
   void SceneParameters::declare(base::ParameterRegistry &r,
@@ -363,7 +412,8 @@ namespace sphfem::app
           Integer(1, 3));
     r.add("Mode", mode,
           "sph: everything in particles; fem: the bodies are meshed with finite elements "
-          "(linear elastodynamics, 2D); hybrid comes with the coupling (issue 5).",
+          "(linear elastodynamics, 2D); hybrid: SPH inside 'Hybrid/SPH zone', finite elements "
+          "outside, joined by an interface particle layer (2D).",
           Selection("sph|fem|hybrid"));
     r.add("Geometry", geometry,
           "2D geometry: plane (plane strain for solids) or axisymmetric (x = r >= 0, y = z; "
@@ -386,6 +436,9 @@ namespace sphfem::app
     r.leave_subsection();
     r.enter_subsection("Analysis");
     analysis.declare(r);
+    r.leave_subsection();
+    r.enter_subsection("Hybrid");
+    hybrid.declare(r);
     r.leave_subsection();
 
     materials.resize(material_names.size());
@@ -496,6 +549,99 @@ namespace sphfem::app
         throw std::invalid_argument("cannot parse '" + text + "': " + reason);
       }
     return f;
+  }
+
+  std::vector<unsigned int> SceneParameters::bond_groups() const
+  {
+    std::vector<unsigned int> group(bodies.size());
+    for (unsigned int b = 0; b < group.size(); ++b)
+      group[b] = b;
+    auto root = [&](unsigned int b) {
+      while (group[b] != b)
+        b = group[b];
+      return b;
+    };
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      for (const auto &name : bodies[b].welded_to)
+        {
+          const unsigned int a = body_index(name);
+          if (a < bodies.size())
+            group[std::max(root(a), root(b))] = std::min(root(a), root(b));
+        }
+    for (unsigned int b = 0; b < group.size(); ++b)
+      group[b] = root(b);
+    return group;
+  }
+
+  bool SceneParameters::in_sph_zone(const std::array<double, 3> &x) const
+  {
+    return x[0] > hybrid.zone_lower[0] && x[0] < hybrid.zone_upper[0] &&
+           x[1] > hybrid.zone_lower[1] && x[1] < hybrid.zone_upper[1];
+  }
+
+  void SceneParameters::validate_hybrid_body(const base::SceneFile &   scene,
+                                             const BodyParameters &    b,
+                                             const MaterialParameters &m) const
+  {
+    const std::string p      = "Bodies/" + b.name + "/";
+    const auto        points = fill_body(*this, body_index(b.name));
+    bool              outside = false, inside = false;
+    for (const auto &x : points)
+      (in_sph_zone(x) ? inside : outside) = true;
+    if (!outside)
+      return; // all SPH
+    if (b.shape != "box")
+      scene.fail(p + "Shape", "a body that reaches out of 'Hybrid/SPH zone' is meshed there, so it "
+                              "must be a box (it is a " + b.shape + ")");
+    if (m.equation_of_state == "ideal-gas" ||
+        (m.equation_of_state == "mie-gruneisen" && !(m.shear_modulus > 0.0)))
+      scene.fail(p + "Material", "the finite-element part of '" + b.name +
+                                   "' needs an elastic solid: a linear-elastic material or a "
+                                   "mie-gruneisen one with a shear modulus");
+    // The zone crosses the body from face to face in one direction and cuts it in the other
+    // on a lattice line.
+    unsigned int n_cut = 0;
+    for (unsigned int k = 0; k < 2 && inside; ++k)
+      {
+        const bool covers = hybrid.zone_lower[k] <= b.lower_corner[k] &&
+                            hybrid.zone_upper[k] >= b.upper_corner[k];
+        if (covers)
+          continue;
+        ++n_cut;
+        for (const double c : {hybrid.zone_lower[k], hybrid.zone_upper[k]})
+          if (c > b.lower_corner[k] && c < b.upper_corner[k])
+            {
+              const double cells = (c - b.lower_corner[k]) / b.spacing;
+              if (std::abs(cells - std::round(cells)) > 1e-6)
+                scene.fail("Hybrid/SPH zone lower corner",
+                           "the zone cuts body '" + b.name + "' at " + std::to_string(c) +
+                             ", which is not on its lattice (lower corner + a multiple of the "
+                             "spacing " + std::to_string(b.spacing) + ")");
+            }
+      }
+    if (n_cut > 1)
+      scene.fail("Hybrid/SPH zone lower corner",
+                 "the zone must cross body '" + b.name + "' from face to face in x or in y");
+    for (const auto &[entry, list] :
+         {std::pair<std::string, const std::vector<std::string> *>{"Lower faces", &b.lower_faces},
+          {"Upper faces", &b.upper_faces}})
+      for (const auto &f : *list)
+        try
+          {
+            fem::face_type_from_string(f);
+          }
+        catch (const std::exception &e)
+          {
+            scene.fail(p + entry, e.what());
+          }
+    try
+      {
+        parse_vector_function(b.traction, true);
+      }
+    catch (const std::exception &e)
+      {
+        scene.fail(p + "Traction", e.what());
+      }
   }
 
   void SceneParameters::validate_fem_body(const base::SceneFile &   scene,
@@ -663,10 +809,23 @@ namespace sphfem::app
         scene.fail(path, "must be > 0 (got " + std::to_string(v) + ")");
     };
 
-    if (mode == "hybrid")
-      scene.fail("Mode", "mode 'hybrid' is not available in this build yet (the SPH-FEM coupling "
-                         "is issue 5); use sph or fem");
-    const bool fem_mode = mode == "fem";
+    const bool fem_mode    = mode == "fem";
+    const bool hybrid_mode = mode == "hybrid";
+    if (hybrid_mode)
+      {
+        if (d != 2)
+          scene.fail("Dimension", "Mode = hybrid is two-dimensional (plane strain or axisymmetric)");
+        for (unsigned int k = 0; k < 2; ++k)
+          if (!(hybrid.zone_upper[k] > hybrid.zone_lower[k]))
+            scene.fail("Hybrid/SPH zone upper corner",
+                       "must be above 'SPH zone lower corner' in every direction");
+        if (!(hybrid.layer_thickness >= 1.0))
+          scene.fail("Hybrid/Interface layer",
+                     "must be >= 1 kernel support (got " + std::to_string(hybrid.layer_thickness) + ")");
+        positive("FEM/CFL number", fem.cfl);
+        if (fem.cfl > 1.0)
+          scene.fail("FEM/CFL number", "must be <= 1 (got " + std::to_string(fem.cfl) + ")");
+      }
     if (geometry == "axisymmetric" && d != 2)
       scene.fail("Geometry", "axisymmetric geometry needs Dimension = 2");
     if (geometry == "axisymmetric" && !fem_mode && d == 2)
@@ -794,6 +953,9 @@ namespace sphfem::app
         for (const auto &c : b.carve_out)
           if (body_index(c) == static_cast<unsigned int>(-1) || c == b.name)
             scene.fail(p + "Carve out", "'" + c + "' is not another body of the scene");
+        for (const auto &c : b.welded_to)
+          if (body_index(c) == static_cast<unsigned int>(-1) || c == b.name)
+            scene.fail(p + "Welded to", "'" + c + "' is not another body of the scene");
         const auto &m = materials[material_index(b.material)];
         if (!fem_mode && m.equation_of_state == "ideal-gas" && !(b.pressure > 0.0))
           scene.fail(p + "Pressure", "an ideal gas needs a pressure > 0");
@@ -803,9 +965,10 @@ namespace sphfem::app
           {
             if (b.shape == "mesh")
               scene.fail(p + "Shape", "mesh bodies are for Mode = fem (SPH fills box or ball)");
-            if (m.equation_of_state == "linear-elastic")
-              scene.fail(p + "Material", "SPH has no linear-elastic material yet (issue 3); "
-                                         "use Mode = fem or an equation of state");
+            if (m.equation_of_state == "linear-elastic" && d == 3)
+              scene.fail(p + "Material", "linear-elastic SPH (elastic strength) is 1D and 2D");
+            if (hybrid_mode)
+              validate_hybrid_body(scene, b, m);
           }
       }
 
@@ -821,7 +984,7 @@ namespace sphfem::app
           scene.fail("Bodies/" + bodies[b].name + "/Spacing",
                      "the body holds no lattice point (spacing larger than the body?)");
         for (const auto &x : points[b])
-          for (unsigned int k = 0; k < d && !fem_mode; ++k)
+          for (unsigned int k = 0; k < d && !fem_mode && (!hybrid_mode || in_sph_zone(x)); ++k)
             if ((domain.lower_boundary[k] != "free" && x[k] < domain.lower_corner[k]) ||
                 (domain.upper_boundary[k] != "free" && x[k] > domain.upper_corner[k]))
               scene.fail("Bodies/" + bodies[b].name + "/Shape",
@@ -837,7 +1000,19 @@ namespace sphfem::app
 
     const bool fem_reference = analysis.reference != "none" && analysis.reference != "riemann" &&
                                analysis.reference != "noh" && analysis.reference != "plate-impact" &&
-                               analysis.reference != "penetration";
+                               analysis.reference != "penetration" &&
+                               analysis.reference != "interface-wave";
+    if (hybrid_mode && analysis.reference != "none" && analysis.reference != "penetration" &&
+        analysis.reference != "interface-wave")
+      scene.fail("Analysis/Reference", "Mode = hybrid has the references none, penetration and "
+                                       "interface-wave, not '" + analysis.reference + "'");
+    if (analysis.reference == "interface-wave")
+      {
+        if (!hybrid_mode)
+          scene.fail("Analysis/Reference", "interface-wave is a reference for Mode = hybrid");
+        if (!(analysis.time_window[1] > analysis.time_window[0] && analysis.time_window[0] > 0.0))
+          scene.fail("Analysis/Time window", "interface-wave needs 0 < t0 < t1");
+      }
     if (analysis.reference == "penetration")
       {
         if (d != 2)
@@ -864,7 +1039,7 @@ namespace sphfem::app
             scene.fail(entry == &analysis.left_body ? "Analysis/Left body" : "Analysis/Right body",
                        "plate-impact needs two box bodies of a mie-gruneisen material");
         }
-    if (fem_reference && !fem_mode)
+    if (fem_reference && !fem_mode && !hybrid_mode)
       scene.fail("Analysis/Reference", "'" + analysis.reference + "' is a reference for Mode = fem");
     if (!fem_reference && fem_mode && analysis.reference != "none")
       scene.fail("Analysis/Reference", "'" + analysis.reference + "' is a reference for Mode = sph");
@@ -884,7 +1059,7 @@ namespace sphfem::app
         scene.fail("Analysis/Gauge points", "every point needs " + std::to_string(d) +
                                               " coordinates separated by ','");
     const std::map<std::string, unsigned int> gauges_needed = {
-      {"plane-wave", 2}, {"oscillating-plate", 1}, {"lame", 1}, {"bar-wall", 0}};
+      {"plane-wave", 2}, {"interface-wave", 2}, {"oscillating-plate", 1}, {"lame", 1}, {"bar-wall", 0}};
     if (gauges_needed.count(analysis.reference) &&
         gauge_list.size() < gauges_needed.at(analysis.reference))
       scene.fail("Analysis/Gauge points", "'" + analysis.reference + "' needs " +

@@ -15,10 +15,12 @@
  *       ...
  */
 #include <base/scene.h>
+#include <materials/elastic.h>
 #include <sph/riemann_hydro.h>
 
 #include <deal.II/base/function_parser.h>
 
+#include <array>
 #include <iosfwd>
 #include <map>
 #include <memory>
@@ -67,6 +69,7 @@ namespace sphfem::app
     std::vector<double> center{0.0};
     double              radius = 0.0;
     std::vector<std::string> carve_out;
+    std::vector<std::string> welded_to;
     double              spacing = 0.01;
     std::vector<double> lattice_origin{0.0};
     double              position_noise = 0.0;
@@ -145,6 +148,17 @@ namespace sphfem::app
     std::string           describe() const;
   };
 
+  /// Mode = hybrid: where the bodies are SPH and how thick the interface layer is.
+  struct HybridParameters
+  {
+    std::vector<double> zone_lower{0.0, 0.0};
+    std::vector<double> zone_upper{0.0, 0.0};
+    double              layer_thickness = 1.0; ///< in kernel supports 2 h
+    std::string         force_return    = "face";
+
+    void declare(base::ParameterRegistry &registry);
+  };
+
   struct AnalysisParameters
   {
     std::string         reference  = "none";
@@ -156,6 +170,7 @@ namespace sphfem::app
     double              pressure = 0.0;
     std::string         projectile = "projectile";
     std::string         target     = "plate";
+    std::vector<double> time_window{0.0, 0.0};
 
     void declare(base::ParameterRegistry &registry);
   };
@@ -172,6 +187,7 @@ namespace sphfem::app
     FemEntries                      fem;
     DomainParameters                domain;
     AnalysisParameters              analysis;
+    HybridParameters                hybrid;
     std::vector<MaterialParameters> materials;
     std::vector<BodyParameters>     bodies;
 
@@ -191,6 +207,11 @@ namespace sphfem::app
     std::string scene_directory() const;
     /// 'Analysis/Gauge points' as points ("x, y; x, y; ...").
     std::vector<std::vector<double>> gauges() const;
+    /// The bond group of every body: bodies welded together ('Welded to') share one; pairs of
+    /// particles of different groups touch in compression only.
+    std::vector<unsigned int> bond_groups() const;
+    /// Mode = hybrid: whether x lies inside 'Hybrid/SPH zone'.
+    bool in_sph_zone(const std::array<double, 3> &x) const;
     /// Index of 'Analysis/Body' (the first body if it is empty).
     unsigned int analysis_body() const;
 
@@ -200,12 +221,22 @@ namespace sphfem::app
                  const std::vector<std::string> &body_names);
     void broadcast_defaults(const base::SceneFile &scene);
     void validate(const base::SceneFile &scene) const;
+    void validate_hybrid_body(const base::SceneFile &   scene,
+                              const BodyParameters &    body,
+                              const MaterialParameters &material) const;
     void validate_fem_body(const base::SceneFile &   scene,
                            const BodyParameters &    body,
                            const MaterialParameters &material) const;
   };
 
-  /// The strength and failure model a material's entries describe.
+  /**
+   * The small-strain elastic constants of a material: E and nu of a linear-elastic one; for a
+   * Mie-Gruneisen solid K = rho0 c0^2 and G its shear modulus (the hybrid's FE far field).
+   */
+  materials::LinearElastic elastic_constants(const MaterialParameters &material);
+
+  /// The strength and failure model a material's entries describe (a linear-elastic material
+  /// without a strength entry is elastic with G = E / (2 (1 + nu)) in SPH).
   materials::StrengthModel strength_model(const MaterialParameters &material);
 
   /// Splits at `separator`, dropping blank items.

@@ -5,6 +5,7 @@
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_tools.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
@@ -134,7 +135,7 @@ namespace sphfem::fem
     setup_dofs();
     assemble();
     setup_boundaries();
-    local_sums.assign(5 + n_bodies, 0.0);
+    local_sums.assign(5 + n_bodies + 10, 0.0);
     global_sums = local_sums;
   }
 
@@ -157,6 +158,7 @@ namespace sphfem::fem
     previous_velocity.assign(n_owned, 0.0);
     stiffness_times_u.assign(n_owned, 0.0);
     external_force.assign(n_owned, 0.0);
+    point_force.assign(n_owned, 0.0);
 
     // Support points and components of all local DoFs.
     support_point.assign(n_local, Point<2>());
@@ -236,9 +238,13 @@ namespace sphfem::fem
                                            fe_values.shape_grad(i, q), r, axisymmetric);
                   stress[i] = m.elastic.stress(strain[i]);
                 }
+              const double ws = parameters.stiffness_weight ?
+                                  w * parameters.stiffness_weight(fe_values.quadrature_point(q),
+                                                                  cell->material_id()) :
+                                  w;
               for (unsigned int i = 0; i < n_dpc; ++i)
                 for (unsigned int j = 0; j < n_dpc; ++j)
-                  cell_matrix(i, j) += w * (stress[i][0] * strain[j][0] + stress[i][1] * strain[j][1] +
+                  cell_matrix(i, j) += ws * (stress[i][0] * strain[j][0] + stress[i][1] * strain[j][1] +
                                             stress[i][2] * strain[j][2] + stress[i][3] * strain[j][3]);
               for (unsigned int i = 0; i < n_dpc; ++i)
                 {
@@ -509,20 +515,34 @@ namespace sphfem::fem
               p.weight * traction_shape[k] * traction_value[traction_component[k]];
         }
 
-    // v^{n+1/2}; the first step is a half step from v^0.
+    // The coupling forces (a point-force scatter, e.g. SPH on interface particles) act with
+    // the tractions.
+    for (unsigned int r = 0; r < n_owned; ++r)
+      external_force[r] += point_force[r];
+    const bool coupled = std::any_of(point_force.begin(), point_force.end(),
+                                     [](const double f) { return f != 0.0; }) ||
+                         previous_coupling_power != 0.0;
+
+    // v^{n+1/2} = v^{n-1/2} + h a^n with h = (dt_{n-1} + dt_n) / 2, the kick of the leapfrog
+    // with variable steps (the first step is a half step from v^0: dt_{-1} = 0).
     const double alpha = parameters.mass_damping;
-    const double h     = first ? 0.5 * dt : dt;
+    const double h     = 0.5 * (last_dt + dt);
     const double keep = (1.0 - 0.5 * alpha * h) / (1.0 + 0.5 * alpha * h), gain = h / (1.0 + 0.5 * alpha * h);
     for (unsigned int r = 0; r < n_owned; ++r)
       {
         previous_velocity[r] = v[r];
         v[r] = keep * v[r] + gain * (external_force[r] - stiffness_times_u[r]) * inverse_mass[r];
       }
+    std::fill(local_sums.begin(), local_sums.end(), 0.0);
+    const unsigned int extra = 5 + n_bodies + 4 * probes.size();
+    // Constraint reactions: the impulse that keeps constrained components at rest.
     for (const unsigned int r : constrained)
-      v[r] = previous_velocity[r] = 0.0;
+      {
+        local_sums[extra + 5 + component[r]] -= mass[r] * v[r] / h;
+        v[r] = previous_velocity[r] = 0.0;
+      }
 
     // Rigid walls: a node that would cross its wall stops on it.
-    std::fill(local_sums.begin(), local_sums.end(), 0.0);
     for (const auto &w : wall_dofs)
       {
         const double x_new = support_point[w.local][component[w.local]] + u[w.local] + dt * v[w.local];
@@ -537,18 +557,27 @@ namespace sphfem::fem
                                            0.5 * (previous_velocity[w.local] + v_stop);
             local_sums[4] -= impulse * vn;
             local_sums[5 + w.body] += -w.side * impulse / dt;
+            local_sums[extra + 5 + component[w.local]] += impulse / h;
             v[w.local] = v_stop;
           }
       }
 
-    // Energies at t_n with v^n = (v^{n-1/2} + v^{n+1/2}) / 2 (v^0 on the first step).
+    // Energies and momentum at t_n with v^n = v^{n-1/2} + (dt_{n-1} / 2) a^n (v^0 on the first
+    // step; the mean of the two half-step velocities for constant steps).
+    const double weight = last_dt / (2.0 * h);
     double kinetic = 0, strain = 0, power = 0, damping = 0;
     for (unsigned int r = 0; r < n_owned; ++r)
       {
-        const double vn = first ? previous_velocity[r] : 0.5 * (previous_velocity[r] + v[r]);
+        const double vn = previous_velocity[r] + weight * (v[r] - previous_velocity[r]);
         kinetic += mass[r] * vn * vn;
         strain += u[r] * stiffness_times_u[r];
-        power += external_force[r] * vn;
+        power += (external_force[r] - point_force[r]) * vn;
+        if (coupled)
+          local_sums[extra + 7] += point_force[r] * vn;
+        local_sums[extra + component[r]] += mass[r] * vn;
+        local_sums[extra + 2] += mass[r] * std::abs(vn); // |m v| summed per component
+        local_sums[extra + 3 + component[r]] += external_force[r] - point_force[r];
+        local_sums[extra + 8 + component[r]] += point_force[r];
       }
     damping = alpha * kinetic;
     local_sums[0] = 0.5 * kinetic;
@@ -563,10 +592,27 @@ namespace sphfem::fem
             const unsigned int r = probes[k].local[d];
             local_sums[base + 4 * k + d] = u[r];
             local_sums[base + 4 * k + 2 + d] =
-              first ? previous_velocity[r] : 0.5 * (previous_velocity[r] + v[r]);
+              previous_velocity[r] + weight * (v[r] - previous_velocity[r]);
           }
     MPI_Allreduce(local_sums.data(), global_sums.data(), local_sums.size(), MPI_DOUBLE, MPI_SUM,
                   communicator);
+    {
+      // Impulses up to t_n, trapezoidal over [t_{n-1}, t_n] as the leapfrog applies them.
+      const Vector2 f_ext({global_sums[extra + 3], global_sums[extra + 4]});
+      const Vector2 f_reaction({global_sums[extra + 5], global_sums[extra + 6]});
+      momenta.momentum = Vector2({global_sums[extra], global_sums[extra + 1]});
+      momenta.scale    = global_sums[extra + 2];
+      if (first)
+        momenta.initial = momenta.momentum;
+      momenta.external += 0.5 * last_dt * (previous_external_force + f_ext);
+      momenta.reactions += 0.5 * last_dt * (previous_reaction + f_reaction);
+      const Vector2 f_coupling({global_sums[extra + 8], global_sums[extra + 9]});
+      momenta.coupling += 0.5 * last_dt * (previous_coupling_force + f_coupling);
+      previous_coupling_force = f_coupling;
+      previous_external_force = f_ext;
+      previous_reaction       = f_reaction;
+    }
+    last_kick = h;
 
     // u^{n+1}.
     for (unsigned int r = 0; r < n_owned; ++r)
@@ -581,13 +627,108 @@ namespace sphfem::fem
         // Trapezoidal sums of the external and damping power over [t_{n-1}, t_n].
         energies.external_work += 0.5 * last_dt * (previous_external_power + global_sums[2]);
         energies.damping_loss += 0.5 * last_dt * (previous_damping_power + global_sums[3]);
+        energies.coupling_work +=
+          0.5 * last_dt * (previous_coupling_power + global_sums[5 + n_bodies + 4 * probes.size() + 7]);
       }
     energies.contact_loss += global_sums[4];
     previous_external_power = global_sums[2];
     previous_damping_power  = global_sums[3];
+    previous_coupling_power = global_sums[5 + n_bodies + 4 * probes.size() + 7];
     last_dt                 = dt;
     current_time += dt;
     ++step_count;
+  }
+
+  ExplicitElastodynamics::PointInterpolation
+  ExplicitElastodynamics::interpolation_at(const Point<2> &x) const
+  {
+    AssertThrow(Utilities::MPI::n_mpi_processes(communicator) == 1,
+                ExcMessage("point interpolation needs the whole mesh on one rank"));
+    PointInterpolation point;
+    point.x = x;
+    std::pair<DoFHandler<2>::active_cell_iterator, Point<2>> found;
+    try
+      {
+        found = GridTools::find_active_cell_around_point(mapping, dof_handler, x);
+      }
+    catch (...)
+      {
+        found.first = dof_handler.end();
+      }
+    if (found.first == dof_handler.end() || found.first.state() != IteratorState::valid)
+      {
+        std::ostringstream s;
+        s << "the point (" << x << ") lies in no finite element";
+        throw std::runtime_error(s.str());
+      }
+    const auto &cell = found.first;
+    point.body       = cell->material_id();
+    FEValues<2> fe_values(mapping, fe, Quadrature<2>(GeometryInfo<2>::project_to_unit_cell(found.second)),
+                          update_values | update_gradients);
+    fe_values.reinit(cell);
+    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+    cell->get_dof_indices(dofs);
+    for (unsigned int i = 0; i < dofs.size(); ++i)
+      {
+        const double value = fe_values.shape_value(i, 0);
+        const auto   grad  = fe_values.shape_grad(i, 0);
+        if (value == 0.0 && grad.norm() == 0.0)
+          continue;
+        point.dofs.push_back(partitioner->global_to_local(dofs[i]));
+        point.components.push_back(fe.system_to_component_index(i).first);
+        point.values.push_back(value);
+        point.gradients.push_back(grad);
+      }
+    return point;
+  }
+
+  ExplicitElastodynamics::Vector2
+  ExplicitElastodynamics::displacement_at(const PointInterpolation &point) const
+  {
+    Vector2 u;
+    for (unsigned int k = 0; k < point.dofs.size(); ++k)
+      u[point.components[k]] += point.values[k] * displacement.local_element(point.dofs[k]);
+    return u;
+  }
+
+  ExplicitElastodynamics::Vector2
+  ExplicitElastodynamics::predicted_velocity_at(const PointInterpolation &point) const
+  {
+    Vector2      v;
+    const double f = last_kick > 0.0 ? 0.5 * last_dt / last_kick : 0.0;
+    for (unsigned int k = 0; k < point.dofs.size(); ++k)
+      {
+        const unsigned int r    = point.dofs[k];
+        const double       half = velocity.local_element(r);
+        v[point.components[k]] += point.values[k] * (half + f * (half - previous_velocity[r]));
+      }
+    return v;
+  }
+
+  materials::PlaneComponents ExplicitElastodynamics::strain_at(const PointInterpolation &point) const
+  {
+    const bool                 axisymmetric = parameters.geometry == Geometry::axisymmetric;
+    materials::PlaneComponents e{{0, 0, 0, 0}};
+    for (unsigned int k = 0; k < point.dofs.size(); ++k)
+      {
+        const auto s = shape_strain(point.components[k], point.values[k], point.gradients[k],
+                                    std::max(point.x[0], 1e-300), axisymmetric);
+        const double u = displacement.local_element(point.dofs[k]);
+        for (unsigned int c = 0; c < 4; ++c)
+          e[c] += u * s[c];
+      }
+    return e;
+  }
+
+  void ExplicitElastodynamics::add_point_force(const PointInterpolation &point, const Vector2 &f)
+  {
+    for (unsigned int k = 0; k < point.dofs.size(); ++k)
+      point_force[point.dofs[k]] += point.values[k] * f[point.components[k]];
+  }
+
+  void ExplicitElastodynamics::clear_point_forces()
+  {
+    std::fill(point_force.begin(), point_force.end(), 0.0);
   }
 
   unsigned int ExplicitElastodynamics::add_probe(const Point<2> &x)
@@ -621,7 +762,7 @@ namespace sphfem::fem
     MPI_Allreduce(MPI_IN_PLACE, xy, 2, MPI_DOUBLE, MPI_SUM, communicator);
     p.x = Point<2>(xy[0], xy[1]);
     probes.push_back(p);
-    local_sums.resize(5 + n_bodies + 4 * probes.size(), 0.0);
+    local_sums.resize(5 + n_bodies + 4 * probes.size() + 10, 0.0);
     global_sums.resize(local_sums.size(), 0.0);
     return probes.size() - 1;
   }
@@ -758,7 +899,7 @@ namespace sphfem::fem
     return lambda;
   }
 
-  void ExplicitElastodynamics::write_snapshot(const std::string &directory,
+  std::string ExplicitElastodynamics::write_snapshot(const std::string &directory,
                                               const std::string &base_name)
   {
     displacement.update_ghost_values();
@@ -795,5 +936,6 @@ namespace sphfem::fem
         }
         std::rename((path + ".tmp").c_str(), path.c_str());
       }
+    return name;
   }
 } // namespace sphfem::fem

@@ -60,6 +60,9 @@ namespace sphfem::fem
     unsigned int degree       = 1;   ///< 1 (Q1) or 2 (Q2)
     double       cfl          = 0.8; ///< C in dt = C h_min / c_L
     double       mass_damping = 0.0; ///< alpha (1/s) of the damping force -alpha m v
+    /// A factor w(x, body) in [0, 1] on the stiffness integrand (empty: 1). The hybrid uses it
+    /// in the interface layer, where the SPH pairs carry part of the stress (coupling/).
+    std::function<double(const dealii::Point<2> &, unsigned int)> stiffness_weight;
   };
 
   struct TimeStep
@@ -74,13 +77,15 @@ namespace sphfem::fem
     double kinetic        = 0.0; ///< at the last completed step's time t_n
     double strain         = 0.0;
     double external_work  = 0.0; ///< work of the tractions since t = 0
+    double coupling_work  = 0.0; ///< work of the point (coupling) forces since t = 0
     double damping_loss   = 0.0; ///< energy taken by the mass damping
     double contact_loss   = 0.0; ///< minus the work of the rigid walls' reactions
     double initial_total  = 0.0;
     /// (kinetic + strain + losses - work) - initial: zero for an exact integrator.
     double balance() const
     {
-      return kinetic + strain + damping_loss + contact_loss - external_work - initial_total;
+      return kinetic + strain + damping_loss + contact_loss - external_work - coupling_work -
+             initial_total;
     }
   };
 
@@ -124,6 +129,59 @@ namespace sphfem::fem
     /// r-z; per metre of thickness in plane strain), positive when the wall pushes.
     double wall_force(unsigned int body) const;
 
+    /**
+     * Point interpolation for couplings and gauges: the local DoFs whose shape functions are
+     * nonzero at a reference point X (one cell that contains it), their components, values
+     * N_a(X) and gradients. Gathers (displacement, velocity, strain at X) and the scatter of a
+     * point force (F_a = N_a(X) f) use the same entries, so the scatter is the exact transpose
+     * of the gather. Serial meshes only (one MPI rank holds every cell).
+     */
+    struct PointInterpolation
+    {
+      dealii::Point<2>           x;
+      unsigned int               body = 0;
+      std::vector<unsigned int>  dofs; ///< local (owned) indices
+      std::vector<unsigned char> components;
+      std::vector<double>        values;
+      std::vector<Vector2>       gradients;
+    };
+    /// The interpolation at X; throws std::runtime_error if no cell of this rank holds X.
+    PointInterpolation interpolation_at(const dealii::Point<2> &x) const;
+    /// u(X) at the present time t_{n+1} (after the last step).
+    Vector2 displacement_at(const PointInterpolation &point) const;
+    /// v(X) predicted to t_{n+1}: v^{n+1/2} + (dt_n / 2) a^n with a^n from the last kick (what
+    /// the SPH integrator predicts for its own particles).
+    Vector2 predicted_velocity_at(const PointInterpolation &point) const;
+    /// Strain (xx, yy, gamma_xy, zz) at X from u^{n+1}.
+    materials::PlaneComponents strain_at(const PointInterpolation &point) const;
+    const Material &material_of(const PointInterpolation &point) const
+    {
+      return materials[point.body];
+    }
+    /// Adds f to the coupling force F_a += N_a(X) f, applied with the next step (with f_ext).
+    void add_point_force(const PointInterpolation &point, const Vector2 &f);
+    /// Zeroes the coupling force.
+    void clear_point_forces();
+    /// The coupling force at this rank's DoFs (the order of internal_force()).
+    const std::vector<double> &point_forces() const
+    {
+      return point_force;
+    }
+
+    /// Total momentum at t_n (the time before the last step; KDK-consistent nodal velocity
+    /// v^n = v^{n-1/2} + dt_{n-1}/2 a^n), and the impulses the tractions
+    /// (`external`), the constraints and rigid walls (`reactions`) and the point forces
+    /// (`coupling`) gave up to t_n.
+    struct MomentumAccount
+    {
+      Vector2 momentum, external, reactions, coupling, initial;
+      double  scale = 0.0; ///< sum of m |v| at t_n
+    };
+    const MomentumAccount &momentum() const
+    {
+      return momenta;
+    }
+
     const EnergyAccount &energy() const
     {
       return energies;
@@ -157,8 +215,8 @@ namespace sphfem::fem
     double max_eigenvalue(unsigned int n_iterations) const;
 
     /// Writes `directory/base_name_NNNNN.vtu` (+ .pvtu) of displacement, velocity and stress
-    /// and rewrites `base_name.pvd`. Collective.
-    void write_snapshot(const std::string &directory, const std::string &base_name);
+    /// and rewrites `base_name.pvd`. Collective. Returns the record's file name (.pvtu).
+    std::string write_snapshot(const std::string &directory, const std::string &base_name);
 
   private:
     void setup_dofs();
@@ -220,13 +278,17 @@ namespace sphfem::fem
 
     VectorType          displacement; // ghosted
     VectorType          velocity;     // v^{n+1/2}, owned entries used
-    std::vector<double> previous_velocity, stiffness_times_u, external_force;
+    std::vector<double> previous_velocity, stiffness_times_u, external_force, point_force;
+    double              last_kick = 0.0; ///< the last velocity update's time (dt_{n-1} + dt_n) / 2
+    MomentumAccount     momenta;
+    Vector2             previous_external_force, previous_reaction, previous_coupling_force;
 
     // Per-step diagnostics, reduced in one MPI call: kinetic, strain, external power, damping
     // power, contact loss, wall force per body, probe u and v.
     std::vector<double> local_sums, global_sums;
     EnergyAccount       energies;
     double              previous_external_power = 0.0, previous_damping_power = 0.0;
+    double              previous_coupling_power = 0.0;
     double              current_time = 0.0, last_dt = 0.0;
     unsigned int        step_count   = 0;
     unsigned int        n_bodies     = 0;

@@ -111,9 +111,11 @@ namespace sphfem::materials
       const double c2 = dpdx * rho0 / (rho * rho) + p * gamma0 * rho0 / (rho * rho);
       return std::sqrt(std::max(c2, 1e-4 * c0 * c0));
     }
+    /// The e of pressure p at density rho; with Gamma0 = 0 (a purely elastic, barotropic
+    /// solid) e does not set p and is taken as 0.
     double internal_energy(const double rho, const double p) const
     {
-      return (p - reference_pressure(rho)) / (gamma0 * rho0);
+      return gamma0 == 0.0 ? 0.0 : (p - reference_pressure(rho)) / (gamma0 * rho0);
     }
     /// Linear U_s-u_p Hugoniot: W = c + s du (c0 + s u_p from the rest state).
     ShockLaw shock_law() const

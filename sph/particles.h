@@ -113,6 +113,33 @@ namespace sphfem::sph
       return size() - 1;
     }
 
+    /// Appends a particle whose state is prescribed from outside (an interface particle, after
+    /// the ghosts): no mass, id -1 (the largest unsigned value). Returns its index.
+    unsigned int add_prescribed(const Vector<dim> &x, const Vector<dim> &v, const double rho,
+                                const double p, const double c, const double vol, const double h,
+                                const materials::Deviator &s, const unsigned int material_id,
+                                const unsigned int body_id)
+    {
+      position.push_back(x);
+      velocity.push_back(v);
+      mass.push_back(0.0);
+      density.push_back(rho);
+      internal_energy.push_back(0.0);
+      deviator.push_back(s);
+      plastic_strain.push_back(0.0);
+      temperature.push_back(0.0);
+      damage.push_back(0.0);
+      failed.push_back(0);
+      material.push_back(material_id);
+      body.push_back(body_id);
+      id.push_back(static_cast<unsigned int>(-1));
+      smoothing_length.push_back(h);
+      pressure.push_back(p);
+      sound_speed.push_back(c);
+      volume.push_back(vol);
+      return size() - 1;
+    }
+
     void remove_ghosts()
     {
       resize(n_real);

@@ -103,6 +103,14 @@ namespace sphfem::sph
     for (unsigned int i = 0; i < particles.n_real; ++i)
       h_max = std::max(h_max, particles.smoothing_length[i]);
     ghosts.create(particles, CubicSpline<dim>::support * h_max);
+    interface_begin = particles.size();
+    if (interface)
+      for (unsigned int k = 0; k < interface->size(); ++k)
+        particles.add_prescribed(interface->position[k], interface->velocity[k],
+                                 interface->density[k], interface->pressure[k],
+                                 interface->sound_speed[k], interface->volume[k],
+                                 interface->smoothing_length[k], interface->deviator[k],
+                                 interface->material[k], interface->body[k]);
 
     const unsigned int n = particles.size();
     cells.find_pairs(particles.position, particles.smoothing_length, n, CubicSpline<dim>::support,
@@ -197,6 +205,25 @@ namespace sphfem::sph
             }
         }
 
+    // The interface particles' share: the forces of their pairs with real particles.
+    if (interface)
+      {
+        std::fill(interface->force.begin(), interface->force.end(), Vector<dim>());
+        std::fill(interface->work.begin(), interface->work.end(), 0.0);
+        interface->force.resize(interface->size());
+        interface->work.resize(interface->size());
+        for (unsigned int k = 0; k < interface->size(); ++k)
+          {
+            interface->force[k] = rates.force[interface_begin + k];
+            interface->work[k]  = rates.work[interface_begin + k];
+          }
+        std::size_t n = 0;
+        for (const auto &pair : pairs)
+          n += (pair.i < particles.n_real) != (pair.j < particles.n_real) &&
+               std::max(pair.i, pair.j) >= interface_begin;
+        interface->n_pairs = n;
+      }
+
     for (unsigned int i = 0; i < particles.n_real; ++i)
       rates.energy_rate[i] =
         -(particles.velocity[i] * rates.force[i] - rates.work[i]) / particles.mass[i];
@@ -244,6 +271,8 @@ namespace sphfem::sph
     const unsigned int n = particles.size();
     grad_p.assign(n, Vector<dim>());
     grad_v.assign(n, Matrix<dim>());
+    if (any_strength)
+      grad_s.assign(n, DeviatorGradient());
     compute_moments(particles);
 
     const auto &v = particles.velocity;
@@ -263,15 +292,35 @@ namespace sphfem::sph
         const Matrix<dim> dv = dealii::outer_product(v[j] - v[i], gw);
         grad_v[i] += vj * dv;
         grad_v[j] += vi * dv;
+        if (any_strength)
+          {
+            const auto &si = particles.deviator[i], &sj = particles.deviator[j];
+            grad_s[i].xx += (vj * (sj.xx - si.xx)) * gw;
+            grad_s[j].xx += (vi * (sj.xx - si.xx)) * gw;
+            grad_s[i].yy += (vj * (sj.yy - si.yy)) * gw;
+            grad_s[j].yy += (vi * (sj.yy - si.yy)) * gw;
+            grad_s[i].xy += (vj * (sj.xy - si.xy)) * gw;
+            grad_s[j].xy += (vi * (sj.xy - si.xy)) * gw;
+          }
       }
 
-    for (unsigned int i = 0; i < particles.n_real; ++i)
+    // Real and interface particles get kernel-corrected gradients (an interface particle's
+    // support is one-sided at the layer's outer edge; the correction keeps it consistent).
+    for (unsigned int i = 0; i < n; ++i)
       {
+        if (i >= particles.n_real && i < interface_begin)
+          continue; // wall ghosts: mirrored below
         Matrix<dim> inv;
         if (invert_moment(i, inv))
           {
             grad_p[i] = inv * grad_p[i];
             grad_v[i] = grad_v[i] * inv;
+            if (any_strength)
+              {
+                grad_s[i].xx = inv * grad_s[i].xx;
+                grad_s[i].yy = inv * grad_s[i].yy;
+                grad_s[i].xy = inv * grad_s[i].xy;
+              }
           }
       }
     // Ghosts carry the mirrored gradients of their sources.
@@ -281,6 +330,16 @@ namespace sphfem::sph
         const unsigned int g = particles.n_real + k;
         grad_p[g]            = WallGhosts<dim>::mirror(grad_p[images[k].source], images[k].mirror_mask);
         grad_v[g]            = WallGhosts<dim>::mirror(grad_v[images[k].source], images[k].mirror_mask);
+        if (any_strength)
+          {
+            const unsigned int mask = images[k].mirror_mask;
+            const auto &       src  = grad_s[images[k].source];
+            grad_s[g].xx            = WallGhosts<dim>::mirror(src.xx, mask);
+            grad_s[g].yy            = WallGhosts<dim>::mirror(src.yy, mask);
+            // S_xy flips sign under a mirror in one of x, y (as the ghost's S_xy does).
+            const bool flip = dim >= 2 && (((mask & 1u) != 0) != ((mask & 2u) != 0));
+            grad_s[g].xy    = (flip ? -1.0 : 1.0) * WallGhosts<dim>::mirror(src.xy, mask);
+          }
       }
   }
 
@@ -304,20 +363,57 @@ namespace sphfem::sph
     const double eta             = parameters.smoothing_factor;
     const double shock_switch    = parameters.shock_switch;
     const unsigned int n_real    = particles.n_real;
+    const unsigned int interface_begin = this->interface_begin;
     const auto &       images    = ghosts.images();
 
     for (std::size_t k = 0; k < pairs.size(); ++k)
       {
         const unsigned int i = pairs[k].i, j = pairs[k].j;
+        // Only pairs with a real particle carry force (ghost-ghost, interface-interface and
+        // ghost-interface pairs do not).
+        if (i >= n_real && j >= n_real)
+          continue;
         const Vector<dim> &e = geometry[k].e;
         const double       g = geometry[k].g;
         const Vector<dim>  r = geometry[k].d * e; // r_j - r_i
 
         const double ui = v[i] * e, uj = v[j] * e;
         double       ul = ui, ur = uj, pl = p[i], pr = p[j];
+        materials::Deviator dev_l = particles.deviator[i], dev_r = particles.deviator[j];
+        Vector<dim>         vel_l = v[i], vel_r = v[j]; // for the tangential problem
         if constexpr (second_order)
           {
             const bool strong = shock_switch > 0.0 && (ui - uj) > shock_switch * std::min(c[i], c[j]);
+            if (!strong && any_strength)
+              {
+                // The deviator, too, is reconstructed to the contact (component by component);
+                // at first order its jump between neighbours acts like a pressure jump in the
+                // contact velocity and damps elastic waves (18 % over 50 particles measured
+                // for a smooth pulse in steel).
+                auto reconstruct = [&](double &left, double &right, const Vector<dim> &gi,
+                                       const Vector<dim> &gj) {
+                  const double d  = right - left;
+                  const double si = gi * r, sj = gj * r;
+                  left += 0.5 * (use_minmod ? minmod(si, d) : van_leer(si, d));
+                  right -= 0.5 * (use_minmod ? minmod(sj, d) : van_leer(sj, d));
+                };
+                reconstruct(dev_l.xx, dev_r.xx, grad_s[i].xx, grad_s[j].xx);
+                // The velocity vector too: at first order the tangential velocity jump
+                // Z_s (w_j - w_i) / 2 is a shear viscosity of order h (it halved, not divided
+                // by eight, when the spacing was halved).
+                const Vector<dim> gvi = grad_v[i] * r, gvj = grad_v[j] * r;
+                for (unsigned int c = 0; c < dim; ++c)
+                  {
+                    const double d = v[j][c] - v[i][c];
+                    vel_l[c] += 0.5 * (use_minmod ? minmod(gvi[c], d) : van_leer(gvi[c], d));
+                    vel_r[c] -= 0.5 * (use_minmod ? minmod(gvj[c], d) : van_leer(gvj[c], d));
+                  }
+                if constexpr (dim >= 2)
+                  {
+                    reconstruct(dev_l.yy, dev_r.yy, grad_s[i].yy, grad_s[j].yy);
+                    reconstruct(dev_l.xy, dev_r.xy, grad_s[i].xy, grad_s[j].xy);
+                  }
+              }
             if (!strong)
               {
                 const double dp  = p[j] - p[i];
@@ -342,12 +438,12 @@ namespace sphfem::sph
           }
 
         // Solids: the normal stress -p + e.S.e meets at the contact, i.e. p - e.S.e plays the
-        // pressure's part (the deviator enters at first order); tau = S e - (e.S.e) e.
+        // pressure's part (the deviator reconstructed as above); tau = S e - (e.S.e) e.
         Vector<dim> tau_i, tau_j;
         if (any_strength)
           {
-            const Vector<dim> se_i = traction_of(particles.deviator[i], e);
-            const Vector<dim> se_j = traction_of(particles.deviator[j], e);
+            const Vector<dim> se_i = traction_of(dev_l, e);
+            const Vector<dim> se_j = traction_of(dev_r, e);
             const double      sn_i = se_i * e, sn_j = se_j * e;
             pl -= sn_i;
             pr -= sn_j;
@@ -380,8 +476,9 @@ namespace sphfem::sph
           }
 
         // Different bodies, or a failed particle: compression only, no shear.
-        const bool unbonded = particles.body[i] != particles.body[j] || particles.failed[i] ||
-                              particles.failed[j];
+        const unsigned int bi = particles.body[i], bj = particles.body[j];
+        const bool unbonded = (bi != bj && (bond_group.empty() || bond_group[bi] != bond_group[bj])) ||
+                              particles.failed[i] || particles.failed[j];
         if (unbonded && star.pressure < 0.0)
           star.pressure = 0.0;
 
@@ -389,7 +486,7 @@ namespace sphfem::sph
         Vector<dim> v_star   = star.velocity * e;
         if (any_strength)
           {
-            const Vector<dim> wi = v[i] - ui * e, wj = v[j] - uj * e;
+            const Vector<dim> wi = vel_l - (vel_l * e) * e, wj = vel_r - (vel_r * e) * e;
             const double      zsi = shear_impedance[i], zsj = shear_impedance[j];
             if (!unbonded && zsi + zsj > 0.0)
               {
@@ -408,7 +505,7 @@ namespace sphfem::sph
         rates.force[i] += f;
         rates.force[j] -= f;
         // A pair of a real particle and a mirror image is a wall force (or the axis' force).
-        if ((i < n_real) != (j < n_real))
+        if ((i < n_real) != (j < n_real) && std::max(i, j) < interface_begin)
           {
             const unsigned int ghost = std::max(i, j);
             const Vector<dim>  fr    = (i < n_real) ? f : -f;
@@ -417,7 +514,14 @@ namespace sphfem::sph
             else
               rates.wall_force += fr;
           }
-        const double power = f * v_star;
+        // The contact power; with an interface particle it is taken at the velocity where its
+        // solver takes the force back: that solver receives exactly this power
+        // (coupling/interface_layer.h), so the coupling does no work of its own, and the real
+        // particle keeps the pair's whole dissipation (the interface particle has no internal
+        // energy to hold its half).
+        const unsigned int other = std::max(i, j);
+        const double       power =
+          f * (other >= interface_begin ? interface->work_velocity[other - interface_begin] : v_star);
         rates.work[i] += power;
         rates.work[j] -= power;
         rates.density_rate[i] += 2.0 * rho[i] * vol[j] * (ui - star.velocity) * g;

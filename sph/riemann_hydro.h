@@ -16,8 +16,8 @@
  * the internal energy. The integrator uses F_i and Q_i with its own time-centred velocity, which
  * makes the discrete total energy conserved to round-off (a "compatible" energy update).
  *
- * Second order: p and U^R are reconstructed from each particle to the contact point with the
- * particle's (kernel-corrected) gradients, limited against the pair difference (minmod or van
+ * Second order: p, U^R and (solids) the deviator's components are reconstructed from each
+ * particle to the contact point with the particle's (kernel-corrected) gradients, limited against the pair difference (minmod or van
  * Leer); the continuity and energy equations keep the particle velocities, only (U*, p*) see the
  * reconstruction.
  *
@@ -52,6 +52,7 @@
  */
 #include <materials/eos.h>
 #include <sph/boundaries.h>
+#include <sph/interface_particles.h>
 #include <sph/neighbour_search.h>
 #include <sph/particles.h>
 
@@ -143,6 +144,24 @@ namespace sphfem::sph
       return any_strength;
     }
 
+    /**
+     * Particles whose state another solver prescribes (the hybrid's interface layer; see
+     * sph/interface_particles.h), or nullptr. They join every evaluation after the wall ghosts;
+     * the evaluation writes the force and contact power of their pairs with real particles
+     * back into `*layer`.
+     */
+    void set_interface(InterfaceParticles<dim> *layer)
+    {
+      interface = layer;
+    }
+
+    /// The bond group of every body (index: body): particles of different groups touch in
+    /// compression only. Default: every body its own group.
+    void set_bond_groups(const std::vector<unsigned int> &groups)
+    {
+      bond_group = groups;
+    }
+
     /// V_i (m_i / rho_i, or in r-z m_i / (rho_i max(r_i, h_i / 4))) and h_i = eta V_i^(1/dim)
     /// for the real particles.
     void update_smoothing_lengths(ParticleData<dim> &particles) const;
@@ -225,7 +244,16 @@ namespace sphfem::sph
     std::vector<Vector<dim>>                grad_p;
     std::vector<Matrix<dim>>                grad_v; ///< grad_v[a][b] = d v_a / d x_b
     std::vector<Matrix<dim>>                moment; ///< kernel-gradient correction matrix
+    /// Gradients of the deviator components (solids, second order).
+    struct DeviatorGradient
+    {
+      Vector<dim> xx, yy, xy;
+    };
+    std::vector<DeviatorGradient> grad_s;
     std::vector<double> artificial;     ///< R_i of the tensile-instability remedy
     std::vector<double> shear_impedance; ///< Z_s,i = sqrt(rho_i G), 0 if fluid or failed
+    InterfaceParticles<dim> *interface       = nullptr;
+    std::vector<unsigned int> bond_group;
+    unsigned int             interface_begin = 0; ///< index of the first interface particle
   };
 } // namespace sphfem::sph

@@ -51,3 +51,5 @@ add_test(NAME SpeedVsError.SmokeReportWritesTableAndPlot
   COMMAND bash -c "rm -rf report_smoke && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/speed_vs_error.py report_smoke --smoke --binary $<TARGET_FILE:sphfem> && test $(grep -c '^| sod_1d\\|^| plane_wave' report_smoke/speed_vs_error.md) -eq 12 && /usr/bin/python3 -c \"import matplotlib.image as m; a = m.imread('report_smoke/speed_vs_error.png'); assert a.shape[:2] == (400, 1000), a.shape\""
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(SpeedVsError.SmokeReportWritesTableAndPlot PROPERTIES LABELS regression)
+
+sphfem_test(interface_layer_test coupling/interface_layer_test.cc MPI LIBRARIES sphfem_app)

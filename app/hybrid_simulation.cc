@@ -1,0 +1,535 @@
+#include <app/bodies.h>
+#include <app/case_analysis.h>
+#include <app/hybrid_simulation.h>
+#include <app/run_management.h>
+#include <app/sph_setup.h>
+#include <coupling/interface_layer.h>
+#include <fem/elastodynamics.h>
+#include <sph/kernel.h>
+#include <sph/riemann_hydro.h>
+#include <sph/time_integrator.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+namespace sphfem::app
+{
+  namespace
+  {
+    using namespace sph_setup;
+    using Vector2 = sph::Vector<2>;
+
+    /// The finite-element part of the scene: one mesh block per piece of a body outside the
+    /// SPH zone, and which body each block belongs to.
+    struct FemPart
+    {
+      std::vector<fem::BodyMesh> meshes;
+      std::vector<fem::Material> materials;
+      std::vector<unsigned int>  body_of_block;
+    };
+
+    /// Splits every body at the SPH zone: the pieces outside it become box meshes whose faces
+    /// on the zone's edge are free (the interface particles carry the SPH zone's forces there).
+    FemPart fem_part(const SceneParameters &scene)
+    {
+      FemPart     part;
+      const auto &lo = scene.hybrid.zone_lower, &hi = scene.hybrid.zone_upper;
+      for (unsigned int b = 0; b < scene.bodies.size(); ++b)
+        {
+          const auto &body   = scene.bodies[b];
+          bool        inside = false, outside = false;
+          for (const auto &x : fill_body(scene, b))
+            (scene.in_sph_zone(x) ? inside : outside) = true;
+          if (!outside)
+            continue;
+          std::vector<std::pair<std::array<double, 2>, std::array<double, 2>>> boxes;
+          const std::array<double, 2> lower{{body.lower_corner[0], body.lower_corner[1]}};
+          const std::array<double, 2> upper{{body.upper_corner[0], body.upper_corner[1]}};
+          if (!inside)
+            boxes.emplace_back(lower, upper);
+          else
+            for (unsigned int k = 0; k < 2; ++k)
+              if (!(lo[k] <= lower[k] && hi[k] >= upper[k]))
+                {
+                  if (lo[k] > lower[k])
+                    {
+                      auto u = upper;
+                      u[k]   = lo[k];
+                      boxes.emplace_back(lower, u);
+                    }
+                  if (hi[k] < upper[k])
+                    {
+                      auto l = lower;
+                      l[k]   = hi[k];
+                      boxes.emplace_back(l, upper);
+                    }
+                }
+          const auto &m = scene.materials[scene.material_index(body.material)];
+          for (const auto &[l, u] : boxes)
+            {
+              fem::BodyMesh mesh;
+              mesh.element_size = body.spacing;
+              for (unsigned int d = 0; d < 2; ++d)
+                {
+                  mesh.lower[d]       = l[d];
+                  mesh.upper[d]       = u[d];
+                  const bool at_lower = std::abs(l[d] - lower[d]) < 1e-12 * (1.0 + std::abs(lower[d]));
+                  const bool at_upper = std::abs(u[d] - upper[d]) < 1e-12 * (1.0 + std::abs(upper[d]));
+                  mesh.lower_faces[d] =
+                    at_lower ? fem::face_type_from_string(body.lower_faces[d]) : fem::FaceType::free;
+                  mesh.upper_faces[d] =
+                    at_upper ? fem::face_type_from_string(body.upper_faces[d]) : fem::FaceType::free;
+                }
+              part.meshes.push_back(mesh);
+              part.materials.push_back({body.density, elastic_constants(m)});
+              part.body_of_block.push_back(b);
+            }
+        }
+      return part;
+    }
+
+    /// Distance of x from the SPH zone box (0 inside).
+    double distance_to_zone(const SceneParameters &scene, const Point3 &x)
+    {
+      double d2 = 0.0;
+      for (unsigned int k = 0; k < 2; ++k)
+        {
+          const double out = std::max({scene.hybrid.zone_lower[k] - x[k], x[k] - scene.hybrid.zone_upper[k], 0.0});
+          d2 += out * out;
+        }
+      return std::sqrt(d2);
+    }
+
+    /**
+     * A gauge: in the FE region the FE solution at the point; in the SPH zone the Shepard
+     * (kernel-weighted) average of the particles within one kernel support.
+     */
+    struct Gauge
+    {
+      dealii::Point<2>                                    x;
+      bool                                                in_fem = false;
+      fem::ExplicitElastodynamics::PointInterpolation     point;
+      std::vector<double>                                 samples; // per time: vx, vy, sxx, syy, sxy
+    };
+
+    void sample_gauge(Gauge &g, const fem::ExplicitElastodynamics &fem,
+                      const sph::ParticleData<2> &p)
+    {
+      double v[2] = {0, 0}, s[3] = {0, 0, 0};
+      if (g.in_fem)
+        {
+          const auto vel    = fem.predicted_velocity_at(g.point);
+          const auto stress = fem.material_of(g.point).elastic.stress(fem.strain_at(g.point));
+          v[0] = vel[0];
+          v[1] = vel[1];
+          s[0] = stress[0];
+          s[1] = stress[1];
+          s[2] = stress[2];
+        }
+      else
+        {
+          double w_sum = 0.0;
+          for (unsigned int i = 0; i < p.n_real; ++i)
+            {
+              const double d = (p.position[i] - Vector2(g.x)).norm();
+              const double w = sph::CubicSpline<2>::value(d, p.smoothing_length[i]);
+              if (w <= 0.0)
+                continue;
+              w_sum += w;
+              v[0] += w * p.velocity[i][0];
+              v[1] += w * p.velocity[i][1];
+              s[0] += w * (p.deviator[i].xx - p.pressure[i]);
+              s[1] += w * (p.deviator[i].yy - p.pressure[i]);
+              s[2] += w * p.deviator[i].xy;
+            }
+          if (w_sum > 0.0)
+            {
+              for (double &x : v)
+                x /= w_sum;
+              for (double &x : s)
+                x /= w_sum;
+            }
+        }
+      g.samples.insert(g.samples.end(), {v[0], v[1], s[0], s[1], s[2]});
+    }
+
+    /// interface-wave: R = reflected / incident (gauge 1), T = transmitted / incident (gauge 2),
+    /// from the signed extreme of sigma_xx in the windows of 'Analysis/Time window'.
+    void analyse_interface_wave(const SceneParameters &scene, const std::vector<double> &time,
+                                const std::vector<Gauge> &gauges, base::Summary &summary)
+    {
+      const double t0 = scene.analysis.time_window[0], t1 = scene.analysis.time_window[1];
+      auto extreme = [&](const Gauge &g, const double from, const double to) {
+        double best = 0.0;
+        for (std::size_t n = 0; n < time.size(); ++n)
+          if (time[n] >= from && time[n] < to && std::abs(g.samples[5 * n + 2]) > std::abs(best))
+            best = g.samples[5 * n + 2];
+        return best;
+      };
+      const double incident    = extreme(gauges[0], 0.0, t0);
+      const double reflected   = extreme(gauges[0], t0, t1);
+      const double transmitted = extreme(gauges[1], 0.0, t1);
+      summary.set("incident_stress", incident);
+      summary.set("reflected_stress", reflected);
+      summary.set("transmitted_stress", transmitted);
+      summary.set("reflection", incident != 0.0 ? reflected / incident : 0.0);
+      summary.set("transmission", incident != 0.0 ? transmitted / incident : 0.0);
+    }
+  } // namespace
+
+  base::Summary run_hybrid(const SceneParameters &scene, const std::string &dir,
+                           const RunOptions &options)
+  {
+    using clock      = std::chrono::steady_clock;
+    const auto start = clock::now();
+    const bool quiet = options.quiet;
+    AssertThrow(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1,
+                dealii::ExcMessage("a hybrid run is serial (one MPI rank)"));
+    if (!options.restart_file.empty())
+      throw base::InputError(options.restart_file +
+                             ": hybrid runs cannot be restarted yet (only SPH runs)");
+    const bool axisymmetric = scene.geometry == "axisymmetric";
+
+    // The finite-element far field.
+    FemPart               part = fem_part(scene);
+    fem::SolverParameters fem_parameters;
+    fem_parameters.geometry = axisymmetric ? fem::Geometry::axisymmetric : fem::Geometry::plane_strain;
+    fem_parameters.degree       = scene.fem.degree;
+    fem_parameters.cfl          = scene.fem.cfl;
+    fem_parameters.mass_damping = scene.fem.mass_damping;
+    // The interface layer's elements share the stress flux with the SPH pairs that reach into
+    // them (coupling/interface_layer.h).
+    const std::vector<double> layer_weights =
+      coupling::InterfaceLayer::stiffness_weights(scene.scheme.smoothing_factor);
+    if (scene.hybrid.force_return == "layer")
+      fem_parameters.stiffness_weight = [&](const dealii::Point<2> &x, const unsigned int block) {
+      const double       spacing = scene.bodies[part.body_of_block[block]].spacing;
+      const double       d       = distance_to_zone(scene, {{x[0], x[1], 0.0}}) / spacing;
+      const unsigned int k       = static_cast<unsigned int>(std::floor(d));
+      return k < layer_weights.size() ? layer_weights[k] : 1.0;
+    };
+    if (part.meshes.empty())
+      throw base::InputError(scene.scene_file + ": Hybrid/SPH zone lower corner: the zone holds "
+                             "every body; there is no finite-element region (use Mode = sph)");
+    std::unique_ptr<fem::ExplicitElastodynamics> fem;
+    try
+      {
+        fem = std::make_unique<fem::ExplicitElastodynamics>(MPI_COMM_WORLD, part.meshes,
+                                                            part.materials, fem_parameters);
+      }
+    catch (const std::runtime_error &e)
+      {
+        throw base::InputError(scene.scene_file + ": Bodies: " + e.what());
+      }
+    std::vector<std::shared_ptr<dealii::FunctionParser<2>>> velocity(scene.bodies.size());
+    for (unsigned int b = 0; b < scene.bodies.size(); ++b)
+      if (!scene.bodies[b].velocity_function.empty())
+        velocity[b] = parse_vector_function(scene.bodies[b].velocity_function, false);
+    for (unsigned int k = 0; k < part.meshes.size(); ++k)
+      fem->set_traction(k, parse_vector_function(scene.bodies[part.body_of_block[k]].traction, true));
+    fem->set_initial_velocity([&](const dealii::Point<2> &x, const unsigned int block) {
+      const unsigned int b = part.body_of_block[block];
+      dealii::Tensor<1, 2> v;
+      for (unsigned int d = 0; d < 2; ++d)
+        v[d] = velocity[b] ? velocity[b]->value(x, d) : scene.bodies[b].velocity[d];
+      return v;
+    });
+
+    // The SPH zone: particles from the lattice points inside it; the interface sites are the
+    // lattice points of the FE region within the layer thickness of the zone.
+    const auto              eos = make_materials(scene);
+    sph::ParticleData<2>    particles;
+    std::vector<coupling::InterfaceLayer::Site> sites;
+    const double            eta = scene.scheme.smoothing_factor;
+    for (unsigned int b = 0; b < scene.bodies.size(); ++b)
+      {
+        const auto &       body     = scene.bodies[b];
+        const unsigned int material = scene.material_index(body.material);
+        const double       mass     = body.density * body.spacing * body.spacing;
+        const double       e        = eos[material].internal_energy(body.density, body.pressure);
+        const double       layer    = scene.hybrid.layer_thickness * 2.0 * eta * body.spacing;
+        for (const auto &x : fill_body(scene, b))
+          {
+            const Vector2 xv({x[0], x[1]});
+            if (scene.in_sph_zone(x))
+              {
+                Vector2 v;
+                for (unsigned int d = 0; d < 2; ++d)
+                  v[d] = velocity[b] ? velocity[b]->value(dealii::Point<2>(x[0], x[1]), d) :
+                                       body.velocity[d];
+                particles.add(xv, v, axisymmetric ? mass * x[0] : mass, body.density, e, material, b);
+                particles.temperature.back() = scene.materials[material].room_temperature;
+              }
+            else if (distance_to_zone(scene, x) <= layer * (1.0 + 1e-9))
+              {
+                // The force point: the site itself, or its projection on the zone's face.
+                dealii::Point<2> force_point(x[0], x[1]);
+                if (scene.hybrid.force_return == "face")
+                  for (unsigned int d = 0; d < 2; ++d)
+                    force_point[d] = std::clamp(x[d], scene.hybrid.zone_lower[d], scene.hybrid.zone_upper[d]);
+                sites.push_back({dealii::Point<2>(x[0], x[1]), body.spacing * body.spacing,
+                                 eta * body.spacing, material, b, force_point});
+              }
+          }
+      }
+    std::unique_ptr<coupling::InterfaceLayer> interface;
+    try
+      {
+        interface = std::make_unique<coupling::InterfaceLayer>(*fem, sites);
+      }
+    catch (const std::runtime_error &e)
+      {
+        throw base::InputError(scene.scene_file + ": Hybrid: an interface particle: " + e.what());
+      }
+
+    const sph::Domain<2>                  domain = make_domain<2>(scene);
+    std::vector<materials::StrengthModel> strength;
+    for (const auto &m : scene.materials)
+      strength.push_back(strength_model(m));
+    sph::SchemeParameters scheme = scene.scheme.to_scheme();
+    scheme.axisymmetric          = axisymmetric;
+    sph::RiemannHydro<2>  hydro(scheme, eos, domain, strength);
+    hydro.set_interface(&interface->particles());
+    hydro.set_bond_groups(scene.bond_groups());
+    sph::KickDriftKick<2> integrator(hydro, domain);
+    integrator.initialize(particles);
+    interface->apply_forces(*fem, 0.0);
+
+    // Gauges.
+    std::vector<Gauge> gauges;
+    for (const auto &g : scene.gauges())
+      {
+        Gauge gauge;
+        gauge.x = dealii::Point<2>(g[0], g[1]);
+        if (!scene.in_sph_zone({{g[0], g[1], 0.0}}))
+          try
+            {
+              gauge.point  = fem->interpolation_at(gauge.x);
+              gauge.in_fem = true;
+            }
+          catch (const std::runtime_error &)
+            {}
+        gauges.push_back(gauge);
+      }
+    std::vector<double> gauge_time;
+
+    // Snapshots of both parts, and hybrid.pvd with them as the parts of one data set.
+    base::SnapshotSeries                         particle_series(dir, "particles");
+    std::vector<std::pair<double, std::string>>  particle_files, fem_files;
+    const bool                                   write = scene.output.write_snapshots;
+    auto snapshot = [&](const double t) {
+      if (!write)
+        return;
+      particle_files.emplace_back(t, particle_series.write(t, snapshot_text(particles)));
+      fem_files.emplace_back(t, fem->write_snapshot(dir, "fem"));
+      std::ostringstream pvd;
+      pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n"
+          << std::setprecision(12);
+      for (std::size_t k = 0; k < particle_files.size(); ++k)
+        pvd << "<DataSet timestep=\"" << particle_files[k].first << "\" part=\"0\" file=\""
+            << std::filesystem::path(particle_files[k].second).filename().string() << "\"/>\n"
+            << "<DataSet timestep=\"" << fem_files[k].first << "\" part=\"1\" file=\""
+            << std::filesystem::path(fem_files[k].second).filename().string() << "\"/>\n";
+      pvd << "</Collection>\n</VTKFile>\n";
+      base::write_file_atomically(dir + "/hybrid.pvd", pvd.str());
+    };
+    snapshot(0.0);
+
+    // The conserved totals of both parts at one time t_n: SPH before its step, FE after its
+    // step (which reports t_n), the interface heat up to t_n.
+    const double initial_sph_energy = totals(particles).energy;
+    double       initial_energy = 0.0, energy_scale = 0.0, worst_energy = 0.0, worst_momentum = 0.0;
+    double       last_energy_error = 0.0;
+    Vector2      initial_momentum;
+    double       momentum_scale = 0.0;
+    unsigned int n_steps = 0, max_in_fem = 0;
+    double       t = 0.0, max_penetration = 0.0, next_snapshot = scene.output.snapshot_interval;
+    std::string  last_reason;
+    SignalGuard  signals;
+    Progress     progress(quiet ? 0.0 : scene.output.progress_interval, 0.0, scene.time.end_time);
+    const auto   fem_step = fem->stable_time_step();
+    double       min_spacing = 1e300;
+    for (const auto &b : scene.bodies)
+      min_spacing = std::min(min_spacing, b.spacing);
+    if (!quiet)
+      std::cout << "  hybrid: " << particles.n_real << " SPH particles, " << interface->size()
+                << " interface particles, " << fem->n_cells() << " cells, " << fem->n_dofs()
+                << " DoFs; FE dt = " << fem_step.dt << " (" << fem_step.reason << ")" << std::endl;
+
+    const double end_time = scene.time.end_time;
+    while (t < end_time * (1.0 - 1e-12))
+      {
+        // One global step: the smaller stable step of the two solvers.
+        sph::TimeStep step = integrator.stable_time_step(particles);
+        if (fem_step.dt < step.dt)
+          step = {fem_step.dt, "FE: " + fem_step.reason};
+        if (t + step.dt >= end_time)
+          step = {end_time - t, "end time"};
+        const auto          sph_before   = totals(particles);
+        const Vector2       wall_before  = integrator.wall_impulse();
+        const double        heat_before  = interface->interface_energy();
+
+        fem->step(step.dt);                       // FE to t_{n+1} with the SPH forces of t_n
+        interface->update(*fem);                  // interface particles from the FE at t_{n+1}
+        integrator.step(particles, step.dt);      // SPH to t_{n+1}, interface forces of t_{n+1}
+        interface->apply_forces(*fem, step.dt);   // those forces act on the FE's next step
+        t += step.dt;
+        ++n_steps;
+        last_reason = step.reason;
+
+        // Conservation at t_n.
+        const auto & fe = fem->energy();
+        const auto & fm = fem->momentum();
+        // The physical energy: what the particles and the elements hold (the interface
+        // particles hold none), against the work of the tractions.
+        const double energy = sph_before.energy + fe.kinetic + fe.strain + fe.damping_loss +
+                              fe.contact_loss - fe.external_work;
+        last_energy_error = energy;
+        (void)heat_before;
+        Vector2 momentum = sph_before.momentum - wall_before + fm.momentum - fm.external - fm.reactions;
+        if (n_steps == 1)
+          {
+            initial_energy   = initial_sph_energy + fe.initial_total;
+            initial_momentum = momentum;
+          }
+        energy_scale   = std::max({energy_scale, std::abs(sph_before.energy) + fe.kinetic + fe.strain,
+                                   std::abs(fe.external_work)});
+        momentum_scale = std::max(momentum_scale, sph_before.momentum_scale + fm.scale);
+        Vector2 dp     = momentum - initial_momentum;
+        if (axisymmetric)
+          dp[0] = 0.0; // only the axial momentum is conserved in r-z
+        worst_energy   = std::max(worst_energy, std::abs(energy - initial_energy));
+        worst_momentum = std::max(worst_momentum, dp.norm());
+
+        // No real particle may pass the first row of interface particles.
+        unsigned int n_in_fem = 0;
+        const double allowance = 0.5 * min_spacing + interface->max_displacement();
+        for (unsigned int i = 0; i < particles.n_real; ++i)
+          {
+            const double d = distance_to_zone(scene, {{particles.position[i][0], particles.position[i][1], 0.0}});
+            max_penetration = std::max(max_penetration, d);
+            n_in_fem += d > allowance;
+          }
+        max_in_fem = std::max(max_in_fem, n_in_fem);
+
+        try
+          {
+            check_state(particles, scene, domain, t, n_steps);
+            if (!std::isfinite(fe.kinetic + fe.strain))
+              throw InstabilityError("unstable at step " + std::to_string(n_steps) + ", t = " +
+                                     std::to_string(t) + ": the FE energy is not finite");
+            if (n_steps >= scene.time.max_steps)
+              throw InstabilityError("stopped at step " + std::to_string(n_steps) +
+                                     ": 'Time/Max steps' reached (dt = " + std::to_string(step.dt) +
+                                     ", set by " + step.reason + ")");
+          }
+        catch (const InstabilityError &e)
+          {
+            base::write_file_atomically(dir + "/unstable_state.vtu", snapshot_text(particles));
+            throw InstabilityError(std::string(e.what()) + "; failed state in unstable_state.vtu");
+          }
+
+        gauge_time.push_back(t);
+        for (auto &g : gauges)
+          sample_gauge(g, *fem, particles);
+        const bool before_end = t < end_time * (1.0 - 1e-12);
+        if (scene.output.snapshot_interval > 0.0 && t >= next_snapshot && before_end)
+          {
+            while (t >= next_snapshot)
+              next_snapshot += scene.output.snapshot_interval;
+            snapshot(t);
+          }
+        if (signals.caught())
+          {
+            progress.finish();
+            snapshot(t);
+            throw InterruptedError("stopped by " + std::string(signals.name()) + " at t = " +
+                                     std::to_string(t) + ", step " + std::to_string(n_steps) +
+                                     "; snapshots in " + dir + "/hybrid.pvd (hybrid runs cannot "
+                                     "be restarted yet)",
+                                   signals.caught());
+          }
+        if (progress.due())
+          progress.show(t, n_steps, step, std::abs(energy - initial_energy) / std::max(energy_scale, 1e-300));
+      }
+    progress.finish();
+    snapshot(t);
+    const double wall = std::chrono::duration<double>(clock::now() - start).count();
+
+    // gauges.csv
+    {
+      std::ostringstream csv;
+      csv << std::setprecision(12) << "t";
+      for (unsigned int g = 0; g < gauges.size(); ++g)
+        for (const char *q : {"vx", "vy", "sxx", "syy", "sxy"})
+          csv << ",g" << g << "_" << q;
+      csv << "\n";
+      for (std::size_t n = 0; n < gauge_time.size(); ++n)
+        {
+          csv << gauge_time[n];
+          for (const auto &g : gauges)
+            for (unsigned int k = 0; k < 5; ++k)
+              csv << "," << g.samples[5 * n + k];
+          csv << "\n";
+        }
+      base::write_file_atomically(dir + "/gauges.csv", csv.str());
+    }
+
+    base::Summary summary;
+    summary.set("scene", scene.scene_name);
+    summary.set("mode", scene.mode);
+    summary.set("dimension", 2.0);
+    summary.set("geometry", scene.geometry);
+    summary.set("scheme", scene.scheme.describe() + " + Q" + std::to_string(scene.fem.degree) +
+                            "/lumped-mass/central-difference");
+    summary.set("git_revision", base::git_revision());
+    summary.set("end_time", t);
+    summary.set("wall_time_s", wall);
+    summary.set("n_steps", n_steps);
+    summary.set("n_particles", particles.n_real);
+    summary.set("n_interface_particles", interface->size());
+    summary.set("n_interface_pairs", static_cast<double>(interface->particles().n_pairs));
+    summary.set("n_cells", fem->n_cells());
+    summary.set("n_dofs", static_cast<double>(fem->n_dofs()));
+    summary.set("n_threads", 1.0);
+    summary.set("particle_steps_per_s", double(particles.n_real) * n_steps / wall);
+    summary.set("fem_dt", fem_step.dt);
+    summary.set("last_dt_reason", last_reason);
+    summary.set("energy_error", worst_energy / std::max(energy_scale, 1e-300));
+    summary.set("final_energy_error",
+                std::abs(last_energy_error - initial_energy) / std::max(energy_scale, 1e-300));
+    summary.set("momentum_error", worst_momentum / std::max(momentum_scale, 1e-300));
+    summary.set("interface_energy", interface->interface_energy() / std::max(energy_scale, 1e-300));
+    summary.set("n_particles_in_fem_region", max_in_fem);
+    summary.set("max_particle_distance_outside_zone", max_penetration);
+    if (scene.analysis.reference == "interface-wave")
+      analyse_interface_wave(scene, gauge_time, gauges, summary);
+    if (scene.analysis.reference == "penetration")
+      {
+        ParticleSample sample;
+        for (unsigned int i = 0; i < particles.n_real; ++i)
+          {
+            sample.r.push_back(particles.position[i][0]);
+            sample.z.push_back(particles.position[i][1]);
+            sample.v_r.push_back(particles.velocity[i][0]);
+            sample.v_z.push_back(particles.velocity[i][1]);
+            sample.mass.push_back(particles.mass[i]);
+            sample.body.push_back(particles.body[i]);
+          }
+        analyse_penetration(scene, sample, summary);
+      }
+    if (!scene.output.picture_times.empty())
+      summary.set("pictures", "not drawn: hybrid pictures are not implemented yet (hybrid.pvd "
+                              "holds particles and mesh for ParaView)");
+    return summary;
+  }
+} // namespace sphfem::app
