@@ -137,29 +137,54 @@ namespace sphfem::app
         }
       else
         {
-          double w_sum = 0.0;
-          for (unsigned int i = 0; i < p.n_real; ++i)
-            {
-              const double d = (p.position[i] - Vector2(g.x)).norm();
-              const double w = sph::CubicSpline<2>::value(d, p.smoothing_length[i]);
-              if (w <= 0.0)
-                continue;
-              w_sum += w;
-              v[0] += w * p.velocity[i][0];
-              v[1] += w * p.velocity[i][1];
-              s[0] += w * (p.deviator[i].xx - p.pressure[i]);
-              s[1] += w * (p.deviator[i].yy - p.pressure[i]);
-              s[2] += w * p.deviator[i].xy;
-            }
-          if (w_sum > 0.0)
-            {
-              for (double &x : v)
-                x /= w_sum;
-              for (double &x : s)
-                x /= w_sum;
-            }
+          const auto a = shepard_sample(p, Vector2(g.x));
+          v[0] = a[0];
+          v[1] = a[1];
+          s[0] = a[2];
+          s[1] = a[3];
+          s[2] = a[4];
         }
       g.samples.insert(g.samples.end(), {v[0], v[1], s[0], s[1], s[2]});
+    }
+
+    /// The FE cells as an ASCII VTU of quadrilaterals with the cell fields the pictures use.
+    std::string mesh_text(const fem::ExplicitElastodynamics &fem)
+    {
+      const auto         cells = fem.cell_pictures();
+      std::ostringstream out;
+      out << std::setprecision(10);
+      out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n"
+          << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << 4 * cells.size()
+          << "\" NumberOfCells=\"" << cells.size() << "\">\n<Points>\n"
+          << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+      for (const auto &c : cells)
+        for (const auto &x : c.corners)
+          out << x[0] << " " << x[1] << " 0\n";
+      out << "</DataArray>\n</Points>\n<Cells>\n"
+          << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+      for (std::size_t k = 0; k < 4 * cells.size(); ++k)
+        out << k << (k % 4 == 3 ? "\n" : " ");
+      out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+      for (std::size_t k = 0; k < cells.size(); ++k)
+        out << 4 * (k + 1) << "\n";
+      out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+      for (std::size_t k = 0; k < cells.size(); ++k)
+        out << "9\n";
+      out << "</DataArray>\n</Cells>\n<CellData>\n";
+      auto field = [&](const std::string &name, const auto &value) {
+        out << "<DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
+        for (const auto &c : cells)
+          out << value(c) << "\n";
+        out << "</DataArray>\n";
+      };
+      using Cell = fem::ExplicitElastodynamics::CellPicture;
+      field("density", [](const Cell &c) { return c.density; });
+      field("pressure", [](const Cell &c) { return -(c.stress[0] + c.stress[1] + c.stress[3]) / 3.0; });
+      field("von_mises", [](const Cell &c) { return materials::LinearElastic::von_mises(c.stress); });
+      field("speed", [](const Cell &c) { return c.velocity.norm(); });
+      field("body", [](const Cell &c) { return double(c.body); });
+      out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+      return out.str();
     }
 
     /// interface-wave: R = reflected / incident (gauge 1), T = transmitted / incident (gauge 2),
@@ -301,6 +326,12 @@ namespace sphfem::app
     hydro.set_interface(&interface->particles());
     hydro.set_bond_groups(scene.bond_groups());
     sph::KickDriftKick<2> integrator(hydro, domain);
+    {
+      std::vector<bool> fixed;
+      for (const auto &b : scene.bodies)
+        fixed.push_back(b.fixed);
+      integrator.set_fixed_bodies(fixed);
+    }
     integrator.initialize(particles);
     interface->apply_forces(*fem, 0.0);
 
@@ -324,11 +355,18 @@ namespace sphfem::app
 
     // Snapshots of both parts, and hybrid.pvd with them as the parts of one data set.
     base::SnapshotSeries                         particle_series(dir, "particles");
+    base::SnapshotSeries                         mesh_series(dir, "mesh"); // for the pictures
     std::vector<std::pair<double, std::string>>  particle_files, fem_files;
-    const bool                                   write = scene.output.write_snapshots;
+    std::vector<double> picture_times = scene.output.picture_times;
+    std::sort(picture_times.begin(), picture_times.end());
+    unsigned int n_pictures_done = 0;
+    while (n_pictures_done < picture_times.size() && picture_times[n_pictures_done] <= 0.0)
+      ++n_pictures_done;
+    const bool write = scene.output.write_snapshots || !picture_times.empty();
     auto snapshot = [&](const double t) {
       if (!write)
         return;
+      mesh_series.write(t, mesh_text(*fem));
       particle_files.emplace_back(t, particle_series.write(t, snapshot_text(particles)));
       fem_files.emplace_back(t, fem->write_snapshot(dir, "fem"));
       std::ostringstream pvd;
@@ -413,11 +451,22 @@ namespace sphfem::app
         // No real particle may pass the first row of interface particles.
         unsigned int n_in_fem = 0;
         const double allowance = 0.5 * min_spacing + interface->max_displacement();
+        const double moved = interface->max_displacement();
         for (unsigned int i = 0; i < particles.n_real; ++i)
           {
-            const double d = distance_to_zone(scene, {{particles.position[i][0], particles.position[i][1], 0.0}});
+            const auto & x = particles.position[i];
+            const double d = distance_to_zone(scene, {{x[0], x[1], 0.0}});
             max_penetration = std::max(max_penetration, d);
-            n_in_fem += d > allowance;
+            if (d <= allowance)
+              continue;
+            // Past the first interface row and inside an FE block (as far as it has moved).
+            for (const auto &m : part.meshes)
+              if (x[0] > m.lower[0] - moved && x[0] < m.upper[0] + moved &&
+                  x[1] > m.lower[1] - moved && x[1] < m.upper[1] + moved)
+                {
+                  ++n_in_fem;
+                  break;
+                }
           }
         max_in_fem = std::max(max_in_fem, n_in_fem);
 
@@ -442,12 +491,15 @@ namespace sphfem::app
         for (auto &g : gauges)
           sample_gauge(g, *fem, particles);
         const bool before_end = t < end_time * (1.0 - 1e-12);
-        if (scene.output.snapshot_interval > 0.0 && t >= next_snapshot && before_end)
-          {
-            while (t >= next_snapshot)
-              next_snapshot += scene.output.snapshot_interval;
-            snapshot(t);
-          }
+        bool due = scene.output.snapshot_interval > 0.0 && t >= next_snapshot && before_end &&
+                   scene.output.write_snapshots;
+        if (scene.output.snapshot_interval > 0.0)
+          while (t >= next_snapshot)
+            next_snapshot += scene.output.snapshot_interval;
+        for (; n_pictures_done < picture_times.size() && t >= picture_times[n_pictures_done]; ++n_pictures_done)
+          due = due || before_end;
+        if (due)
+          snapshot(t);
         if (signals.caught())
           {
             progress.finish();
@@ -465,24 +517,10 @@ namespace sphfem::app
     snapshot(t);
     const double wall = std::chrono::duration<double>(clock::now() - start).count();
 
-    // gauges.csv
-    {
-      std::ostringstream csv;
-      csv << std::setprecision(12) << "t";
-      for (unsigned int g = 0; g < gauges.size(); ++g)
-        for (const char *q : {"vx", "vy", "sxx", "syy", "sxy"})
-          csv << ",g" << g << "_" << q;
-      csv << "\n";
-      for (std::size_t n = 0; n < gauge_time.size(); ++n)
-        {
-          csv << gauge_time[n];
-          for (const auto &g : gauges)
-            for (unsigned int k = 0; k < 5; ++k)
-              csv << "," << g.samples[5 * n + k];
-          csv << "\n";
-        }
-      base::write_file_atomically(dir + "/gauges.csv", csv.str());
-    }
+    std::vector<std::vector<double>> gauge_samples;
+    for (const auto &g : gauges)
+      gauge_samples.push_back(g.samples);
+    write_gauges(dir, gauge_time, gauge_samples);
 
     base::Summary summary;
     summary.set("scene", scene.scene_name);
@@ -513,6 +551,8 @@ namespace sphfem::app
     summary.set("max_particle_distance_outside_zone", max_penetration);
     if (scene.analysis.reference == "interface-wave")
       analyse_interface_wave(scene, gauge_time, gauges, summary);
+    if (scene.analysis.reference == "oscillating-plate")
+      analyse_plate_period(scene, gauge_time, gauge_samples, summary);
     if (scene.analysis.reference == "penetration")
       {
         ParticleSample sample;
@@ -527,9 +567,8 @@ namespace sphfem::app
           }
         analyse_penetration(scene, sample, summary);
       }
-    if (!scene.output.picture_times.empty())
-      summary.set("pictures", "not drawn: hybrid pictures are not implemented yet (hybrid.pvd "
-                              "holds particles and mesh for ParaView)");
+    if (!picture_times.empty())
+      summary.set("pictures", render_pictures(scene, dir, picture_times, quiet));
     return summary;
   }
 } // namespace sphfem::app

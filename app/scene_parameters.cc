@@ -180,6 +180,10 @@ namespace sphfem::app
           "carry tension and shear like those inside one body (a bonded material interface). "
           "Empty: the bodies only touch (compression, no friction).",
           List(Anything(), 0, 100, ","));
+    r.add("Fixed", fixed,
+          "SPH: the body's particles are held at rest (a clamp; weld it to the body it holds). "
+          "FEM bodies are clamped with 'Lower faces' / 'Upper faces' = fixed instead.",
+          Bool());
     r.add("Spacing", spacing,
           "Particle spacing of the cubic lattice (m), > 0 (mandatory). Particle mass = density * "
           "spacing^dim. In FEM mode the (finest) element edge of a box body.",
@@ -367,7 +371,10 @@ namespace sphfem::app
           "x-range over which errors are measured, 'x_min, x_max' (m).", List(Double(), 2, 2, ","));
     r.add("Body", body, "FEM references: the body analysed; empty: the first body.", any_text);
     r.add("Gauge points", gauge_points,
-          "FEM: points whose nearest node is recorded every step (gauges.csv), 'x, y; x, y' (m).",
+          "Points recorded every step, 'x, y; x, y' (m): FEM, the nearest node (gauges.csv); SPH "
+          "(2D), the kernel (Shepard) average of the particles there; hybrid, the FE solution "
+          "at the point in the FE region, else the particles' average (gauges.csv with "
+          "velocity and stress, gauge_velocity.csv with the first gauge's velocity).",
           any_text);
     r.add("Pressure", pressure, "lame: the internal pressure (Pa).", any_double);
     r.add("Projectile", projectile, "penetration: the projectile body.", any_text);
@@ -953,6 +960,8 @@ namespace sphfem::app
         for (const auto &c : b.carve_out)
           if (body_index(c) == static_cast<unsigned int>(-1) || c == b.name)
             scene.fail(p + "Carve out", "'" + c + "' is not another body of the scene");
+        if (b.fixed && fem_mode)
+          scene.fail(p + "Fixed", "FEM bodies are clamped with fixed faces, not 'Fixed'");
         for (const auto &c : b.welded_to)
           if (body_index(c) == static_cast<unsigned int>(-1) || c == b.name)
             scene.fail(p + "Welded to", "'" + c + "' is not another body of the scene");
@@ -1001,11 +1010,15 @@ namespace sphfem::app
     const bool fem_reference = analysis.reference != "none" && analysis.reference != "riemann" &&
                                analysis.reference != "noh" && analysis.reference != "plate-impact" &&
                                analysis.reference != "penetration" &&
-                               analysis.reference != "interface-wave";
+                               analysis.reference != "interface-wave" &&
+                               !(analysis.reference == "oscillating-plate" && !fem_mode);
     if (hybrid_mode && analysis.reference != "none" && analysis.reference != "penetration" &&
-        analysis.reference != "interface-wave")
-      scene.fail("Analysis/Reference", "Mode = hybrid has the references none, penetration and "
-                                       "interface-wave, not '" + analysis.reference + "'");
+        analysis.reference != "interface-wave" && analysis.reference != "oscillating-plate")
+      scene.fail("Analysis/Reference", "Mode = hybrid has the references none, penetration, "
+                                       "interface-wave and oscillating-plate, not '" +
+                                         analysis.reference + "'");
+    if (analysis.reference == "oscillating-plate" && !fem_mode && d != 2)
+      scene.fail("Analysis/Reference", "oscillating-plate needs Dimension = 2");
     if (analysis.reference == "interface-wave")
       {
         if (!hybrid_mode)

@@ -70,6 +70,7 @@ namespace sphfem::app
     double              radius = 0.0;
     std::vector<std::string> carve_out;
     std::vector<std::string> welded_to;
+    bool                     fixed = false;
     double              spacing = 0.01;
     std::vector<double> lattice_origin{0.0};
     double              position_noise = 0.0;

@@ -9,8 +9,10 @@
 #include <app/sph_simulation.h>
 #include <base/output.h>
 #include <sph/boundaries.h>
+#include <sph/kernel.h>
 #include <sph/particles.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
@@ -193,5 +195,93 @@ namespace sphfem::app
       return out_dir + "/pictures";
     }
 
+    /**
+     * The Shepard (kernel-weighted) average of the particles around x: velocity and the stress
+     * components (xx, yy, xy) = -p + S. Zero where no particle is within reach.
+     */
+    inline std::array<double, 5> shepard_sample(const sph::ParticleData<2> &p,
+                                                const sph::Vector<2> &      x)
+    {
+      std::array<double, 5> out{{0, 0, 0, 0, 0}};
+      double                w_sum = 0.0;
+      for (unsigned int i = 0; i < p.n_real; ++i)
+        {
+          const double w = sph::CubicSpline<2>::value((p.position[i] - x).norm(), p.smoothing_length[i]);
+          if (w <= 0.0)
+            continue;
+          w_sum += w;
+          out[0] += w * p.velocity[i][0];
+          out[1] += w * p.velocity[i][1];
+          out[2] += w * (p.deviator[i].xx - p.pressure[i]);
+          out[3] += w * (p.deviator[i].yy - p.pressure[i]);
+          out[4] += w * p.deviator[i].xy;
+        }
+      if (w_sum > 0.0)
+        for (double &v : out)
+          v /= w_sum;
+      return out;
+    }
+
+    /**
+     * gauges.csv (every gauge: vx, vy, sxx, syy, sxy per time) and gauge_velocity.csv (the
+     * first gauge's velocity history: t, v_x, v_y), written atomically.
+     */
+    inline void write_gauges(const std::string &dir, const std::vector<double> &time,
+                             const std::vector<std::vector<double>> &samples)
+    {
+      std::ostringstream csv, velocity;
+      csv << std::setprecision(12) << "t";
+      for (unsigned int g = 0; g < samples.size(); ++g)
+        for (const char *q : {"vx", "vy", "sxx", "syy", "sxy"})
+          csv << ",g" << g << "_" << q;
+      csv << "\n";
+      velocity << std::setprecision(12) << "t,velocity_x,velocity_y\n";
+      for (std::size_t n = 0; n < time.size(); ++n)
+        {
+          csv << time[n];
+          for (const auto &g : samples)
+            for (unsigned int k = 0; k < 5; ++k)
+              csv << "," << g[5 * n + k];
+          csv << "\n";
+          if (!samples.empty())
+            velocity << time[n] << "," << samples[0][5 * n] << "," << samples[0][5 * n + 1] << "\n";
+        }
+      base::write_file_atomically(dir + "/gauges.csv", csv.str());
+      if (!samples.empty())
+        base::write_file_atomically(dir + "/gauge_velocity.csv", velocity.str());
+    }
+    /**
+     * oscillating-plate in SPH and hybrid runs: the period from the upward zero crossings of
+     * the first gauge's v_y, against thin-plate theory for the analysed body (DESIGN.md
+     * section 8; the same reference as the FEM analysis).
+     */
+    inline void analyse_plate_period(const SceneParameters &scene, const std::vector<double> &time,
+                                     const std::vector<std::vector<double>> &samples,
+                                     base::Summary &summary)
+    {
+      if (samples.empty())
+        return;
+      const auto & body   = scene.bodies[scene.analysis_body()];
+      const auto   m      = elastic_constants(scene.materials[scene.material_index(body.material)]);
+      const double length = body.upper_corner[0] - body.lower_corner[0];
+      const double height = body.upper_corner[1] - body.lower_corner[1];
+      const double k = 1.875 / length, nu = m.poisson(), e = m.young();
+      const double omega =
+        std::sqrt(e * height * height * std::pow(k, 4) / (12.0 * body.density * (1.0 - nu * nu)));
+      std::vector<double> crossings;
+      for (std::size_t n = 1; n < time.size(); ++n)
+        {
+          const double a = samples[0][5 * (n - 1) + 1], b = samples[0][5 * n + 1];
+          if (a < 0.0 && b >= 0.0)
+            crossings.push_back(time[n - 1] + (time[n] - time[n - 1]) * (-a) / (b - a));
+        }
+      const double period =
+        crossings.size() < 2 ? 0.0 : (crossings.back() - crossings.front()) / (crossings.size() - 1);
+      summary.set_compared("period", period, 2.0 * M_PI / omega);
+      double peak = 0.0;
+      for (std::size_t n = 0; n < time.size(); ++n)
+        peak = std::max(peak, std::abs(samples[0][5 * n + 1]));
+      summary.set("tip_peak_velocity", peak);
+    }
   } // namespace sph_setup
 } // namespace sphfem::app

@@ -120,6 +120,10 @@ namespace sphfem::app
           sph::Vector<dim>   v;
           for (unsigned int d = 0; d < dim; ++d)
             v[d] = body.velocity[d];
+          // 2D: 'Velocity function' (x, y) overrides the constant velocity.
+          std::unique_ptr<dealii::FunctionParser<2>> velocity_function;
+          if (dim == 2 && !body.velocity_function.empty())
+            velocity_function = parse_vector_function(body.velocity_function, false);
           std::mt19937                           noise(12345u + b);
           std::uniform_real_distribution<double> offset(-body.position_noise, body.position_noise);
           for (const auto &point : fill_body(scene, b))
@@ -127,6 +131,9 @@ namespace sphfem::app
               sph::Vector<dim> x;
               for (unsigned int d = 0; d < dim; ++d)
                 x[d] = point[d] + (body.position_noise > 0.0 ? offset(noise) * body.spacing : 0.0);
+              if (velocity_function)
+                for (unsigned int d = 0; d < dim; ++d)
+                  v[d] = velocity_function->value(dealii::Point<2>(x[0], x[dim - 1]), d);
               particles.add(x, v, axisymmetric ? mass * x[0] : mass, body.density, e, material, b);
               particles.temperature.back() = room;
             }
@@ -141,6 +148,12 @@ namespace sphfem::app
       sph::RiemannHydro<dim>  hydro(scheme, eos, domain, strength);
       hydro.set_bond_groups(scene.bond_groups());
       sph::KickDriftKick<dim> integrator(hydro, domain);
+      {
+        std::vector<bool> fixed;
+        for (const auto &b : scene.bodies)
+          fixed.push_back(b.fixed);
+        integrator.set_fixed_bodies(fixed);
+      }
 
       std::vector<double> picture_times = scene.output.picture_times;
       std::sort(picture_times.begin(), picture_times.end());
@@ -200,6 +213,25 @@ namespace sphfem::app
         history.add(run.time, run.n_steps, particles, run.initial_energy);
       SignalGuard  signals;
       Progress     progress(quiet ? 0.0 : scene.output.progress_interval, run.time, end_time);
+      // Gauges (2D): the Shepard average of the particles at each point, every step.
+      std::vector<double>              gauge_time;
+      std::vector<std::vector<double>> gauge_samples;
+      const auto                       gauge_points = scene.gauges();
+      auto sample_gauges = [&]() {
+        if constexpr (dim == 2)
+          {
+            if (gauge_points.empty())
+              return;
+            gauge_samples.resize(gauge_points.size());
+            gauge_time.push_back(run.time);
+            for (unsigned int g = 0; g < gauge_points.size(); ++g)
+              {
+                const auto a = shepard_sample(particles, sph::Vector<2>({gauge_points[g][0], gauge_points[g][1]}));
+                gauge_samples[g].insert(gauge_samples[g].end(), a.begin(), a.end());
+              }
+          }
+      };
+      sample_gauges();
       std::string  last_reason;
 
       while (run.time < end_time * (1.0 - 1e-12))
@@ -246,6 +278,7 @@ namespace sphfem::app
             snapshots.write(run.time, snapshot_text(particles));
           if (run.n_steps % scene.output.history_every == 0)
             history.add(run.time, run.n_steps, particles, run.initial_energy);
+          sample_gauges();
           const double ci = scene.output.checkpoint_interval;
           if (ci > 0.0 && run.time >= run.next_checkpoint && before_end)
             {
@@ -271,6 +304,8 @@ namespace sphfem::app
                             std::abs(run.initial_energy));
         }
       progress.finish();
+      if (!gauge_time.empty())
+        write_gauges(out_dir, gauge_time, gauge_samples);
       history.add(run.time, run.n_steps, particles, run.initial_energy);
       history.flush();
       if (write || !picture_times.empty())
@@ -365,6 +400,8 @@ namespace sphfem::app
               }
             analyse_penetration(scene, sample, summary);
           }
+      if (scene.analysis.reference == "oscillating-plate")
+        analyse_plate_period(scene, gauge_time, gauge_samples, summary);
       if (!picture_times.empty())
         summary.set("pictures", render_pictures(scene, out_dir, picture_times, quiet));
       return summary;

@@ -855,6 +855,53 @@ namespace sphfem::fem
     return out;
   }
 
+  std::vector<ExplicitElastodynamics::CellPicture> ExplicitElastodynamics::cell_pictures() const
+  {
+    const bool            axisymmetric = parameters.geometry == Geometry::axisymmetric;
+    // The unit corners in counter-clockwise order, then the centre.
+    const std::vector<Point<2>> unit = {Point<2>(0, 0), Point<2>(1, 0), Point<2>(1, 1),
+                                        Point<2>(0, 1), Point<2>(0.5, 0.5)};
+    FEValues<2> fe_values(mapping, fe, Quadrature<2>(unit),
+                          update_values | update_gradients | update_quadrature_points);
+    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+    std::vector<CellPicture>             out;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          cell->get_dof_indices(dofs);
+          CellPicture picture;
+          picture.body = cell->material_id();
+          materials::PlaneComponents e{{0, 0, 0, 0}};
+          for (unsigned int q = 0; q < 5; ++q)
+            {
+              Vector2 u, v;
+              for (unsigned int i = 0; i < dofs.size(); ++i)
+                {
+                  const unsigned int c = fe.system_to_component_index(i).first;
+                  u[c] += fe_values.shape_value(i, q) * displacement[dofs[i]];
+                  v[c] += fe_values.shape_value(i, q) * velocity[dofs[i]];
+                  if (q == 4)
+                    {
+                      const auto s = shape_strain(c, fe_values.shape_value(i, q), fe_values.shape_grad(i, q),
+                                                  fe_values.quadrature_point(q)[0], axisymmetric);
+                      for (unsigned int k = 0; k < 4; ++k)
+                        e[k] += displacement[dofs[i]] * s[k];
+                    }
+                }
+              if (q < 4)
+                picture.corners[q] = fe_values.quadrature_point(q) + u;
+              else
+                picture.velocity = v;
+            }
+          const Material &m = materials[cell->material_id()];
+          picture.stress    = m.elastic.stress(e);
+          picture.density   = m.density / (1.0 + e[0] + e[1] + e[3]);
+          out.push_back(picture);
+        }
+    return out;
+  }
+
   double ExplicitElastodynamics::total_mass() const
   {
     double m = 0.0;
@@ -924,6 +971,9 @@ namespace sphfem::fem
         body[cell->active_cell_index()] = cell->material_id();
     data_out.add_data_vector(body, "body");
     data_out.build_patches(mapping, parameters.degree);
+    DataOutBase::VtkFlags flags;
+    flags.compression_level = DataOutBase::VtkFlags::ZlibCompressionLevel::best_speed;
+    data_out.set_flags(flags);
     const std::string name = data_out.write_vtu_with_pvtu_record(
       directory + "/", base_name, snapshot_records.size(), communicator, 5, 1);
     snapshot_records.emplace_back(current_time, name);

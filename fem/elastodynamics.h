@@ -35,6 +35,7 @@
 #include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/lac/vector.h>
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -209,6 +210,18 @@ namespace sphfem::fem
     std::vector<NodalValue> internal_force();
     /// The stress (xx, yy, xy, zz) at every Gauss point of this rank's cells.
     std::vector<std::pair<dealii::Point<2>, materials::PlaneComponents>> quadrature_stresses();
+    /// One cell for pictures: its deformed corners (counter-clockwise), the stress (xx, yy,
+    /// xy, zz) and velocity at its centre, and its body.
+    struct CellPicture
+    {
+      std::array<dealii::Point<2>, 4> corners;
+      materials::PlaneComponents      stress;
+      Vector2                         velocity;
+      double                          density;
+      unsigned int                    body;
+    };
+    /// Every locally owned cell, at the present time.
+    std::vector<CellPicture> cell_pictures() const;
     /// Total (r-weighted in r-z) lumped mass, all ranks.
     double total_mass() const;
     /// Largest omega^2 = u.Ku / u.Mu by power iteration on M^{-1} K (tests: stability bound).

@@ -4,5 +4,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_dependencies.sh
 bash scripts/build.sh
-./build/bin/sphfem cases/paper_penetration/sph.prm
-echo "sphfem: results in output/paper_penetration_sph/ (summary.json, pictures/*.png, particles.pvd for ParaView)"
+./build/bin/sphfem cases/paper_penetration/hybrid.prm
+echo "sphfem: results in output/paper_penetration_hybrid/ (summary.json, pictures/*.png, hybrid.pvd with particles and mesh for ParaView)"

@@ -29,6 +29,13 @@ namespace sphfem::sph
       , boundaries(domain)
     {}
 
+    /// Bodies whose particles are held at rest (a clamp): they neither move nor accelerate,
+    /// but their density, energy and stress evolve with their neighbours'.
+    void set_fixed_bodies(const std::vector<bool> &fixed)
+    {
+      fixed_body = fixed;
+    }
+
     /// Evaluates the rates of the initial state.
     void initialize(ParticleData<dim> &particles)
     {
@@ -46,6 +53,7 @@ namespace sphfem::sph
       kick(particles, 0.5 * dt);
       for (unsigned int i = 0; i < n; ++i)
         particles.position[i] += dt * particles.velocity[i];
+      hold(particles);
       impulse += boundaries.enforce(particles);
       boundaries.wrap(particles);
 
@@ -61,6 +69,7 @@ namespace sphfem::sph
           particles.density[i] = pade(particles.density[i], rates.density_rate[i], 0.5 * dt);
           particles.internal_energy[i] += 0.5 * dt * rates.energy_rate[i];
         }
+      hold(particles);
       if (hydro.has_strength())
         {
           advance_deviators(particles, 0.5 * dt);
@@ -157,8 +166,19 @@ namespace sphfem::sph
             dt * (v_bar * rates.force[i] - rates.work[i]) / particles.mass[i];
           particles.density[i] = pade(particles.density[i], rates.density_rate[i], dt);
         }
+      hold(particles);
       if (hydro.has_strength())
         advance_deviators(particles, dt);
+    }
+
+    /// Fixed bodies' particles keep zero velocity.
+    void hold(ParticleData<dim> &particles) const
+    {
+      if (fixed_body.empty())
+        return;
+      for (unsigned int i = 0; i < particles.n_real; ++i)
+        if (fixed_body[particles.body[i]])
+          particles.velocity[i] = Vector<dim>();
     }
 
     /// S += dt dS/dt with the Jaumann rate of the present velocity gradients (and, in r-z, the
@@ -237,6 +257,7 @@ namespace sphfem::sph
     std::vector<materials::Deviator> s_half;
     Vector<dim>              impulse, impulse_axis;
     unsigned int             n_steps = 0;
+    std::vector<bool>        fixed_body;
     /// Steps between reorderings of the particles by cell.
     static constexpr unsigned int reorder_interval = 25;
   };

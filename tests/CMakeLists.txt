@@ -53,3 +53,4 @@ add_test(NAME SpeedVsError.SmokeReportWritesTableAndPlot
 set_tests_properties(SpeedVsError.SmokeReportWritesTableAndPlot PROPERTIES LABELS regression)
 
 sphfem_test(interface_layer_test coupling/interface_layer_test.cc MPI LIBRARIES sphfem_app)
+sphfem_test(hybrid_cases_test cases/hybrid_cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)

@@ -10,7 +10,9 @@ OUTDIR is a run's output folder (it holds particles.pvd and the particles_NNNNN.
 run wrote). For each requested time the snapshot nearest to it is drawn; without --times every
 snapshot is. --mirror draws the r-z half-plane reflected about the axis as well (the full
 section, as the founding paper's Fig. 1). Output: OUTDIR/pictures/FIELD_NNN.png (one per time,
-WIDTHxHEIGHT pixels) and OUTDIR/pictures/FIELD_sequence.png.
+WIDTHxHEIGHT pixels) and OUTDIR/pictures/FIELD_sequence.png. A hybrid run's folder also holds
+mesh.pvd (the finite elements as ASCII quadrilaterals): the deformed cells are drawn under the
+particles in the same colours (grey where the FE has no such field, e.g. plastic strain).
 
 --history draws the time histories instead: from history.csv (SPH: energies, energy error,
 each body's mean velocity) or gauges.csv (FEM: gauge displacements and velocities, wall
@@ -29,7 +31,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.collections import EllipseCollection  # noqa: E402
+from matplotlib.collections import EllipseCollection, PolyCollection  # noqa: E402
 
 LABELS = {
     "density": ("density", "kg/m$^3$"),
@@ -66,6 +68,30 @@ def read_vtu(path):
     return x, y, fields
 
 
+def read_mesh(path):
+    """Quadrilaterals (lists of 4 (x, y) corners) and cell fields of a hybrid run's mesh_NNNNN.vtu."""
+    root = ET.parse(path).getroot()
+    piece = root.find("UnstructuredGrid/Piece")
+    values = [float(v) for v in piece.find("Points/DataArray").text.split()]
+    points = list(zip(values[0::3], values[1::3]))
+    quads = [points[k:k + 4] for k in range(0, len(points), 4)]
+    fields = {}
+    for arr in piece.find("CellData").findall("DataArray"):
+        fields[arr.get("Name")] = [float(v) for v in arr.text.split()]
+    return quads, fields
+
+
+def mesh_values(fields, name):
+    """The mesh's cell values of a picture field (None if the FE has no such field)."""
+    if name == "speed":
+        return fields["speed"]
+    if name not in fields:
+        return None
+    if name in ("pressure", "von_mises"):
+        return [a * 1e-9 for a in fields[name]]
+    return fields[name]
+
+
 def field_values(fields, name):
     if name == "speed":
         v = fields["velocity"]
@@ -89,7 +115,20 @@ def nice_length(span):
     return length, "%g $\\mu$m" % (length * 1e6)
 
 
-def draw(ax, snapshot, field, limits, mirror, vmin, vmax):
+def draw(ax, snapshot, field, limits, mirror, vmin, vmax, mesh=None):
+    if mesh is not None:
+        # The finite elements of a hybrid run, under the particles: deformed cells coloured by
+        # the same field and colour range (grey where the FE has no such field), thin edges.
+        quads, cell_fields = read_mesh(mesh)
+        values = mesh_values(cell_fields, field)
+        polys = list(quads) + ([[(-a, b) for a, b in q] for q in quads] if mirror else [])
+        pc = PolyCollection(polys, cmap="viridis", edgecolors="0.3", linewidths=0.15)
+        if values is None:
+            pc.set_facecolor("0.8")
+        else:
+            pc.set_array(list(values) + (list(values) if mirror else []))
+            pc.set_clim(vmin, vmax)
+        ax.add_collection(pc)
     x, y, fields = read_vtu(snapshot[1])
     c = field_values(fields, field)
     # Disc diameter: the particle spacing in the plane, sqrt of the area m / (rho r) in r-z or
@@ -194,11 +233,24 @@ def main(argv):
     else:
         chosen = series
     width, height = (int(v) for v in args.size.lower().split("x"))
+    # A hybrid run's mesh snapshots (mesh.pvd), matched to the particle snapshots by time.
+    mesh_pvd = os.path.join(args.outdir, "mesh.pvd")
+    meshes = read_pvd(mesh_pvd) if os.path.exists(mesh_pvd) else []
+    mesh_of = [min(meshes, key=lambda m, t=s[0]: abs(m[0] - t))[1] if meshes else None for s in chosen]
+    # A hybrid run's mesh snapshots (mesh.pvd), matched to the particle snapshots by time.
+    mesh_pvd = os.path.join(args.outdir, "mesh.pvd")
+    meshes = read_pvd(mesh_pvd) if os.path.exists(mesh_pvd) else []
+    mesh_of = [min(meshes, key=lambda m, t=s[0]: abs(m[0] - t))[1] if meshes else None for s in chosen]
 
     # One view and one colour range for all frames: the bounding box of every chosen snapshot,
     # clipped to 5x the first one's extent (spray far away is left out of the picture).
     data = [read_vtu(s[1]) for s in chosen]
     x0, y0, _ = data[0]
+    if mesh_of[0] is not None:  # the view holds the mesh as well
+        quads, _ = read_mesh(mesh_of[0])
+        x0 = list(x0) + [p[0] for q in quads for p in q]
+        y0 = list(y0) + [p[1] for q in quads for p in q]
+        data[0] = (x0, y0, data[0][2])
     span0 = max(max(x0) - min(x0), max(y0) - min(y0))
     cx, cy = 0.5 * (max(x0) + min(x0)), 0.5 * (max(y0) + min(y0))
     lo_x, hi_x, lo_y, hi_y = [], [], [], []
@@ -228,7 +280,7 @@ def main(argv):
     written = []
     for k, snapshot in enumerate(chosen):
         fig, ax = plt.subplots(figsize=(width / dpi, height / dpi), dpi=dpi, layout="constrained")
-        coll = draw(ax, snapshot, args.field, limits, args.mirror, vmin, vmax)
+        coll = draw(ax, snapshot, args.field, limits, args.mirror, vmin, vmax, mesh_of[k])
         fig.colorbar(coll, ax=ax, fraction=0.046, pad=0.04, label="%s (%s)" % (name, unit))
         if args.title:
             fig.suptitle(args.title, fontsize=12)
@@ -242,8 +294,8 @@ def main(argv):
     panel = 3.2
     fig, axes = plt.subplots(1, n, figsize=(panel * n + 1.2, min(max(panel * aspect, 1.2), 8.0) + 0.9),
                              dpi=dpi, squeeze=False, layout="constrained")
-    for ax, snapshot in zip(axes[0], chosen):
-        coll = draw(ax, snapshot, args.field, limits, args.mirror, vmin, vmax)
+    for ax, snapshot, mesh in zip(axes[0], chosen, mesh_of):
+        coll = draw(ax, snapshot, args.field, limits, args.mirror, vmin, vmax, mesh)
     fig.colorbar(coll, ax=list(axes[0]), fraction=0.02, pad=0.01, shrink=0.9,
                  label="%s (%s)" % (name, unit))
     if args.title:

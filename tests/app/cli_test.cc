@@ -160,8 +160,8 @@ TEST(CommandLine, BadInputIsOneLineWithExitStatus2)
                      "Bodies/(left|right)/Shape", "body '.*' overlaps body '.*'");
   expect_input_error("subsection Time", "subsection Tim", "unknown_subsection", "Tim",
                      "unknown subsection");
-  expect_input_error("set Dimension = 1", "set Dimension = 1\nset Mode = hybrid", "mode", "Mode",
-                     "mode 'hybrid' is not available.*");
+  expect_input_error("set Dimension = 1", "set Dimension = 1\nset Mode = hybrid", "mode", "Dimension",
+                     "Mode = hybrid is two-dimensional.*");
   expect_input_error("set Gamma = 1.4", "set Gamma = 1.4\n    set Strength = elastic", "gas_strength",
                      "Materials/gas/Strength", "strength needs Equation of state = mie-gruneisen");
 }

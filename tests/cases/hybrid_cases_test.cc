@@ -1,0 +1,102 @@
+// Regression runs of the hybrid (SPH zone + FE far field through the interface particle layer,
+// DESIGN.md section 7) against exact references: a pulse crossing the interface in one
+// material (no reflection, full transmission), steel into aluminium (the acoustic R and T),
+// conservation, and particles driven hard against the interface (label: regression).
+#include <app/scene_parameters.h>
+#include <app/sph_simulation.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace sphfem;
+
+namespace
+{
+  base::Summary run_case(const std::string &scene, std::vector<std::string> overrides,
+                         const std::string &tag)
+  {
+    overrides.push_back("Output/Write snapshots=false");
+    const auto params = app::SceneParameters::read(std::string(SPHFEM_SOURCE_DIR) + "/cases/" + scene,
+                                                   overrides);
+    app::RunOptions options;
+    options.quiet            = true;
+    options.output_directory = testing::TempDir() + "hybrid_case_" + tag;
+    return app::run_scene(params, options);
+  }
+} // namespace
+
+// FE -> SPH -> FE in one steel strip (58 particles per pulse width): the interfaces reflect at
+// most 1 % and the pulse arrives with at least 98 % of its stress after both of them and 12 mm
+// of SPH. Momentum (x; the tractions' impulse accounted) to round-off, energy within 0.1 %.
+TEST(HybridPlaneWave, NoReflectionFullTransmission)
+{
+  const auto s = run_case("plane_wave/hybrid.prm", {}, "plane_wave");
+  EXPECT_NEAR(s.number("incident_stress"), -1e8, 0.01e8); // the traction's amplitude
+  EXPECT_LE(std::abs(s.number("reflection")), 0.01);
+  EXPECT_GE(std::abs(s.number("transmission")), 0.98);
+  EXPECT_LE(std::abs(s.number("transmission")), 1.01);
+  EXPECT_LT(s.number("momentum_error"), 1e-9);
+  EXPECT_LT(s.number("energy_error"), 1e-3);
+  EXPECT_NEAR(s.number("n_particles_in_fem_region"), 0.0, 0.5);
+}
+
+// Steel (FE) into aluminium (SPH, welded): R = -0.466 and T = 0.534 (acoustic impedances),
+// within 2 %.
+TEST(HybridPlaneWave, SteelIntoAluminium)
+{
+  const auto s = run_case("plane_wave/steel_aluminium.prm", {}, "steel_aluminium");
+  EXPECT_NEAR(s.number("reflection"), -0.466, 0.02 * 0.466);
+  EXPECT_NEAR(s.number("transmission"), 0.534, 0.02 * 0.534);
+  EXPECT_LT(s.number("momentum_error"), 1e-9);
+  EXPECT_LT(s.number("energy_error"), 1e-3);
+}
+
+// The aluminium strip (not welded) driven at 500 m/s against the steel FE region (about
+// 6.1 GPa at the contact): no particle passes the interface particles' first row, the run stays
+// stable and conserves momentum.
+TEST(HybridPlaneWave, ParticlesDrivenAgainstTheInterfaceStayOut)
+{
+  const auto s = run_case("plane_wave/steel_aluminium.prm",
+                          {"Bodies/aluminium_strip/Welded to=", "Bodies/aluminium_strip/Velocity=-500,0",
+                           "Bodies/steel_strip/Traction=0;0", "Time/End time=3e-6",
+                           "Analysis/Reference=none"},
+                          "driven");
+  EXPECT_NEAR(s.number("n_particles_in_fem_region"), 0.0, 0.5);
+  // The steel face is pushed back by about 0.4 mm (133 m/s for 3 us), and the particles follow
+  // it: they leave the zone box, but none passes the first row of interface particles.
+  EXPECT_GT(s.number("max_particle_distance_outside_zone"), 0.2e-3);
+  EXPECT_LT(s.number("momentum_error"), 1e-9);
+  EXPECT_LT(s.number("energy_error"), 1e-2);
+}
+
+// The founding paper's case with the plate's far field in finite elements
+// (cases/paper_penetration/hybrid.prm) against the pure-SPH run of the same scene: the
+// projectile perforates, its residual velocity within 2 % and the hole radius within 5 % of
+// pure SPH's; axial momentum and energy as pure SPH's (1e-3); no particle in the FE region.
+TEST(HybridPenetration, PaperCaseAgreesWithPureSph)
+{
+  const auto sph    = run_case("paper_penetration/sph.prm", {"Output/Picture times="}, "paper_sph");
+  const auto hybrid = run_case("paper_penetration/hybrid.prm", {"Output/Picture times="}, "paper_hybrid");
+  EXPECT_NEAR(hybrid.number("perforated"), 1.0, 0.5);
+  EXPECT_NEAR(hybrid.number("residual_velocity"), sph.number("residual_velocity"),
+              0.02 * sph.number("residual_velocity"));
+  EXPECT_NEAR(hybrid.number("hole_radius"), sph.number("hole_radius"), 0.05 * sph.number("hole_radius"));
+  EXPECT_LT(hybrid.number("energy_error"), 1e-3);
+  EXPECT_LT(hybrid.number("momentum_error"), 1e-3);
+  EXPECT_NEAR(hybrid.number("n_particles_in_fem_region"), 0.0, 0.5);
+}
+
+// The wide plate (4 mm radius, Johnson-Cook steel): hybrid against pure SPH, residual velocity
+// within 2 %, hole radius within 5 %. (The wall times and the gauge histories are compared in
+// the issue notes and the speed report, not here: a test does not time.)
+TEST(HybridPenetration, WidePlateAgreesWithPureSph)
+{
+  const auto sph    = run_case("wide_plate/sph.prm", {}, "wide_sph");
+  const auto hybrid = run_case("wide_plate/hybrid.prm", {}, "wide_hybrid");
+  EXPECT_NEAR(hybrid.number("residual_velocity"), sph.number("residual_velocity"),
+              0.02 * sph.number("residual_velocity"));
+  EXPECT_NEAR(hybrid.number("hole_radius"), sph.number("hole_radius"), 0.05 * sph.number("hole_radius"));
+  EXPECT_LT(hybrid.number("energy_error"), 1e-2);
+  EXPECT_NEAR(hybrid.number("n_particles_in_fem_region"), 0.0, 0.5);
+}
