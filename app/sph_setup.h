@@ -5,6 +5,7 @@
  * domain of a scene, the conserved totals, the state check that stops an unstable run, the
  * particle snapshot and the pictures.
  */
+#include <app/case_analysis.h>
 #include <app/scene_parameters.h>
 #include <app/sph_simulation.h>
 #include <base/output.h>
@@ -193,6 +194,22 @@ namespace sphfem::app
           return "failed: tools/render.py exited with status " + std::to_string(status);
         }
       return out_dir + "/pictures";
+    }
+
+    /// The real particles as the penetration analysis reads them (2D r-z).
+    inline ParticleSample penetration_sample(const sph::ParticleData<2> &particles)
+    {
+      ParticleSample sample;
+      for (unsigned int i = 0; i < particles.n_real; ++i)
+        {
+          sample.r.push_back(particles.position[i][0]);
+          sample.z.push_back(particles.position[i][1]);
+          sample.v_r.push_back(particles.velocity[i][0]);
+          sample.v_z.push_back(particles.velocity[i][1]);
+          sample.mass.push_back(particles.mass[i]);
+          sample.body.push_back(particles.body[i]);
+        }
+      return sample;
     }
 
     /**

@@ -388,17 +388,7 @@ namespace sphfem::app
       if constexpr (dim == 2)
         if (scene.analysis.reference == "penetration")
           {
-            ParticleSample sample;
-            for (unsigned int i = 0; i < particles.n_real; ++i)
-              {
-                sample.r.push_back(particles.position[i][0]);
-                sample.z.push_back(particles.position[i][1]);
-                sample.v_r.push_back(particles.velocity[i][0]);
-                sample.v_z.push_back(particles.velocity[i][1]);
-                sample.mass.push_back(particles.mass[i]);
-                sample.body.push_back(particles.body[i]);
-              }
-            analyse_penetration(scene, sample, summary);
+            analyse_penetration(scene, penetration_sample(particles), summary);
           }
       if (scene.analysis.reference == "oscillating-plate")
         analyse_plate_period(scene, gauge_time, gauge_samples, summary);
