@@ -1,11 +1,15 @@
 #include <app/fem_analysis.h>
+#include <app/fem_checkpoint.h>
+#include <app/fem_output.h>
 #include <app/fem_simulation.h>
 #include <app/run_management.h>
+#include <app/sph_setup.h>
 #include <app/sph_simulation.h>
 #include <fem/elastodynamics.h>
 
 #include <deal.II/base/mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cmath>
@@ -40,10 +44,24 @@ namespace sphfem::app
         }
       return mesh;
     }
+
+    /// The guard's test (--inject-nan STEP): a NaN in the displacement of the middle DoF.
+    void inject_nan(fem::ExplicitElastodynamics &solver)
+    {
+      auto state = solver.state();
+      state.displacement = dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, state.displacement, 0);
+      state.velocity     = dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, state.velocity, 0);
+      state.previous_velocity =
+        dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, state.previous_velocity, 0);
+      state.point_force = dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, state.point_force, 0);
+      state.displacement[state.displacement.size() / 2] = std::nan("");
+      solver.restore(state);
+    }
   } // namespace
 
-  base::Summary run_fem(const SceneParameters &scene, const std::string &dir, const bool quiet)
+  base::Summary run_fem(const SceneParameters &scene, const std::string &dir, const RunOptions &options)
   {
+    const bool quiet = options.quiet;
     using clock           = std::chrono::steady_clock;
     const auto     start  = clock::now();
     const MPI_Comm comm   = MPI_COMM_WORLD;
@@ -115,17 +133,77 @@ namespace sphfem::app
 
     const bool   write    = scene.output.write_snapshots;
     const double end_time = scene.time.end_time, interval = scene.output.snapshot_interval;
-    if (write)
-      solver->write_snapshot(dir, "fem");
+    std::vector<double> picture_times = scene.output.picture_times;
+    std::sort(picture_times.begin(), picture_times.end());
+    const bool pictures = !picture_times.empty();
+
+    // The loop's own state, as a checkpoint keeps it.
     double       next_snapshot = interval, max_energy = 0.0, worst_balance = 0.0;
+    double       next_checkpoint = scene.output.checkpoint_interval;
+    unsigned int n_checkpoints = 0, n_pictures_done = 0;
+    std::vector<double> mesh_times; // the mesh.pvd series (pictures)
+    LoopState loop;
+    loop.add("next_snapshot", next_snapshot);
+    loop.add("max_energy", max_energy);
+    loop.add("worst_balance", worst_balance);
+    loop.add("next_checkpoint", next_checkpoint);
+    loop.add("n_checkpoints", n_checkpoints);
+    loop.add("n_pictures_done", n_pictures_done);
+    loop.add("mesh_times", mesh_times);
+    loop.add("history_time", history.time);
+    for (unsigned int g = 0; g < history.n_gauges; ++g)
+      loop.add("history_gauge_" + std::to_string(g), history.gauge[g]);
+    for (unsigned int b = 0; b < history.n_bodies; ++b)
+      loop.add("history_wall_" + std::to_string(b), history.wall[b]);
+    fem::ExplicitElastodynamics::State state;
+    SolverCheckpoint checkpoint{"sphfem FEM checkpoint 1", scene.used_parameters, &loop, &state};
+
+    base::SnapshotSeries mesh_series(dir, "mesh");
+    auto snapshot = [&](const bool with_mesh) {
+      solver->write_snapshot(dir, "fem");
+      const std::string mesh = with_mesh ? mesh_text(*solver) : "";
+      if (with_mesh && root)
+        mesh_series.write(solver->time(), mesh);
+    };
+    if (options.restart_file.empty())
+      {
+        if (write || pictures)
+          snapshot(pictures);
+        while (n_pictures_done < picture_times.size() && picture_times[n_pictures_done] <= 0.0)
+          ++n_pictures_done;
+      }
+    else
+      {
+        continue_from(options.restart_file, scene.used_parameters, checkpoint, *solver);
+        if (root)
+          mesh_series.resume(mesh_times);
+        if (talk)
+          std::cout << "sphfem: continuing from " << options.restart_file << " at t = "
+                    << solver->time() << ", step " << solver->n_steps() << std::endl;
+      }
+    // Collective: rank 0 writes.
+    std::string last_checkpoint;
+    auto write_checkpoint = [&](const std::string &name) {
+      state      = solver->state();
+      mesh_times = mesh_series.times();
+      ++n_checkpoints;
+      const std::string file = dir + "/" + name;
+      if (root)
+        write_solver_checkpoint(file, checkpoint, n_checkpoints - 1);
+      MPI_Barrier(comm);
+      return file;
+    };
+
     const auto   loop_start    = clock::now();
     SignalGuard  signals;
-    Progress     progress(talk ? scene.output.progress_interval : 0.0, 0.0, end_time);
+    Progress     progress(talk ? scene.output.progress_interval : 0.0, solver->time(), end_time);
     while (solver->time() < end_time * (1.0 - 1e-12))
       {
         const double dt = std::min(stable.dt, end_time - solver->time());
         const double t  = solver->time();
         solver->step(dt);
+        if (options.inject_nan_step == solver->n_steps())
+          inject_nan(*solver);
         const auto &e = solver->energy();
         // The step's diagnostics belong to time t (before the step).
         history.time.push_back(t);
@@ -137,34 +215,68 @@ namespace sphfem::app
         for (unsigned int b = 0; b < history.n_bodies; ++b)
           history.wall[b].push_back(solver->wall_force(b));
         const double total = e.kinetic + e.strain;
-        if (!std::isfinite(total))
-          throw InstabilityError("unstable at step " + std::to_string(solver->n_steps()) +
-                                 ", t = " + std::to_string(t) +
-                                 ": the FEM energy is not finite (NaN or Inf)");
+        // The instability guard: a non-finite value or an inverted cell stops the run.
+        const auto problem = solver->check_state();
+        std::string diagnosis;
+        if (!problem.quantity.empty())
+          {
+            std::ostringstream s;
+            s << "unstable at step " << solver->n_steps() << ", t = " << solver->time() << ": "
+              << problem.what << " (body '" << scene.bodies[problem.body].name << "') at x = ("
+              << problem.x[0] << ", " << problem.x[1] << ") " << problem.quantity;
+            diagnosis = s.str();
+          }
+        else if (!std::isfinite(total))
+          diagnosis = "unstable at step " + std::to_string(solver->n_steps()) + ", t = " +
+                      std::to_string(t) + ": the FEM energy is not finite (NaN or Inf)";
+        else if (solver->n_steps() >= scene.time.max_steps)
+          diagnosis = "stopped at step " + std::to_string(solver->n_steps()) +
+                      ": 'Time/Max steps' reached (dt = " + std::to_string(dt) + ")";
+        if (!diagnosis.empty())
+          {
+            // The failed state under a name no result has; the last good checkpoint stays.
+            const std::string failed = mesh_text(*solver);
+            if (root)
+              base::write_file_atomically(dir + "/unstable_state.vtu", failed);
+            throw InstabilityError(diagnosis + "; failed state in unstable_state.vtu" +
+                                   (last_checkpoint.empty() ? "; no checkpoint was written" :
+                                                              "; last good checkpoint " + last_checkpoint));
+          }
         max_energy    = std::max({max_energy, total, std::abs(e.external_work)});
         worst_balance = std::max(worst_balance, std::abs(e.balance()));
-        if (solver->n_steps() >= scene.time.max_steps)
-          throw InstabilityError("stopped at step " + std::to_string(solver->n_steps()) +
-                                 ": 'Time/Max steps' reached (dt = " + std::to_string(dt) + ")");
-        if (write && interval > 0.0 && solver->time() >= next_snapshot &&
-            solver->time() < end_time * (1.0 - 1e-12))
-          {
-            solver->write_snapshot(dir, "fem");
+        const bool before_end = solver->time() < end_time * (1.0 - 1e-12);
+        bool       due = write && interval > 0.0 && solver->time() >= next_snapshot && before_end;
+        if (write && interval > 0.0)
+          while (solver->time() >= next_snapshot)
             next_snapshot += interval;
+        bool picture = false;
+        for (; n_pictures_done < picture_times.size() && solver->time() >= picture_times[n_pictures_done];
+             ++n_pictures_done)
+          picture = picture || before_end;
+        if (due || picture)
+          snapshot(picture);
+        const double ci = scene.output.checkpoint_interval;
+        if (ci > 0.0 && solver->time() >= next_checkpoint && before_end)
+          {
+            while (solver->time() >= next_checkpoint)
+              next_checkpoint += ci;
+            std::ostringstream name;
+            name << "checkpoint_" << std::setw(5) << std::setfill('0') << n_checkpoints << ".h5";
+            last_checkpoint = write_checkpoint(name.str());
           }
-        // SIGINT / SIGTERM on any rank stops all of them after this step, with a final snapshot.
+        // SIGINT / SIGTERM on any rank stops all of them after this step, with a checkpoint.
         int signal = signals.caught();
         if (solver->n_ranks() > 1)
           signal = dealii::Utilities::MPI::max(signal, MPI_COMM_WORLD);
         if (signal != 0)
           {
             progress.finish();
-            solver->write_snapshot(dir, "fem");
+            const std::string file = write_checkpoint("checkpoint_interrupted.h5");
             throw InterruptedError(std::string("stopped by ") +
                                      (signal == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
                                      std::to_string(solver->time()) + ", step " +
-                                     std::to_string(solver->n_steps()) + "; final snapshot in " +
-                                     dir + "/fem.pvd (FEM runs cannot be restarted yet)",
+                                     std::to_string(solver->n_steps()) + "; checkpoint " + file +
+                                     " (continue with --restart " + file + ")",
                                    signal);
           }
         if (progress.due())
@@ -173,8 +285,16 @@ namespace sphfem::app
       }
     progress.finish();
     const double loop_wall = std::chrono::duration<double>(clock::now() - loop_start).count();
-    if (write)
-      solver->write_snapshot(dir, "fem");
+    if (write || pictures)
+      snapshot(pictures);
+    write_checkpoint("checkpoint_final.h5");
+    std::string checksum;
+    if (root)
+      {
+        base::Checksum hash;
+        add_to_checksum(hash, state);
+        checksum = hash.hex();
+      }
     const double wall = std::chrono::duration<double>(clock::now() - start).count();
 
     if (root)
@@ -213,6 +333,8 @@ namespace sphfem::app
                             "/lumped-mass/central-difference");
     summary.set("git_revision", base::git_revision());
     summary.set("end_time", solver->time());
+    summary.set("state_checksum", checksum);
+    summary.set("restarted_from", options.restart_file);
     summary.set("wall_time_s", wall);
     summary.set("step_loop_wall_time_s", loop_wall);
     summary.set("n_steps", solver->n_steps());
@@ -230,6 +352,8 @@ namespace sphfem::app
     summary.set("damping_loss", e.damping_loss);
     summary.set("energy_error", worst_balance / std::max(max_energy, 1e-300));
     analyse_fem(scene, history, summary);
+    if (pictures && root)
+      summary.set("pictures", sph_setup::render_pictures(scene, dir, picture_times, options.quiet));
     return summary;
   }
 } // namespace sphfem::app

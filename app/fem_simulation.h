@@ -6,6 +6,7 @@
  * MPI_COMM_WORLD; rank 0 writes `gauges.csv`, the `.pvd` index and `summary.json`.
  */
 #include <app/scene_parameters.h>
+#include <app/sph_simulation.h>
 #include <base/output.h>
 
 #include <string>
@@ -13,5 +14,5 @@
 namespace sphfem::app
 {
   base::Summary run_fem(const SceneParameters &scene, const std::string &output_directory,
-                        bool quiet);
+                        const RunOptions &options);
 } // namespace sphfem::app

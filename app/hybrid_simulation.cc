@@ -1,5 +1,7 @@
 #include <app/bodies.h>
 #include <app/case_analysis.h>
+#include <app/fem_checkpoint.h>
+#include <app/fem_output.h>
 #include <app/hybrid_simulation.h>
 #include <app/run_management.h>
 #include <app/sph_setup.h>
@@ -147,46 +149,6 @@ namespace sphfem::app
       g.samples.insert(g.samples.end(), {v[0], v[1], s[0], s[1], s[2]});
     }
 
-    /// The FE cells as an ASCII VTU of quadrilaterals with the cell fields the pictures use.
-    std::string mesh_text(const fem::ExplicitElastodynamics &fem)
-    {
-      const auto         cells = fem.cell_pictures();
-      std::ostringstream out;
-      out << std::setprecision(10);
-      out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n"
-          << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << 4 * cells.size()
-          << "\" NumberOfCells=\"" << cells.size() << "\">\n<Points>\n"
-          << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-      for (const auto &c : cells)
-        for (const auto &x : c.corners)
-          out << x[0] << " " << x[1] << " 0\n";
-      out << "</DataArray>\n</Points>\n<Cells>\n"
-          << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-      for (std::size_t k = 0; k < 4 * cells.size(); ++k)
-        out << k << (k % 4 == 3 ? "\n" : " ");
-      out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-      for (std::size_t k = 0; k < cells.size(); ++k)
-        out << 4 * (k + 1) << "\n";
-      out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-      for (std::size_t k = 0; k < cells.size(); ++k)
-        out << "9\n";
-      out << "</DataArray>\n</Cells>\n<CellData>\n";
-      auto field = [&](const std::string &name, const auto &value) {
-        out << "<DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
-        for (const auto &c : cells)
-          out << value(c) << "\n";
-        out << "</DataArray>\n";
-      };
-      using Cell = fem::ExplicitElastodynamics::CellPicture;
-      field("density", [](const Cell &c) { return c.density; });
-      field("pressure", [](const Cell &c) { return -(c.stress[0] + c.stress[1] + c.stress[3]) / 3.0; });
-      field("von_mises", [](const Cell &c) { return materials::LinearElastic::von_mises(c.stress); });
-      field("speed", [](const Cell &c) { return c.velocity.norm(); });
-      field("body", [](const Cell &c) { return double(c.body); });
-      out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
-      return out.str();
-    }
-
     /// interface-wave: R = reflected / incident (gauge 1), T = transmitted / incident (gauge 2),
     /// from the signed extreme of sigma_xx in the windows of 'Analysis/Time window'.
     void analyse_interface_wave(const SceneParameters &scene, const std::vector<double> &time,
@@ -219,9 +181,6 @@ namespace sphfem::app
     const bool quiet = options.quiet;
     AssertThrow(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1,
                 dealii::ExcMessage("a hybrid run is serial (one MPI rank)"));
-    if (!options.restart_file.empty())
-      throw base::InputError(options.restart_file +
-                             ": hybrid runs cannot be restarted yet (only SPH runs)");
     const bool axisymmetric = scene.geometry == "axisymmetric";
 
     // The finite-element far field.
@@ -332,8 +291,12 @@ namespace sphfem::app
         fixed.push_back(b.fixed);
       integrator.set_fixed_bodies(fixed);
     }
-    integrator.initialize(particles);
-    interface->apply_forces(*fem, 0.0);
+    const bool restart = !options.restart_file.empty();
+    if (!restart)
+      {
+        integrator.initialize(particles);
+        interface->apply_forces(*fem, 0.0);
+      }
 
     // Gauges.
     std::vector<Gauge> gauges;
@@ -356,32 +319,30 @@ namespace sphfem::app
     // Snapshots of both parts, and hybrid.pvd with them as the parts of one data set.
     base::SnapshotSeries                         particle_series(dir, "particles");
     base::SnapshotSeries                         mesh_series(dir, "mesh"); // for the pictures
-    std::vector<std::pair<double, std::string>>  particle_files, fem_files;
+    std::vector<double>      part_times; // hybrid.pvd: the particle and FE files of each time
+    std::vector<std::string> particle_files, fem_files;
     std::vector<double> picture_times = scene.output.picture_times;
     std::sort(picture_times.begin(), picture_times.end());
     unsigned int n_pictures_done = 0;
-    while (n_pictures_done < picture_times.size() && picture_times[n_pictures_done] <= 0.0)
-      ++n_pictures_done;
     const bool write = scene.output.write_snapshots || !picture_times.empty();
     auto snapshot = [&](const double t) {
       if (!write)
         return;
       mesh_series.write(t, mesh_text(*fem));
-      particle_files.emplace_back(t, particle_series.write(t, snapshot_text(particles)));
-      fem_files.emplace_back(t, fem->write_snapshot(dir, "fem"));
+      part_times.push_back(t);
+      particle_files.push_back(particle_series.write(t, snapshot_text(particles)));
+      fem_files.push_back(fem->write_snapshot(dir, "fem"));
       std::ostringstream pvd;
       pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n"
           << std::setprecision(12);
       for (std::size_t k = 0; k < particle_files.size(); ++k)
-        pvd << "<DataSet timestep=\"" << particle_files[k].first << "\" part=\"0\" file=\""
-            << std::filesystem::path(particle_files[k].second).filename().string() << "\"/>\n"
-            << "<DataSet timestep=\"" << fem_files[k].first << "\" part=\"1\" file=\""
-            << std::filesystem::path(fem_files[k].second).filename().string() << "\"/>\n";
+        pvd << "<DataSet timestep=\"" << part_times[k] << "\" part=\"0\" file=\""
+            << std::filesystem::path(particle_files[k]).filename().string() << "\"/>\n"
+            << "<DataSet timestep=\"" << part_times[k] << "\" part=\"1\" file=\""
+            << std::filesystem::path(fem_files[k]).filename().string() << "\"/>\n";
       pvd << "</Collection>\n</VTKFile>\n";
       base::write_file_atomically(dir + "/hybrid.pvd", pvd.str());
     };
-    snapshot(0.0);
-
     // The conserved totals of both parts at one time t_n: SPH before its step, FE after its
     // step (which reports t_n), the interface heat up to t_n.
     const double initial_sph_energy = totals(particles).energy;
@@ -392,8 +353,95 @@ namespace sphfem::app
     unsigned int n_steps = 0, max_in_fem = 0;
     double       t = 0.0, max_penetration = 0.0, next_snapshot = scene.output.snapshot_interval;
     std::string  last_reason;
+    double       next_checkpoint = scene.output.checkpoint_interval;
+    unsigned int n_checkpoints   = 0;
+    std::vector<double> particle_times, mesh_times; // the series so far
+    std::array<double, 2> heat_state{{0.0, 0.0}};
+
+    // The loop's own state, as a checkpoint keeps it.
+    LoopState loop;
+    for (auto &[name, x] : std::vector<std::pair<std::string, double *>>{
+           {"time", &t}, {"max_penetration", &max_penetration}, {"next_snapshot", &next_snapshot},
+           {"initial_energy", &initial_energy}, {"energy_scale", &energy_scale},
+           {"worst_energy", &worst_energy}, {"worst_momentum", &worst_momentum},
+           {"last_energy_error", &last_energy_error}, {"initial_momentum_x", &initial_momentum[0]},
+           {"initial_momentum_y", &initial_momentum[1]}, {"momentum_scale", &momentum_scale},
+           {"next_checkpoint", &next_checkpoint}, {"heat", &heat_state[0]},
+           {"heat_rate", &heat_state[1]}})
+      loop.add(name, *x);
+    loop.add("n_steps", n_steps);
+    loop.add("max_in_fem", max_in_fem);
+    loop.add("n_pictures_done", n_pictures_done);
+    loop.add("n_checkpoints", n_checkpoints);
+    loop.add("gauge_time", gauge_time);
+    // history.csv: every 'Output/History every' steps, the energies at t_n.
+    std::vector<double> history_time, history_sph, history_kinetic, history_strain, history_work;
+    loop.add("history_time", history_time);
+    loop.add("history_sph", history_sph);
+    loop.add("history_kinetic", history_kinetic);
+    loop.add("history_strain", history_strain);
+    loop.add("history_work", history_work);
+    auto write_history = [&]() {
+      std::ostringstream csv;
+      csv << std::setprecision(12)
+          << "time,sph_energy,fe_kinetic_energy,fe_strain_energy,traction_work,total_energy,energy_error\n";
+      for (std::size_t k = 0; k < history_time.size(); ++k)
+        {
+          const double total = history_sph[k] + history_kinetic[k] + history_strain[k] - history_work[k];
+          csv << history_time[k] << "," << history_sph[k] << "," << history_kinetic[k] << ","
+              << history_strain[k] << "," << history_work[k] << "," << total << ","
+              << (total - initial_energy) / std::max(energy_scale, 1e-300) << "\n";
+        }
+      base::write_file_atomically(dir + "/history.csv", csv.str());
+    };
+    for (unsigned int g = 0; g < gauges.size(); ++g)
+      loop.add("gauge_samples_" + std::to_string(g), gauges[g].samples);
+    loop.add("particle_times", particle_times);
+    loop.add("mesh_times", mesh_times);
+    loop.add("part_times", part_times);
+    loop.add("particle_files", particle_files);
+    loop.add("fem_files", fem_files);
+    fem::ExplicitElastodynamics::State  fem_state;
+    sph::KickDriftKick<2>::State        integrator_state;
+    SolverCheckpoint checkpoint{"sphfem hybrid checkpoint 1", scene.used_parameters, &loop,
+                                &fem_state, &particles, &integrator_state};
+    if (!restart)
+      {
+        snapshot(0.0);
+        while (n_pictures_done < picture_times.size() && picture_times[n_pictures_done] <= 0.0)
+          ++n_pictures_done;
+      }
+    else
+      {
+        const unsigned int n_real = particles.n_real;
+        continue_from(options.restart_file, scene.used_parameters, checkpoint, *fem);
+        if (particles.n_real != n_real)
+          throw base::InputError(options.restart_file + ": the checkpoint has " +
+                                 std::to_string(particles.n_real) + " particles, the scene " +
+                                 std::to_string(n_real));
+        integrator.restore(integrator_state);
+        interface->restore_heat_state(heat_state);
+        particle_series.resume(particle_times);
+        mesh_series.resume(mesh_times);
+        if (!quiet)
+          std::cout << "sphfem: continuing from " << options.restart_file << " at t = " << t
+                    << ", step " << n_steps << std::endl;
+      }
+    std::string last_checkpoint;
+    auto write_checkpoint = [&](const std::string &name) {
+      ++n_checkpoints;
+      fem_state        = fem->state();
+      integrator_state = integrator.state();
+      heat_state       = interface->heat_state();
+      particle_times   = particle_series.times();
+      mesh_times       = mesh_series.times();
+      const std::string file = dir + "/" + name;
+      write_solver_checkpoint(file, checkpoint, n_checkpoints - 1);
+      return file;
+    };
+
     SignalGuard  signals;
-    Progress     progress(quiet ? 0.0 : scene.output.progress_interval, 0.0, scene.time.end_time);
+    Progress     progress(quiet ? 0.0 : scene.output.progress_interval, t, scene.time.end_time);
     const auto   fem_step = fem->stable_time_step();
     double       min_spacing = 1e300;
     for (const auto &b : scene.bodies)
@@ -432,6 +480,14 @@ namespace sphfem::app
         const double energy = sph_before.energy + fe.kinetic + fe.strain + fe.damping_loss +
                               fe.contact_loss - fe.external_work;
         last_energy_error = energy;
+        if ((n_steps - 1) % scene.output.history_every == 0)
+          {
+            history_time.push_back(t - step.dt);
+            history_sph.push_back(sph_before.energy);
+            history_kinetic.push_back(fe.kinetic);
+            history_strain.push_back(fe.strain);
+            history_work.push_back(fe.external_work - fe.damping_loss - fe.contact_loss);
+          }
         (void)heat_before;
         Vector2 momentum = sph_before.momentum - wall_before + fm.momentum - fm.external - fm.reactions;
         if (n_steps == 1)
@@ -473,6 +529,15 @@ namespace sphfem::app
         try
           {
             check_state(particles, scene, domain, t, n_steps);
+            const auto problem = fem->check_state();
+            if (!problem.quantity.empty())
+              {
+                std::ostringstream s;
+                s << "unstable at step " << n_steps << ", t = " << t << ": FE " << problem.what
+                  << " (body '" << scene.bodies[part.body_of_block[problem.body]].name << "') at x = ("
+                  << problem.x[0] << ", " << problem.x[1] << ") " << problem.quantity;
+                throw InstabilityError(s.str());
+              }
             if (!std::isfinite(fe.kinetic + fe.strain))
               throw InstabilityError("unstable at step " + std::to_string(n_steps) + ", t = " +
                                      std::to_string(t) + ": the FE energy is not finite");
@@ -483,8 +548,13 @@ namespace sphfem::app
           }
         catch (const InstabilityError &e)
           {
+            write_history();
             base::write_file_atomically(dir + "/unstable_state.vtu", snapshot_text(particles));
-            throw InstabilityError(std::string(e.what()) + "; failed state in unstable_state.vtu");
+            base::write_file_atomically(dir + "/unstable_mesh.vtu", mesh_text(*fem));
+            throw InstabilityError(std::string(e.what()) +
+                                   "; failed state in unstable_state.vtu and unstable_mesh.vtu" +
+                                   (last_checkpoint.empty() ? "; no checkpoint was written" :
+                                                              "; last good checkpoint " + last_checkpoint));
           }
 
         gauge_time.push_back(t);
@@ -500,14 +570,22 @@ namespace sphfem::app
           due = due || before_end;
         if (due)
           snapshot(t);
+        const double ci = scene.output.checkpoint_interval;
+        if (ci > 0.0 && t >= next_checkpoint && before_end)
+          {
+            while (t >= next_checkpoint)
+              next_checkpoint += ci;
+            std::ostringstream name;
+            name << "checkpoint_" << std::setw(5) << std::setfill('0') << n_checkpoints << ".h5";
+            last_checkpoint = write_checkpoint(name.str());
+          }
         if (signals.caught())
           {
             progress.finish();
-            snapshot(t);
+            const std::string file = write_checkpoint("checkpoint_interrupted.h5");
             throw InterruptedError("stopped by " + std::string(signals.name()) + " at t = " +
                                      std::to_string(t) + ", step " + std::to_string(n_steps) +
-                                     "; snapshots in " + dir + "/hybrid.pvd (hybrid runs cannot "
-                                     "be restarted yet)",
+                                     "; checkpoint " + file + " (continue with --restart " + file + ")",
                                    signals.caught());
           }
         if (progress.due())
@@ -515,12 +593,17 @@ namespace sphfem::app
       }
     progress.finish();
     snapshot(t);
+    write_checkpoint("checkpoint_final.h5");
+    base::Checksum hash;
+    add_to_checksum(hash, particles);
+    add_to_checksum(hash, fem_state);
     const double wall = std::chrono::duration<double>(clock::now() - start).count();
 
     std::vector<std::vector<double>> gauge_samples;
     for (const auto &g : gauges)
       gauge_samples.push_back(g.samples);
     write_gauges(dir, gauge_time, gauge_samples);
+    write_history();
 
     base::Summary summary;
     summary.set("scene", scene.scene_name);
@@ -531,6 +614,8 @@ namespace sphfem::app
                             "/lumped-mass/central-difference");
     summary.set("git_revision", base::git_revision());
     summary.set("end_time", t);
+    summary.set("state_checksum", hash.hex());
+    summary.set("restarted_from", options.restart_file);
     summary.set("wall_time_s", wall);
     summary.set("n_steps", n_steps);
     summary.set("n_particles", particles.n_real);

@@ -28,8 +28,9 @@ namespace
     "       sphfem --help\n"
     "Runs the scene and writes used_parameters.prm, git_revision.txt, particles.pvd + .vtu\n"
     "snapshots, history.csv, HDF5 checkpoints and summary.json to DIR (default\n"
-    "output/<scene name>). --restart continues an SPH run from one of its checkpoints (same\n"
-    "scene; End time and Output entries may differ). --inject-nan puts a NaN into the state\n"
+    "output/<scene name>). --restart continues a run from one of its checkpoints (same\n"
+    "scene; End time and Output entries may differ; FEM: the same number of MPI ranks).\n"
+    "--inject-nan puts a NaN into the state\n"
     "after STEP (to see the instability guard at work).\n"
     "Exit status: 0 done, 2 bad input, 3 the run went unstable, 130/143 stopped by\n"
     "SIGINT/SIGTERM (a checkpoint is written first).\n";
@@ -42,6 +43,9 @@ int main(int argc, char **argv)
   // it: under mpirun, or for a FEM scene. --help and serial SPH runs start at once.
   // One thread per rank (threads come with issue 7).
   std::optional<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
+  // Every rank of a FEM run reads the same checkpoint at once: HDF5's file locks would refuse
+  // all readers but one (read-only access needs none; writers rename a finished file).
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 0);
   if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_RANK") || std::getenv("PMIX_RANK"))
     mpi.emplace(argc, argv, 1);
   const bool root = !mpi || dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
@@ -109,12 +113,6 @@ int main(int argc, char **argv)
   try
     {
       const app::SceneParameters scene = app::SceneParameters::read(scene_file, overrides);
-      if (!options.restart_file.empty() && scene.mode != "sph")
-        {
-          std::cerr << "sphfem: --restart continues SPH runs (Mode = sph); FEM restart is not "
-                       "available yet\n";
-          return 2;
-        }
       if (!mpi && scene.mode != "sph")
         mpi.emplace(argc, argv, 1);
       if (!root)

@@ -264,22 +264,24 @@ namespace sphfem::app
     r.add("Progress interval", progress_interval,
           "Wall-clock seconds between progress lines on the terminal (s), >= 0.", non_negative);
     r.add("Picture times", picture_times,
-          "SPH: simulated times of PNG pictures of the particles (s), comma-separated; a snapshot "
-          "is written at each and tools/render.py draws them into pictures/ (one PNG per time "
-          "and the sequence in one). Empty: no pictures.",
+          "Simulated times of PNG pictures of the particles and the deformed mesh (s), "
+          "comma-separated; a snapshot (and for the finite elements mesh_NNNNN.vtu) is written "
+          "at each and tools/render.py draws them into pictures/ (one PNG per time and the "
+          "sequence in one). Empty: no pictures.",
           List(Double(0.0), 0, 100, ","));
     r.add("Picture field", picture_field,
           "The field that colours the pictures: density, pressure, speed, von_mises, "
           "plastic_strain, temperature, damage or body.",
           Selection("density|pressure|speed|von_mises|plastic_strain|temperature|damage|body"));
     r.add("Checkpoint interval", checkpoint_interval,
-          "SPH: simulated time between HDF5 checkpoints checkpoint_NNNNN.h5 (s), >= 0; a run "
+          "Simulated time between HDF5 checkpoints checkpoint_NNNNN.h5 (s), >= 0; a run "
           "continues from one with 'sphfem SCENE --restart FILE'. 0: only the final state "
           "(checkpoint_final.h5) and the one SIGINT / SIGTERM write.",
           non_negative);
     r.add("History every", history_every,
-          "SPH: steps between the rows of history.csv (time, energies, energy error, each "
-          "body's mean velocity) (-), >= 1.",
+          "Steps between the rows of history.csv (SPH: time, energies, energy error, each "
+          "body's mean velocity; hybrid: time, SPH and FE energies, traction work, energy "
+          "error) (-), >= 1.",
           Integer(1));
   }
 
@@ -1041,8 +1043,8 @@ namespace sphfem::app
     for (const double t : output.picture_times)
       if (t > time.end_time)
         scene.fail("Output/Picture times", "a picture time is after 'Time/End time'");
-    if (!output.picture_times.empty() && (fem_mode || d != 2))
-      scene.fail("Output/Picture times", "pictures are drawn for 2D SPH scenes");
+    if (!output.picture_times.empty() && d != 2)
+      scene.fail("Output/Picture times", "pictures are drawn for 2D scenes");
     if (analysis.reference == "plate-impact")
       for (const auto *entry : {&analysis.left_body, &analysis.right_body})
         {

@@ -1,6 +1,9 @@
 #include <app/sph_checkpoint.h>
+#include <base/checksum.h>
 
 #include <deal.II/base/hdf5.h>
+
+#include <hdf5.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -84,30 +87,118 @@ namespace sphfem::app
       return x;
     }
 
-    /// Writes a dataset that may be empty: its size goes in the attribute NAME_size, and the
-    /// dataset only if it is not empty (HDF5 has no empty arrays).
-    template <typename T>
-    void put(H5::Group &group, const std::string &name, const std::vector<T> &data)
-    {
-      group.set_attribute(name + "_size", static_cast<unsigned int>(data.size()));
-      if (!data.empty())
-        group.write_dataset(name, data);
-    }
-    template <typename T>
-    std::vector<T> get(H5::Group &group, const std::string &name)
-    {
-      if (group.get_attribute<unsigned int>(name + "_size") == 0)
-        return {};
-      return group.open_dataset(name).read<std::vector<T>>();
-    }
-
-    /// The test suite's way of killing a writer half-way (see tests/app/restart_test.cc).
-    bool abort_requested(const unsigned int checkpoint_number)
-    {
-      const char *value = std::getenv("SPHFEM_TEST_ABORT_IN_CHECKPOINT");
-      return value && std::atoi(value) == static_cast<int>(checkpoint_number);
-    }
   } // namespace
+
+  bool checkpoint_abort_requested(const unsigned int checkpoint_number)
+  {
+    const char *value = std::getenv("SPHFEM_TEST_ABORT_IN_CHECKPOINT");
+    return value && std::atoi(value) == static_cast<int>(checkpoint_number);
+  }
+
+  template <int dim>
+  void write_particle_state(H5::Group &                                     h5,
+                            const sph::ParticleData<dim> &                  p,
+                            const typename sph::KickDriftKick<dim>::State & integrator,
+                            const unsigned int                              checkpoint_number)
+  {
+    h5.set_attribute("integrator_steps", integrator.n_steps);
+    h5.write_dataset("wall_impulse", to_vector<dim>(integrator.wall_impulse));
+    h5.write_dataset("axis_impulse", to_vector<dim>(integrator.axis_impulse));
+    auto g = h5.create_group("particles");
+    g.set_attribute("n_real", p.n_real);
+    g.write_dataset("position", flatten<dim>(p.position));
+    g.write_dataset("velocity", flatten<dim>(p.velocity));
+    g.write_dataset("density", p.density);
+    g.write_dataset("internal_energy", p.internal_energy);
+    g.write_dataset("deviator", flatten(p.deviator));
+    g.write_dataset("plastic_strain", p.plastic_strain);
+    g.write_dataset("temperature", p.temperature);
+    g.write_dataset("damage", p.damage);
+    g.write_dataset("failed", std::vector<unsigned int>(p.failed.begin(), p.failed.end()));
+    g.write_dataset("mass", p.mass);
+    g.write_dataset("material", p.material);
+    g.write_dataset("body", p.body);
+    g.write_dataset("id", p.id);
+    g.write_dataset("smoothing_length", p.smoothing_length);
+    g.write_dataset("pressure", p.pressure);
+    g.write_dataset("sound_speed", p.sound_speed);
+    g.write_dataset("volume", p.volume);
+    if (checkpoint_abort_requested(checkpoint_number))
+      std::abort(); // half-way through the writing: the test's killed writer
+
+    const auto &r  = integrator.rates;
+    auto        rg = h5.create_group("rates");
+    rg.write_dataset("force", flatten<dim>(r.force));
+    rg.write_dataset("work", r.work);
+    rg.write_dataset("density_rate", r.density_rate);
+    rg.write_dataset("energy_rate", r.energy_rate);
+    put(rg, "velocity_gradient", flatten<dim>(r.velocity_gradient));
+    put(rg, "hoop_strain_rate", r.hoop_strain_rate);
+    rg.write_dataset("wall_force", to_vector<dim>(r.wall_force));
+    rg.write_dataset("axis_force", to_vector<dim>(r.axis_force));
+  }
+
+  template <int dim>
+  void read_particle_state(H5::Group &                               h5,
+                           const std::string &                       file,
+                           sph::ParticleData<dim> &                  p,
+                           typename sph::KickDriftKick<dim>::State & integrator)
+  {
+    integrator.n_steps = h5.get_attribute<unsigned int>("integrator_steps");
+    integrator.wall_impulse =
+      from_vector<dim>(h5.open_dataset("wall_impulse").read<std::vector<double>>());
+    integrator.axis_impulse =
+      from_vector<dim>(h5.open_dataset("axis_impulse").read<std::vector<double>>());
+    const auto g = h5.open_group("particles");
+    unflatten<dim>(g.open_dataset("position").read<std::vector<double>>(), p.position);
+    unflatten<dim>(g.open_dataset("velocity").read<std::vector<double>>(), p.velocity);
+    p.density         = g.open_dataset("density").read<std::vector<double>>();
+    p.internal_energy = g.open_dataset("internal_energy").read<std::vector<double>>();
+    unflatten(g.open_dataset("deviator").read<std::vector<double>>(), p.deviator);
+    p.plastic_strain   = g.open_dataset("plastic_strain").read<std::vector<double>>();
+    p.temperature      = g.open_dataset("temperature").read<std::vector<double>>();
+    p.damage           = g.open_dataset("damage").read<std::vector<double>>();
+    const auto failed  = g.open_dataset("failed").read<std::vector<unsigned int>>();
+    p.failed.assign(failed.begin(), failed.end());
+    p.mass             = g.open_dataset("mass").read<std::vector<double>>();
+    p.material         = g.open_dataset("material").read<std::vector<unsigned int>>();
+    p.body             = g.open_dataset("body").read<std::vector<unsigned int>>();
+    p.id               = g.open_dataset("id").read<std::vector<unsigned int>>();
+    p.smoothing_length = g.open_dataset("smoothing_length").read<std::vector<double>>();
+    p.pressure         = g.open_dataset("pressure").read<std::vector<double>>();
+    p.sound_speed      = g.open_dataset("sound_speed").read<std::vector<double>>();
+    p.volume           = g.open_dataset("volume").read<std::vector<double>>();
+    p.n_real           = g.get_attribute<unsigned int>("n_real");
+
+    auto &r  = integrator.rates;
+    auto  rg = h5.open_group("rates");
+    unflatten<dim>(rg.open_dataset("force").read<std::vector<double>>(), r.force);
+    r.work         = rg.open_dataset("work").read<std::vector<double>>();
+    r.density_rate = rg.open_dataset("density_rate").read<std::vector<double>>();
+    r.energy_rate  = rg.open_dataset("energy_rate").read<std::vector<double>>();
+    unflatten<dim>(get<double>(rg, "velocity_gradient"), r.velocity_gradient);
+    r.hoop_strain_rate = get<double>(rg, "hoop_strain_rate");
+    r.wall_force = from_vector<dim>(rg.open_dataset("wall_force").read<std::vector<double>>());
+    r.axis_force = from_vector<dim>(rg.open_dataset("axis_force").read<std::vector<double>>());
+    if (p.position.size() != p.n_real || p.density.size() != p.n_real || r.force.size() != p.n_real)
+      throw std::runtime_error(file + ": inconsistent array sizes");
+  }
+
+  std::string checkpoint_format(const std::string &file)
+  {
+    // The C interface first: deal.II's wrapper does not stop at a file that is not HDF5.
+    if (!std::filesystem::exists(file) || H5Fis_hdf5(file.c_str()) <= 0)
+      return "";
+    const hid_t id = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (id < 0)
+      return "";
+    const bool has_format = H5Aexists(id, "format") > 0;
+    H5Fclose(id);
+    if (!has_format)
+      return "";
+    H5::File h5(file, H5::File::FileAccessMode::open);
+    return h5.get_attribute<std::string>("format");
+  }
 
   template <int dim>
   void write_checkpoint(const std::string &file, const Checkpoint<dim> &c)
@@ -127,65 +218,20 @@ namespace sphfem::app
       h5.set_attribute("initial_mass", run.initial_mass);
       h5.set_attribute("initial_energy", run.initial_energy);
       h5.set_attribute("initial_momentum_scale", run.initial_momentum_scale);
-      h5.set_attribute("integrator_steps", c.integrator.n_steps);
       h5.set_attribute("used_parameters", c.used_parameters);
       h5.write_dataset("initial_momentum", to_vector<dim>(run.initial_momentum));
-      h5.write_dataset("wall_impulse", to_vector<dim>(c.integrator.wall_impulse));
-      h5.write_dataset("axis_impulse", to_vector<dim>(c.integrator.axis_impulse));
       put(h5, "snapshot_times", run.snapshot_times);
-
-      const auto &p = c.particles;
-      auto        g = h5.create_group("particles");
-      g.set_attribute("n_real", p.n_real);
-      g.write_dataset("position", flatten<dim>(p.position));
-      g.write_dataset("velocity", flatten<dim>(p.velocity));
-      g.write_dataset("density", p.density);
-      g.write_dataset("internal_energy", p.internal_energy);
-      g.write_dataset("deviator", flatten(p.deviator));
-      g.write_dataset("plastic_strain", p.plastic_strain);
-      g.write_dataset("temperature", p.temperature);
-      g.write_dataset("damage", p.damage);
-      g.write_dataset("failed", std::vector<unsigned int>(p.failed.begin(), p.failed.end()));
-      g.write_dataset("mass", p.mass);
-      g.write_dataset("material", p.material);
-      g.write_dataset("body", p.body);
-      g.write_dataset("id", p.id);
-      g.write_dataset("smoothing_length", p.smoothing_length);
-      g.write_dataset("pressure", p.pressure);
-      g.write_dataset("sound_speed", p.sound_speed);
-      g.write_dataset("volume", p.volume);
-      if (abort_requested(run.n_checkpoints))
-        std::abort(); // half-way through the writing: the test's killed writer
-
-      const auto &r  = c.integrator.rates;
-      auto        rg = h5.create_group("rates");
-      rg.write_dataset("force", flatten<dim>(r.force));
-      rg.write_dataset("work", r.work);
-      rg.write_dataset("density_rate", r.density_rate);
-      rg.write_dataset("energy_rate", r.energy_rate);
-      put(rg, "velocity_gradient", flatten<dim>(r.velocity_gradient));
-      put(rg, "hoop_strain_rate", r.hoop_strain_rate);
-      rg.write_dataset("wall_force", to_vector<dim>(r.wall_force));
-      rg.write_dataset("axis_force", to_vector<dim>(r.axis_force));
+      write_particle_state<dim>(h5, c.particles, c.integrator, run.n_checkpoints - 1);
     }
     std::filesystem::rename(tmp, file);
   }
 
   unsigned int checkpoint_dimension(const std::string &file)
   {
-    if (!std::filesystem::exists(file))
+    if (checkpoint_format(file).rfind("sphfem SPH checkpoint", 0) != 0)
       return 0;
-    try
-      {
-        H5::File h5(file, H5::File::FileAccessMode::open);
-        if (h5.get_attribute<std::string>("format").rfind("sphfem SPH checkpoint", 0) != 0)
-          return 0;
-        return h5.get_attribute<unsigned int>("dimension");
-      }
-    catch (...)
-      {
-        return 0;
-      }
+    H5::File h5(file, H5::File::FileAccessMode::open);
+    return h5.get_attribute<unsigned int>("dimension");
   }
 
   template <int dim>
@@ -209,86 +255,36 @@ namespace sphfem::app
     run.initial_momentum = from_vector<dim>(h5.open_dataset("initial_momentum").read<std::vector<double>>());
     run.snapshot_times   = get<double>(h5, "snapshot_times");
     c.used_parameters    = h5.get_attribute<std::string>("used_parameters");
-    c.integrator.n_steps = h5.get_attribute<unsigned int>("integrator_steps");
-    c.integrator.wall_impulse =
-      from_vector<dim>(h5.open_dataset("wall_impulse").read<std::vector<double>>());
-    c.integrator.axis_impulse =
-      from_vector<dim>(h5.open_dataset("axis_impulse").read<std::vector<double>>());
-
-    auto &     p = c.particles;
-    const auto g = h5.open_group("particles");
-    unflatten<dim>(g.open_dataset("position").read<std::vector<double>>(), p.position);
-    unflatten<dim>(g.open_dataset("velocity").read<std::vector<double>>(), p.velocity);
-    p.density         = g.open_dataset("density").read<std::vector<double>>();
-    p.internal_energy = g.open_dataset("internal_energy").read<std::vector<double>>();
-    unflatten(g.open_dataset("deviator").read<std::vector<double>>(), p.deviator);
-    p.plastic_strain   = g.open_dataset("plastic_strain").read<std::vector<double>>();
-    p.temperature      = g.open_dataset("temperature").read<std::vector<double>>();
-    p.damage           = g.open_dataset("damage").read<std::vector<double>>();
-    const auto failed  = g.open_dataset("failed").read<std::vector<unsigned int>>();
-    p.failed.assign(failed.begin(), failed.end());
-    p.mass             = g.open_dataset("mass").read<std::vector<double>>();
-    p.material         = g.open_dataset("material").read<std::vector<unsigned int>>();
-    p.body             = g.open_dataset("body").read<std::vector<unsigned int>>();
-    p.id               = g.open_dataset("id").read<std::vector<unsigned int>>();
-    p.smoothing_length = g.open_dataset("smoothing_length").read<std::vector<double>>();
-    p.pressure         = g.open_dataset("pressure").read<std::vector<double>>();
-    p.sound_speed      = g.open_dataset("sound_speed").read<std::vector<double>>();
-    p.volume           = g.open_dataset("volume").read<std::vector<double>>();
-    p.n_real           = g.get_attribute<unsigned int>("n_real");
-
-    auto &     r  = c.integrator.rates;
-    auto       rg = h5.open_group("rates");
-    unflatten<dim>(rg.open_dataset("force").read<std::vector<double>>(), r.force);
-    r.work         = rg.open_dataset("work").read<std::vector<double>>();
-    r.density_rate = rg.open_dataset("density_rate").read<std::vector<double>>();
-    r.energy_rate  = rg.open_dataset("energy_rate").read<std::vector<double>>();
-    unflatten<dim>(get<double>(rg, "velocity_gradient"), r.velocity_gradient);
-    r.hoop_strain_rate = get<double>(rg, "hoop_strain_rate");
-    r.wall_force = from_vector<dim>(rg.open_dataset("wall_force").read<std::vector<double>>());
-    r.axis_force = from_vector<dim>(rg.open_dataset("axis_force").read<std::vector<double>>());
-    if (p.position.size() != p.n_real || p.density.size() != p.n_real || r.force.size() != p.n_real)
-      throw std::runtime_error(file + ": inconsistent array sizes");
+    read_particle_state<dim>(h5, file, c.particles, c.integrator);
     return c;
+  }
+
+  template <int dim>
+  void add_to_checksum(base::Checksum &hash, const sph::ParticleData<dim> &p)
+  {
+    std::vector<unsigned int> order(p.n_real);
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) { return p.id[a] < p.id[b]; });
+    for (const unsigned int i : order)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            hash.add(p.position[i][d]);
+            hash.add(p.velocity[i][d]);
+          }
+        for (const double x : {p.density[i], p.internal_energy[i], p.deviator[i].xx, p.deviator[i].yy,
+                               p.deviator[i].zz, p.deviator[i].xy, p.plastic_strain[i],
+                               p.temperature[i], p.damage[i], double(p.failed[i])})
+          hash.add(x);
+      }
   }
 
   template <int dim>
   std::string state_checksum(const sph::ParticleData<dim> &p)
   {
-    std::vector<unsigned int> order(p.n_real);
-    std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) { return p.id[a] < p.id[b]; });
-    std::uint64_t hash = 1469598103934665603ull;
-    auto          mix  = [&](const double value) {
-      unsigned char bytes[sizeof(double)];
-      std::memcpy(bytes, &value, sizeof(double));
-      for (const unsigned char b : bytes)
-        {
-          hash ^= b;
-          hash *= 1099511628211ull;
-        }
-    };
-    for (const unsigned int i : order)
-      {
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            mix(p.position[i][d]);
-            mix(p.velocity[i][d]);
-          }
-        mix(p.density[i]);
-        mix(p.internal_energy[i]);
-        mix(p.deviator[i].xx);
-        mix(p.deviator[i].yy);
-        mix(p.deviator[i].zz);
-        mix(p.deviator[i].xy);
-        mix(p.plastic_strain[i]);
-        mix(p.temperature[i]);
-        mix(p.damage[i]);
-        mix(p.failed[i]);
-      }
-    std::ostringstream s;
-    s << std::hex << std::setw(16) << std::setfill('0') << hash;
-    return s.str();
+    base::Checksum hash;
+    add_to_checksum(hash, p);
+    return hash.hex();
   }
 
   std::string scene_difference(const std::string &a, const std::string &b)
@@ -339,6 +335,11 @@ namespace sphfem::app
   template Checkpoint<1> read_checkpoint<1>(const std::string &);
   template Checkpoint<2> read_checkpoint<2>(const std::string &);
   template Checkpoint<3> read_checkpoint<3>(const std::string &);
+  template void write_particle_state<2>(H5::Group &, const sph::ParticleData<2> &,
+                                        const sph::KickDriftKick<2>::State &, unsigned int);
+  template void read_particle_state<2>(H5::Group &, const std::string &, sph::ParticleData<2> &,
+                                       sph::KickDriftKick<2>::State &);
+  template void add_to_checksum<2>(base::Checksum &, const sph::ParticleData<2> &);
   template std::string state_checksum<1>(const sph::ParticleData<1> &);
   template std::string state_checksum<2>(const sph::ParticleData<2> &);
   template std::string state_checksum<3>(const sph::ParticleData<3> &);

@@ -180,7 +180,15 @@ namespace sphfem::app
         }
       else
         {
-          Checkpoint<dim> c = read_checkpoint<dim>(options.restart_file);
+          Checkpoint<dim> c;
+          try
+            {
+              c = read_checkpoint<dim>(options.restart_file);
+            }
+          catch (const std::runtime_error &e)
+            {
+              throw base::InputError(e.what());
+            }
           const std::string difference = scene_difference(c.used_parameters, scene.used_parameters);
           if (!difference.empty())
             throw base::InputError(options.restart_file + ": the checkpoint was written for another "
@@ -200,11 +208,12 @@ namespace sphfem::app
 
       // Run management: checkpoints, the history file, signals, the progress line.
       auto checkpoint = [&](const std::string &name) {
+        // The count includes this checkpoint: a run continued from it numbers the next one on.
+        ++run.n_checkpoints;
         Checkpoint<dim> c{run, particles, integrator.state(), scene.used_parameters};
         c.run.snapshot_times = snapshots.times();
         const std::string file = out_dir + "/" + name;
         write_checkpoint(file, c);
-        ++run.n_checkpoints;
         return file;
       };
       std::string last_checkpoint;
@@ -421,7 +430,7 @@ namespace sphfem::app
 
     base::Summary summary;
     if (scene.mode == "fem")
-      summary = run_fem(scene, dir, options.quiet);
+      summary = run_fem(scene, dir, options);
     else if (scene.mode == "hybrid")
       summary = run_hybrid(scene, dir, options);
     else

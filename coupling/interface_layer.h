@@ -49,6 +49,7 @@
 #include <fem/elastodynamics.h>
 #include <sph/interface_particles.h>
 
+#include <array>
 #include <vector>
 
 namespace sphfem::coupling
@@ -103,6 +104,16 @@ namespace sphfem::coupling
 
     /// The energy booked at the interface so far (J, or J/rad in r-z): the interface
     /// particles' share of their pairs' work (elastic energy of the layer and dissipation).
+    /// The running interface heat and its last rate (for checkpoints).
+    std::array<double, 2> heat_state() const
+    {
+      return {{heat, previous_heat_rate}};
+    }
+    void restore_heat_state(const std::array<double, 2> &state)
+    {
+      heat               = state[0];
+      previous_heat_rate = state[1];
+    }
     double interface_energy() const
     {
       return heat;

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <numeric>
 #include <set>
@@ -184,6 +185,39 @@ namespace sphfem::fem
               component[l]     = fe.system_to_component_index(i).first;
             }
         }
+
+    // The guard's cells: corners in counter-clockwise order (deal.II numbers the vertices
+    // lexicographically: 0 (0,0), 1 (1,0), 2 (0,1), 3 (1,1)).
+    guard_cells.clear();
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(dofs);
+          GuardCell g;
+          const unsigned int ccw[4] = {0, 1, 3, 2};
+          for (unsigned int k = 0; k < 4; ++k)
+            for (unsigned int c = 0; c < 2; ++c)
+              g.dofs[2 * k + c] = partitioner->global_to_local(dofs[fe.component_to_system_index(c, ccw[k])]);
+          g.body        = cell->material_id();
+          g.index       = cell->active_cell_index();
+          g.orientation = 1.0;
+          guard_cells.push_back(g);
+        }
+    for (auto &g : guard_cells)
+      {
+        // The undeformed cell's orientation (deal.II's cells are positive; a mesh file's
+        // cell might not be): the sign of its largest corner Jacobian.
+        double largest = 0.0;
+        for (unsigned int k = 0; k < 4; ++k)
+          {
+            const Point<2> &a = support_point[g.dofs[2 * k]], &b = support_point[g.dofs[2 * ((k + 1) % 4)]],
+                           &p = support_point[g.dofs[2 * ((k + 3) % 4)]];
+            const double j = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+            if (std::abs(j) > std::abs(largest))
+              largest = j;
+          }
+        g.orientation = largest < 0.0 ? -1.0 : 1.0;
+      }
   }
 
   void ExplicitElastodynamics::assemble()
@@ -944,6 +978,156 @@ namespace sphfem::fem
           x.local_element(r) /= norm;
       }
     return lambda;
+  }
+
+  std::vector<double *> ExplicitElastodynamics::account_entries()
+  {
+    std::vector<double *> out = {&last_kick, &current_time, &last_dt};
+    for (Vector2 *v : {&momenta.momentum, &momenta.external, &momenta.reactions, &momenta.coupling,
+                       &momenta.initial, &previous_external_force, &previous_reaction,
+                       &previous_coupling_force})
+      for (unsigned int d = 0; d < 2; ++d)
+        out.push_back(&(*v)[d]);
+    for (double *x : {&momenta.scale, &energies.kinetic, &energies.strain, &energies.external_work,
+                      &energies.coupling_work, &energies.damping_loss, &energies.contact_loss,
+                      &energies.initial_total, &previous_external_power, &previous_damping_power,
+                      &previous_coupling_power})
+      out.push_back(x);
+    return out;
+  }
+
+  ExplicitElastodynamics::State ExplicitElastodynamics::state() const
+  {
+    State s;
+    s.n_ranks = Utilities::MPI::n_mpi_processes(communicator);
+    s.n_steps = step_count;
+    for (const double *x : const_cast<ExplicitElastodynamics *>(this)->account_entries())
+      s.accounts.push_back(*x);
+    for (const auto &[t, name] : snapshot_records)
+      {
+        s.snapshot_times.push_back(t);
+        s.snapshot_files.push_back(name);
+      }
+    // The owned entries of every rank, concatenated in rank order on rank 0.
+    const int          n_ranks = s.n_ranks;
+    const int          n       = n_owned;
+    std::vector<int>   counts(n_ranks), offsets(n_ranks, 0);
+    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, communicator);
+    for (int r = 1; r < n_ranks; ++r)
+      offsets[r] = offsets[r - 1] + counts[r - 1];
+    const bool root  = Utilities::MPI::this_mpi_process(communicator) == 0;
+    const int  total = root ? offsets.back() + counts.back() : 0;
+    auto gather = [&](const double *data, std::vector<double> &out) {
+      out.resize(total);
+      MPI_Gatherv(data, n, MPI_DOUBLE, out.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0,
+                  communicator);
+    };
+    gather(displacement.begin(), s.displacement);
+    gather(velocity.begin(), s.velocity);
+    gather(previous_velocity.data(), s.previous_velocity);
+    gather(point_force.data(), s.point_force);
+    return s;
+  }
+
+  void ExplicitElastodynamics::restore(const State &s)
+  {
+    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(communicator);
+    if (s.n_ranks != n_ranks)
+      throw std::runtime_error("the state was written by " + std::to_string(s.n_ranks) +
+                               " MPI rank(s), this run has " + std::to_string(n_ranks) +
+                               " (the DoF numbering depends on the partition)");
+    if (s.displacement.size() != n_dofs() || s.velocity.size() != n_dofs() ||
+        s.previous_velocity.size() != n_dofs() || s.point_force.size() != n_dofs())
+      throw std::runtime_error("the state has " + std::to_string(s.displacement.size()) +
+                               " DoFs, this mesh " + std::to_string(n_dofs()));
+    auto entries = account_entries();
+    if (s.accounts.size() != entries.size() || s.snapshot_times.size() != s.snapshot_files.size())
+      throw std::runtime_error("the state's accounts do not fit this version of the solver");
+    for (unsigned int k = 0; k < entries.size(); ++k)
+      *entries[k] = s.accounts[k];
+    step_count = s.n_steps;
+    snapshot_records.clear();
+    for (unsigned int k = 0; k < s.snapshot_times.size(); ++k)
+      snapshot_records.emplace_back(s.snapshot_times[k], s.snapshot_files[k]);
+    const auto first = partitioner->local_range().first;
+    for (unsigned int r = 0; r < n_owned; ++r)
+      {
+        displacement.local_element(r) = s.displacement[first + r];
+        velocity.local_element(r)     = s.velocity[first + r];
+        previous_velocity[r]          = s.previous_velocity[first + r];
+        point_force[r]                = s.point_force[first + r];
+      }
+    displacement.update_ghost_values();
+  }
+
+  ExplicitElastodynamics::StateProblem ExplicitElastodynamics::check_state() const
+  {
+    StateProblem problem;
+    const double *u = displacement.begin(), *v = velocity.begin();
+    for (unsigned int r = 0; r < n_owned && problem.quantity.empty(); ++r)
+      if (!std::isfinite(u[r]) || !std::isfinite(v[r]))
+        {
+          problem.quantity = std::string("has a non-finite ") +
+                             (std::isfinite(u[r]) ? "velocity" : "displacement") + " (NaN or Inf)";
+          problem.what = "node";
+          problem.x    = support_point[r];
+          for (const auto &g : guard_cells)
+            if (std::find(g.dofs.begin(), g.dofs.end(), r) != g.dofs.end())
+              {
+                problem.body = g.body;
+                break;
+              }
+        }
+    if (problem.quantity.empty())
+      {
+        displacement.update_ghost_values();
+        for (const auto &g : guard_cells)
+          {
+            std::array<Point<2>, 4> x;
+            for (unsigned int k = 0; k < 4; ++k)
+              for (unsigned int c = 0; c < 2; ++c)
+                x[k][c] = support_point[g.dofs[2 * k + c]][c] + displacement.local_element(g.dofs[2 * k + c]);
+            double worst = std::numeric_limits<double>::max(), reference = 0.0;
+            for (unsigned int k = 0; k < 4; ++k)
+              {
+                const Point<2> &a = x[k], &b = x[(k + 1) % 4], &p = x[(k + 3) % 4];
+                const double    j = g.orientation * ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]));
+                worst             = std::min(worst, j);
+                const Point<2> &A = support_point[g.dofs[2 * k]], &B = support_point[g.dofs[2 * ((k + 1) % 4)]],
+                               &P = support_point[g.dofs[2 * ((k + 3) % 4)]];
+                reference = std::max(reference, std::abs((B[0] - A[0]) * (P[1] - A[1]) - (B[1] - A[1]) * (P[0] - A[0])));
+              }
+            if (worst <= 0.0)
+              {
+                std::ostringstream what;
+                what << "is inverted (its deformed corner Jacobian is " << std::setprecision(3)
+                     << 100.0 * worst / reference << " % of the undeformed)";
+                problem.quantity = what.str();
+                problem.what     = "cell " + std::to_string(g.index);
+                problem.x        = Point<2>(0.25 * (x[0][0] + x[1][0] + x[2][0] + x[3][0]),
+                                     0.25 * (x[0][1] + x[1][1] + x[2][1] + x[3][1]));
+                problem.body     = g.body;
+                break;
+              }
+          }
+      }
+    // The lowest rank with a problem reports it on every rank.
+    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(communicator);
+    if (n_ranks > 1)
+      {
+        const unsigned int mine = problem.quantity.empty() ? n_ranks : Utilities::MPI::this_mpi_process(communicator);
+        const unsigned int first = Utilities::MPI::min(mine, communicator);
+        if (first < n_ranks)
+          {
+            std::vector<double> numbers = {problem.x[0], problem.x[1], double(problem.body)};
+            problem.quantity = Utilities::MPI::broadcast(communicator, problem.quantity, first);
+            problem.what     = Utilities::MPI::broadcast(communicator, problem.what, first);
+            numbers          = Utilities::MPI::broadcast(communicator, numbers, first);
+            problem.x        = Point<2>(numbers[0], numbers[1]);
+            problem.body     = static_cast<unsigned int>(numbers[2]);
+          }
+      }
+    return problem;
   }
 
   std::string ExplicitElastodynamics::write_snapshot(const std::string &directory,

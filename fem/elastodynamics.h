@@ -227,6 +227,43 @@ namespace sphfem::fem
     /// Largest omega^2 = u.Ku / u.Mu by power iteration on M^{-1} K (tests: stability bound).
     double max_eigenvalue(unsigned int n_iterations) const;
 
+    /**
+     * Everything one step carries to the next, for checkpoints: u^{n+1}, v^{n+1/2}, v^{n-1/2}
+     * and the coupling force (the owned entries of every rank concatenated in rank order, which
+     * is the global DoF order), the energy and momentum accounts with the rates of the last
+     * step, the clock and the snapshot index. A solver built from the same scene on the same
+     * number of ranks continues from it bit for bit as the uninterrupted run would.
+     */
+    struct State
+    {
+      unsigned int             n_ranks = 1, n_steps = 0;
+      std::vector<double>      displacement, velocity, previous_velocity, point_force;
+      std::vector<double>      accounts; ///< the scalars (clock, accounts, last rates)
+      std::vector<double>      snapshot_times;
+      std::vector<std::string> snapshot_files;
+    };
+    /// Collective: rank 0 gets the whole state, the other ranks the scalars only.
+    State state() const;
+    /// Collective: every rank passes the whole state and takes its own DoFs from it. Throws
+    /// std::runtime_error if the state was written for another number of ranks or DoFs.
+    void restore(const State &state);
+
+    /// What the instability guard found wrong with the present state (empty `quantity`: none).
+    struct StateProblem
+    {
+      std::string      quantity; ///< what is wrong, as a phrase ("is inverted ...")
+      std::string      what;     ///< "node" or "cell N"
+      dealii::Point<2> x;        ///< where (the node, or the cell's deformed centre)
+      unsigned int     body = 0;
+    };
+    /**
+     * The instability guard (collective, cheap: one pass over the owned DoFs and cells): the
+     * first non-finite displacement or velocity, else the first inverted cell, i.e. one whose
+     * deformed signed area at a corner (the Jacobian of a bilinear map there) has lost the
+     * sign of the undeformed cell's; positive corner Jacobians make a Q1 map invertible.
+     */
+    StateProblem check_state() const;
+
     /// Writes `directory/base_name_NNNNN.vtu` (+ .pvtu) of displacement, velocity and stress
     /// and rewrites `base_name.pvd`. Collective. Returns the record's file name (.pvtu).
     std::string write_snapshot(const std::string &directory, const std::string &base_name);
@@ -307,5 +344,17 @@ namespace sphfem::fem
     unsigned int        n_bodies     = 0;
 
     std::vector<std::pair<double, std::string>> snapshot_records;
+
+    /// The scalars of State::accounts, in their order.
+    std::vector<double *> account_entries();
+    /// Per owned cell, for the guard: the local indices of its four corners' (x, y) DoFs in
+    /// counter-clockwise order, its undeformed corner Jacobians' sign and its body.
+    struct GuardCell
+    {
+      std::array<unsigned int, 8> dofs;
+      double                      orientation;
+      unsigned int                body, index;
+    };
+    std::vector<GuardCell> guard_cells;
   };
 } // namespace sphfem::fem

@@ -36,6 +36,8 @@ sphfem_test(cli_test app/cli_test.cc LIBRARIES sphfem_base)
 add_dependencies(cli_test sphfem)
 sphfem_test(restart_test app/restart_test.cc LABELS regression)
 add_dependencies(restart_test sphfem)
+sphfem_test(solver_restart_test app/solver_restart_test.cc LABELS regression)
+add_dependencies(solver_restart_test sphfem)
 sphfem_test(cases_test cases/cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 sphfem_test(penetration_test cases/penetration_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 

@@ -4,19 +4,22 @@ the time stamp and a length scale; and the frames side by side in one sequence p
 
     tools/render.py OUTDIR [--field density] [--times t1,t2,...] [--mirror] [--size 800x800]
                            [--title TEXT]
-    tools/render.py OUTDIR --history [--size 1000x800]
+    tools/render.py OUTDIR --history [--csv history.csv|gauges.csv] [--size 1000x800]
 
 OUTDIR is a run's output folder (it holds particles.pvd and the particles_NNNNN.vtu files the
-run wrote). For each requested time the snapshot nearest to it is drawn; without --times every
+run wrote, or for a FEM run mesh.pvd alone). For each requested time the snapshot nearest to it is drawn; without --times every
 snapshot is. --mirror draws the r-z half-plane reflected about the axis as well (the full
 section, as the founding paper's Fig. 1). Output: OUTDIR/pictures/FIELD_NNN.png (one per time,
 WIDTHxHEIGHT pixels) and OUTDIR/pictures/FIELD_sequence.png. A hybrid run's folder also holds
 mesh.pvd (the finite elements as ASCII quadrilaterals): the deformed cells are drawn under the
-particles in the same colours (grey where the FE has no such field, e.g. plastic strain).
+particles in the same colours (grey where the FE has no such field, e.g. plastic strain). A FEM
+run's folder has mesh.pvd and no particles: the frames show the deformed mesh alone.
 
 --history draws the time histories instead: from history.csv (SPH: energies, energy error,
-each body's mean velocity) or gauges.csv (FEM: gauge displacements and velocities, wall
-forces), one panel per group, into OUTDIR/pictures/history.png.
+each body's mean velocity; hybrid: SPH and FE energies, energy error) into
+OUTDIR/pictures/history.png, or gauges.csv (FEM: gauge displacements and velocities, wall
+forces; hybrid: gauge velocities and stresses) into OUTDIR/pictures/gauges.png, one panel per
+group; without --csv, history.csv if the run wrote one.
 
 Uses Debian's python3-matplotlib (Agg, no display needed) and the standard library only.
 """
@@ -81,6 +84,22 @@ def read_mesh(path):
     return quads, fields
 
 
+def mesh_frame(path, field):
+    """A mesh snapshot as a frame's data: the corner coordinates and the cells' field values."""
+    quads, fields = read_mesh(path)
+    values = mesh_values(fields, field)
+    return [p[0] for q in quads for p in q], [p[1] for q in quads for p in q], values or []
+
+
+def time_label(t):
+    """The time stamp in the unit that suits it."""
+    if t >= 0.1:
+        return "t = %.4g s" % t
+    if t >= 1e-4:
+        return "t = %.4g ms" % (t * 1e3)
+    return "t = %.3g $\\mu$s" % (t * 1e6)
+
+
 def mesh_values(fields, name):
     """The mesh's cell values of a picture field (None if the FE has no such field)."""
     if name == "speed":
@@ -129,6 +148,9 @@ def draw(ax, snapshot, field, limits, mirror, vmin, vmax, mesh=None):
             pc.set_array(list(values) + (list(values) if mirror else []))
             pc.set_clim(vmin, vmax)
         ax.add_collection(pc)
+    if snapshot[1] is None:  # a FEM run: the mesh alone
+        finish(ax, snapshot[0], limits)
+        return pc
     x, y, fields = read_vtu(snapshot[1])
     c = field_values(fields, field)
     # Disc diameter: the particle spacing in the plane, sqrt of the area m / (rho r) in r-z or
@@ -146,12 +168,18 @@ def draw(ax, snapshot, field, limits, mirror, vmin, vmax, mesh=None):
     coll.set_array(cs)
     coll.set_clim(vmin, vmax)
     ax.add_collection(coll)
+    finish(ax, snapshot[0], limits)
+    return coll
+
+
+def finish(ax, t, limits):
+    """View, time stamp and length scale of a frame."""
     ax.set_xlim(limits[0], limits[1])
     ax.set_ylim(limits[2], limits[3])
     ax.set_aspect("equal")
     ax.set_xticks([])
     ax.set_yticks([])
-    ax.set_title("t = %.3g $\\mu$s" % (snapshot[0] * 1e6), fontsize=11)
+    ax.set_title(time_label(t), fontsize=11)
     # Length scale in the lower left corner.
     length, label = nice_length(limits[1] - limits[0])
     x0 = limits[0] + 0.05 * (limits[1] - limits[0])
@@ -159,30 +187,35 @@ def draw(ax, snapshot, field, limits, mirror, vmin, vmax, mesh=None):
     ax.plot([x0, x0 + length], [y0, y0], color="black", linewidth=3)
     ax.text(x0 + 0.5 * length, y0 + 0.02 * (limits[3] - limits[2]), label, ha="center",
             va="bottom", fontsize=9)
-    return coll
 
 
-def plot_history(outdir, width, height, title):
-    """Time histories of history.csv (SPH) or gauges.csv (FEM) into pictures/history.png."""
-    for name in ("history.csv", "gauges.csv"):
-        path = os.path.join(outdir, name)
+def plot_history(outdir, width, height, title, name=None):
+    """Time histories of history.csv (SPH, hybrid) or gauges.csv (FEM, hybrid) into
+    pictures/history.png (pictures/gauges.png for gauges.csv)."""
+    for candidate in ([name] if name else ["history.csv", "gauges.csv"]):
+        path = os.path.join(outdir, candidate)
         if os.path.exists(path):
+            name = candidate
             break
     else:
-        sys.exit("render.py: %s: neither history.csv nor gauges.csv" % outdir)
+        sys.exit("render.py: %s: no %s" % (outdir, name or "history.csv or gauges.csv"))
     with open(path) as f:
-        rows = list(csv.reader(f))
-    header, data = rows[0], [[float(v) for v in r] for r in rows[1:] if r]
+        rows = [r for r in csv.reader(f) if r]
+    # The header may be a comment ("# t, g0_ux, ..."); further comment lines are notes.
+    header = [h.strip().lstrip("#").strip() for h in rows[0]]
+    data = [[float(v) for v in r] for r in rows[1:] if not r[0].lstrip().startswith("#")]
     columns = {h: [r[k] for r in data] for k, h in enumerate(header)}
     time = columns.get("time", columns.get("t"))
     if name == "history.csv":
         groups = [("energy (J per radian or per unit depth)",
-                   ["kinetic_energy", "internal_energy", "total_energy"]),
+                   ["kinetic_energy", "internal_energy", "total_energy", "sph_energy",
+                    "fe_kinetic_energy", "fe_strain_energy", "traction_work"]),
                   ("relative energy error", ["energy_error"]),
                   ("mean velocity (m/s)", [h for h in header if h.startswith("velocity_")])]
     else:
-        groups = [("displacement (m)", [h for h in header if "displacement" in h or h.startswith("u")]),
-                  ("velocity (m/s)", [h for h in header if "velocity" in h or h.startswith("v")]),
+        groups = [("displacement (m)", [h for h in header if h.endswith(("_ux", "_uy"))]),
+                  ("velocity (m/s)", [h for h in header if h.endswith(("_vx", "_vy"))]),
+                  ("stress (Pa)", [h for h in header if h.endswith(("_sxx", "_syy", "_sxy"))]),
                   ("wall force (N)", [h for h in header if "force" in h])]
     groups = [(label, [c for c in cols if c in columns]) for label, cols in groups]
     groups = [g for g in groups if g[1]]
@@ -202,7 +235,7 @@ def plot_history(outdir, width, height, title):
         fig.suptitle(title)
     folder = os.path.join(outdir, "pictures")
     os.makedirs(folder, exist_ok=True)
-    out = os.path.join(folder, "history.png")
+    out = os.path.join(folder, "history.png" if name == "history.csv" else "gauges.png")
     fig.savefig(out, dpi=dpi)
     plt.close(fig)
     print(out)
@@ -217,39 +250,45 @@ def main(argv):
     parser.add_argument("--size", default="800x800", help="WIDTHxHEIGHT of a frame (pixels)")
     parser.add_argument("--title", default="")
     parser.add_argument("--history", action="store_true", help="plot history.csv / gauges.csv")
+    parser.add_argument("--csv", default=None, help="with --history: history.csv or gauges.csv")
     args = parser.parse_args(argv)
     if args.history:
         width, height = (int(v) for v in args.size.lower().split("x"))
-        plot_history(args.outdir, width, height, args.title)
+        plot_history(args.outdir, width, height, args.title, args.csv)
         return
 
     pvd = os.path.join(args.outdir, "particles.pvd")
-    if not os.path.exists(pvd):
-        sys.exit("render.py: %s: no particles.pvd (was the run written with snapshots?)" % args.outdir)
-    series = read_pvd(pvd)
+    # The mesh snapshots of a hybrid or FEM run (mesh.pvd), matched to the frames by time.
+    mesh_pvd = os.path.join(args.outdir, "mesh.pvd")
+    meshes = read_pvd(mesh_pvd) if os.path.exists(mesh_pvd) else []
+    if os.path.exists(pvd):
+        series = read_pvd(pvd)
+    elif meshes:
+        series = [(t, None) for t, _ in meshes]
+    else:
+        sys.exit("render.py: %s: no particles.pvd or mesh.pvd (was the run written with "
+                 "snapshots or picture times?)" % args.outdir)
     if args.times:
         wanted = [float(t) for t in args.times.split(",") if t.strip()]
         chosen = [min(series, key=lambda s, t=t: abs(s[0] - t)) for t in wanted]
     else:
         chosen = series
     width, height = (int(v) for v in args.size.lower().split("x"))
-    # A hybrid run's mesh snapshots (mesh.pvd), matched to the particle snapshots by time.
-    mesh_pvd = os.path.join(args.outdir, "mesh.pvd")
-    meshes = read_pvd(mesh_pvd) if os.path.exists(mesh_pvd) else []
-    mesh_of = [min(meshes, key=lambda m, t=s[0]: abs(m[0] - t))[1] if meshes else None for s in chosen]
-    # A hybrid run's mesh snapshots (mesh.pvd), matched to the particle snapshots by time.
-    mesh_pvd = os.path.join(args.outdir, "mesh.pvd")
-    meshes = read_pvd(mesh_pvd) if os.path.exists(mesh_pvd) else []
     mesh_of = [min(meshes, key=lambda m, t=s[0]: abs(m[0] - t))[1] if meshes else None for s in chosen]
 
     # One view and one colour range for all frames: the bounding box of every chosen snapshot,
     # clipped to 5x the first one's extent (spray far away is left out of the picture).
-    data = [read_vtu(s[1]) for s in chosen]
+    data = []
+    for s, m in zip(chosen, mesh_of):
+        if s[1] is None:
+            data.append(mesh_frame(m, args.field))
+        else:
+            x, y, f = read_vtu(s[1])
+            data.append((x, y, field_values(f, args.field)))
     x0, y0, _ = data[0]
-    if mesh_of[0] is not None:  # the view holds the mesh as well
-        quads, _ = read_mesh(mesh_of[0])
-        x0 = list(x0) + [p[0] for q in quads for p in q]
-        y0 = list(y0) + [p[1] for q in quads for p in q]
+    if mesh_of[0] is not None and chosen[0][1] is not None:  # the view holds the mesh as well
+        mx, my, _ = mesh_frame(mesh_of[0], args.field)
+        x0, y0 = list(x0) + mx, list(y0) + my
         data[0] = (x0, y0, data[0][2])
     span0 = max(max(x0) - min(x0), max(y0) - min(y0))
     cx, cy = 0.5 * (max(x0) + min(x0)), 0.5 * (max(y0) + min(y0))
@@ -265,7 +304,7 @@ def main(argv):
         xmin = -xmax
     pad = 0.05 * max(xmax - xmin, ymax - ymin)
     limits = (xmin - pad, xmax + pad, ymin - pad, ymax + pad)
-    values = [v for _, _, f in data for v in field_values(f, args.field)]
+    values = [v for _, _, f in data for v in f] or [0.0]
     vmin, vmax = min(values), max(values)
     if args.field == "density":  # the interesting range: around the reference density
         vals = sorted(values)

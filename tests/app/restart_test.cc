@@ -43,22 +43,8 @@ namespace
     return sphfem::testing_support::run_sphfem(arguments, environment);
   }
 
-  std::string read(const fs::path &file)
-  {
-    std::ifstream      in(file);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-
-  std::string checksum(const fs::path &dir)
-  {
-    std::smatch       m;
-    const std::string text = read(dir / "summary.json");
-    if (!std::regex_search(text, m, std::regex("\"state_checksum\": \"([0-9a-f]+)\"")))
-      return "none";
-    return m[1];
-  }
+  using sphfem::testing_support::read_file;
+  using sphfem::testing_support::state_checksum;
 
   fs::path fresh(const std::string &name)
   {
@@ -86,7 +72,7 @@ TEST(Restart, FromAMidRunCheckpointEndsBitForBitIdentical)
 {
   const fs::path &ref = reference();
   ASSERT_TRUE(fs::exists(ref / "checkpoint_00001.h5"));
-  ASSERT_NE(checksum(ref), "none");
+  ASSERT_NE(state_checksum(ref), "none");
   // Continue from the second checkpoint (t = 1 us) in a copy of the output folder.
   const fs::path dir = fresh("continued");
   fs::copy(ref, dir);
@@ -94,9 +80,9 @@ TEST(Restart, FromAMidRunCheckpointEndsBitForBitIdentical)
   const Result r = run(scene + settings + " --output " + dir.string() + " --restart " +
                        (dir / "checkpoint_00001.h5").string());
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(checksum(dir), checksum(ref));
-  EXPECT_EQ(read(dir / "history.csv"), read(ref / "history.csv"));
-  EXPECT_EQ(read(dir / "particles.pvd"), read(ref / "particles.pvd"));
+  EXPECT_EQ(state_checksum(dir), state_checksum(ref));
+  EXPECT_EQ(read_file(dir / "history.csv"), read_file(ref / "history.csv"));
+  EXPECT_EQ(read_file(dir / "particles.pvd"), read_file(ref / "particles.pvd"));
 }
 
 TEST(Restart, ARestartOfAnotherSceneIsRefused)
@@ -124,7 +110,7 @@ TEST(Restart, AKilledWriterLeavesThePreviousCheckpointValid)
   const Result c = run(scene + settings + " --output " + dir.string() + " --restart " +
                        (dir / "checkpoint_00000.h5").string());
   ASSERT_EQ(c.status, 0) << c.output;
-  EXPECT_EQ(checksum(dir), checksum(reference()));
+  EXPECT_EQ(state_checksum(dir), state_checksum(reference()));
 }
 
 TEST(InstabilityGuard, FiresOnAnInjectedNaN)
@@ -150,22 +136,10 @@ TEST(Signals, SigtermWritesACheckpointToContinueFrom)
   // The full-resolution scene (about 7 s to 1.5 us); SIGTERM after 2 s.
   const std::string slow = " --quiet --set 'Time/End time=1.5e-6' --set 'Output/Picture times='"
                            " --set 'Output/Write snapshots=false'";
-  const pid_t       pid  = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0)
-    {
-      const std::string command = std::string(SPHFEM_BINARY) + " " + scene + slow + " --output " +
-                                  dir.string() + " > " + (dir / "log.txt").string() + " 2>&1";
-      execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char *>(nullptr));
-      _exit(127);
-    }
-  std::this_thread::sleep_for(std::chrono::seconds(2));
-  kill(pid, SIGTERM);
-  int raw = 0;
-  waitpid(pid, &raw, 0);
-  ASSERT_TRUE(WIFEXITED(raw));
-  EXPECT_EQ(WEXITSTATUS(raw), 143) << read(dir / "log.txt");
-  EXPECT_NE(read(dir / "log.txt").find("stopped by SIGTERM"), std::string::npos) << read(dir / "log.txt");
+  const int status = sphfem::testing_support::run_sphfem_and_terminate(
+    scene + slow + " --output " + dir.string(), (dir / "log.txt").string(), 2);
+  EXPECT_EQ(status, 143) << read_file(dir / "log.txt");
+  EXPECT_NE(read_file(dir / "log.txt").find("stopped by SIGTERM"), std::string::npos) << read_file(dir / "log.txt");
   ASSERT_TRUE(fs::exists(dir / "checkpoint_interrupted.h5"));
   EXPECT_FALSE(fs::exists(dir / "summary.json"));
   const Result c = run(scene + slow + " --output " + dir.string() + " --restart " +
@@ -174,7 +148,7 @@ TEST(Signals, SigtermWritesACheckpointToContinueFrom)
   // Against the same run uninterrupted.
   const fs::path whole = fresh("sigterm_reference");
   ASSERT_EQ(run(scene + slow + " --output " + whole.string()).status, 0);
-  EXPECT_EQ(checksum(dir), checksum(whole));
+  EXPECT_EQ(state_checksum(dir), state_checksum(whole));
 }
 
 TEST(Renderer, HistoryPlotHasTheRequestedSize)

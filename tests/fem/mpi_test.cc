@@ -81,3 +81,46 @@ TEST(Mpi, AxisymmetricCylinderIsIndependentOfTheRankCount)
               {"lame_inner_displacement", "kinetic_energy", "strain_energy", "external_work",
                "damping_loss"});
 }
+
+TEST(Mpi, RestartOnTwoRanksEndsBitForBitIdentical)
+{
+  // The plane wave on 2 ranks with a checkpoint every 4 us; the run continued from the second
+  // one (t = 8 us) on 2 ranks ends with the same state checksum; on 1 rank it is refused (the
+  // DoF numbering depends on the partition).
+  const std::string base = "/tmp/sphfem_mpi_test_restart";
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  auto command = [&](const unsigned int n_ranks, const std::string &dir, const std::string &extra) {
+    return std::string(MPIEXEC) + " --oversubscribe -np " + std::to_string(n_ranks) + " " +
+           SPHFEM_BINARY + " " + SPHFEM_SOURCE_DIR + "/cases/plane_wave/fem.prm --quiet --output " +
+           dir + " --set 'Output/Checkpoint interval=4e-6' " + extra + " > " + dir + ".log 2>&1";
+  };
+  auto checksum = [](const std::string &dir) {
+    std::ifstream     in(dir + "/summary.json");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::smatch       m;
+    const std::string s = text.str();
+    return std::regex_search(s, m, std::regex("\"state_checksum\": \"([0-9a-f]+)\"")) ? std::string(m[1]) :
+                                                                                        std::string("none");
+  };
+  std::filesystem::remove_all(base + "_whole");
+  std::filesystem::remove_all(base + "_continued");
+  int status = std::system(command(2, base + "_whole", "").c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  std::filesystem::copy(base + "_whole", base + "_continued");
+  std::filesystem::remove(base + "_continued/summary.json");
+  status = std::system(command(2, base + "_continued", "--restart " + base + "_continued/checkpoint_00001.h5").c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_NE(checksum(base + "_whole"), "none");
+  EXPECT_EQ(checksum(base + "_continued"), checksum(base + "_whole"));
+
+  status = std::system(command(1, base + "_one", "--restart " + base + "_whole/checkpoint_00001.h5").c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ifstream     log(base + "_one.log");
+  std::stringstream text;
+  text << log.rdbuf();
+  EXPECT_NE(text.str().find("the state was written by 2 MPI rank(s), this run has 1"), std::string::npos)
+    << text.str();
+}
