@@ -200,7 +200,7 @@ namespace sphfem::fem
               g.dofs[2 * k + c] = partitioner->global_to_local(dofs[fe.component_to_system_index(c, ccw[k])]);
           g.body        = cell->material_id();
           g.index       = cell->active_cell_index();
-          g.orientation = 1.0;
+          g.orientation = 1.0; // set below, once the support points are known
           guard_cells.push_back(g);
         }
     for (auto &g : guard_cells)
@@ -216,7 +216,10 @@ namespace sphfem::fem
             if (std::abs(j) > std::abs(largest))
               largest = j;
           }
-        g.orientation = largest < 0.0 ? -1.0 : 1.0;
+        // Its sign and size: the guard reports a corner Jacobian relative to it.
+        g.orientation = largest;
+        for (unsigned int k = 0; k < 8; ++k)
+          g.corners[k] = support_point[g.dofs[k]][k % 2];
       }
   }
 
@@ -1081,27 +1084,25 @@ namespace sphfem::fem
     if (problem.quantity.empty())
       {
         displacement.update_ghost_values();
+        const double *u_local = displacement.begin(); // owned, then ghost entries
         for (const auto &g : guard_cells)
           {
             std::array<Point<2>, 4> x;
             for (unsigned int k = 0; k < 4; ++k)
               for (unsigned int c = 0; c < 2; ++c)
-                x[k][c] = support_point[g.dofs[2 * k + c]][c] + displacement.local_element(g.dofs[2 * k + c]);
-            double worst = std::numeric_limits<double>::max(), reference = 0.0;
+                x[k][c] = g.corners[2 * k + c] + u_local[g.dofs[2 * k + c]];
+            const double sign  = g.orientation < 0.0 ? -1.0 : 1.0;
+            double       worst = std::numeric_limits<double>::max();
             for (unsigned int k = 0; k < 4; ++k)
               {
                 const Point<2> &a = x[k], &b = x[(k + 1) % 4], &p = x[(k + 3) % 4];
-                const double    j = g.orientation * ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]));
-                worst             = std::min(worst, j);
-                const Point<2> &A = support_point[g.dofs[2 * k]], &B = support_point[g.dofs[2 * ((k + 1) % 4)]],
-                               &P = support_point[g.dofs[2 * ((k + 3) % 4)]];
-                reference = std::max(reference, std::abs((B[0] - A[0]) * (P[1] - A[1]) - (B[1] - A[1]) * (P[0] - A[0])));
+                worst = std::min(worst, sign * ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])));
               }
             if (worst <= 0.0)
               {
                 std::ostringstream what;
                 what << "is inverted (its deformed corner Jacobian is " << std::setprecision(3)
-                     << 100.0 * worst / reference << " % of the undeformed)";
+                     << 100.0 * worst / std::abs(g.orientation) << " % of the undeformed)";
                 problem.quantity = what.str();
                 problem.what     = "cell " + std::to_string(g.index);
                 problem.x        = Point<2>(0.25 * (x[0][0] + x[1][0] + x[2][0] + x[3][0]),

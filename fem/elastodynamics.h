@@ -348,10 +348,12 @@ namespace sphfem::fem
     /// The scalars of State::accounts, in their order.
     std::vector<double *> account_entries();
     /// Per owned cell, for the guard: the local indices of its four corners' (x, y) DoFs in
-    /// counter-clockwise order, its undeformed corner Jacobians' sign and its body.
+    /// counter-clockwise order, the undeformed cell's largest corner Jacobian (its sign gives
+    /// the orientation) and its body.
     struct GuardCell
     {
       std::array<unsigned int, 8> dofs;
+      std::array<double, 8>       corners; ///< the undeformed corners' x, y
       double                      orientation;
       unsigned int                body, index;
     };
