@@ -1,3 +1,4 @@
+#include <base/parallel.h>
 #include <app/fem_analysis.h>
 #include <app/fem_checkpoint.h>
 #include <app/fem_output.h>
@@ -342,7 +343,9 @@ namespace sphfem::app
     summary.set("n_dofs", n_dofs);
     summary.set("n_ranks", solver->n_ranks());
     summary.set("dof_steps_per_s", n_dofs * solver->n_steps() / loop_wall);
-    summary.set("dof_steps_per_s_per_core", n_dofs * solver->n_steps() / loop_wall / solver->n_ranks());
+    summary.set("n_threads", base::n_threads() * solver->n_ranks());
+    summary.set("dof_steps_per_s_per_core",
+                n_dofs * solver->n_steps() / loop_wall / (solver->n_ranks() * base::n_threads()));
     summary.set("dt", stable.dt);
     summary.set("dt_reason", stable.reason);
     summary.set("kinetic_energy", e.kinetic);

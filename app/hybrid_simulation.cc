@@ -1,3 +1,4 @@
+#include <base/parallel.h>
 #include <app/bodies.h>
 #include <app/case_analysis.h>
 #include <app/fem_checkpoint.h>
@@ -623,8 +624,10 @@ namespace sphfem::app
     summary.set("n_interface_pairs", static_cast<double>(interface->particles().n_pairs));
     summary.set("n_cells", fem->n_cells());
     summary.set("n_dofs", static_cast<double>(fem->n_dofs()));
-    summary.set("n_threads", 1.0);
+    summary.set("n_threads", base::n_threads() * fem->n_ranks());
     summary.set("particle_steps_per_s", double(particles.n_real) * n_steps / wall);
+    summary.set("particle_steps_per_s_per_core",
+                double(particles.n_real) * n_steps / wall / (base::n_threads() * fem->n_ranks()));
     summary.set("fem_dt", fem_step.dt);
     summary.set("last_dt_reason", last_reason);
     summary.set("energy_error", worst_energy / std::max(energy_scale, 1e-300));

@@ -1,7 +1,8 @@
 /**
  * sphfem: Riemann-SPH (and, later, deal.II FEM and the hybrid) for high-velocity impact.
  *
- *   sphfem SCENE.prm [--output DIR] [--set "Subsection/entry=value"]... [--restart FILE] [--help]
+ *   sphfem SCENE.prm [--output DIR] [--set "Subsection/entry=value"]... [--restart FILE]
+ *                    [--threads N] [--help]
  *   sphfem --print-parameters
  *
  * Exit status: 0 success, 2 bad input (one line FILE:LINE: ENTRY: reason on stderr), 3 the run
@@ -12,6 +13,7 @@
 #include <app/sph_simulation.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 
 #include <cstdlib>
 #include <iostream>
@@ -23,7 +25,7 @@ namespace
 {
   const char *usage =
     "usage: sphfem SCENE.prm [--output DIR] [--set \"Subsection/entry=value\"]... [--quiet]\n"
-    "                        [--restart CHECKPOINT.h5] [--inject-nan STEP]\n"
+    "                        [--restart CHECKPOINT.h5] [--inject-nan STEP] [--threads N]\n"
     "       sphfem --print-parameters      (a complete default scene, every entry documented)\n"
     "       sphfem --help\n"
     "Runs the scene and writes used_parameters.prm, git_revision.txt, particles.pvd + .vtu\n"
@@ -31,7 +33,9 @@ namespace
     "output/<scene name>). --restart continues a run from one of its checkpoints (same\n"
     "scene; End time and Output entries may differ; FEM: the same number of MPI ranks).\n"
     "--inject-nan puts a NaN into the state\n"
-    "after STEP (to see the instability guard at work).\n"
+    "after STEP (to see the instability guard at work). --threads N: threads per MPI rank\n"
+    "(default: the cores, shared among the ranks of a node, or DEAL_II_NUM_THREADS); the\n"
+    "results are the same for any number of threads, bit for bit.\n"
     "Exit status: 0 done, 2 bad input, 3 the run went unstable, 130/143 stopped by\n"
     "SIGINT/SIGTERM (a checkpoint is written first).\n";
 }
@@ -41,13 +45,29 @@ int main(int argc, char **argv)
   using namespace sphfem;
   // MPI (with deal.II's PETSc and p4est set-up, about a second) starts only when the run needs
   // it: under mpirun, or for a FEM scene. --help and serial SPH runs start at once.
-  // One thread per rank (threads come with issue 7).
+  // Threads per rank: --threads N (which wins over DEAL_II_NUM_THREADS), else deal.II's
+  // default (the cores of the node shared among its ranks, or DEAL_II_NUM_THREADS).
+  unsigned int n_threads = dealii::numbers::invalid_unsigned_int;
+  for (int k = 1; k + 1 < argc; ++k)
+    if (std::string(argv[k]) == "--threads")
+      {
+        const std::string value = argv[k + 1];
+        if (value.empty() || value.size() > 4 ||
+            value.find_first_not_of("0123456789") != std::string::npos || std::stoul(value) == 0)
+          {
+            std::cerr << "sphfem: --threads needs a number >= 1, got '" << value << "'\n";
+            return 2;
+          }
+        n_threads = std::stoul(value);
+        unsetenv("DEAL_II_NUM_THREADS");
+        dealii::MultithreadInfo::set_thread_limit(n_threads);
+      }
   std::optional<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
   // Every rank of a FEM run reads the same checkpoint at once: HDF5's file locks would refuse
   // all readers but one (read-only access needs none; writers rename a finished file).
   setenv("HDF5_USE_FILE_LOCKING", "FALSE", 0);
   if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_RANK") || std::getenv("PMIX_RANK"))
-    mpi.emplace(argc, argv, 1);
+    mpi.emplace(argc, argv, n_threads);
   const bool root = !mpi || dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   std::string              scene_file;
   std::vector<std::string> overrides;
@@ -65,7 +85,8 @@ int main(int argc, char **argv)
           app::SceneParameters::print_defaults(std::cout);
           return 0;
         }
-      if ((arg == "--output" || arg == "--set" || arg == "--restart" || arg == "--inject-nan") &&
+      if ((arg == "--output" || arg == "--set" || arg == "--restart" || arg == "--inject-nan" ||
+           arg == "--threads") &&
           k + 1 >= argc)
         {
           std::cerr << "sphfem: " << arg << " needs a value\n" << usage;
@@ -75,6 +96,8 @@ int main(int argc, char **argv)
         options.output_directory = argv[++k];
       else if (arg == "--set")
         overrides.push_back(argv[++k]);
+      else if (arg == "--threads")
+        ++k; // read above, before MPI starts
       else if (arg == "--quiet")
         options.quiet = true;
       else if (arg == "--restart")
@@ -114,7 +137,7 @@ int main(int argc, char **argv)
     {
       const app::SceneParameters scene = app::SceneParameters::read(scene_file, overrides);
       if (!mpi && scene.mode != "sph")
-        mpi.emplace(argc, argv, 1);
+        mpi.emplace(argc, argv, n_threads);
       if (!root)
         options.quiet = true;
       if (!options.quiet)

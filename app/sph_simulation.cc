@@ -1,3 +1,4 @@
+#include <base/parallel.h>
 #include <app/bodies.h>
 #include <app/case_analysis.h>
 #include <app/fem_simulation.h>
@@ -352,8 +353,10 @@ namespace sphfem::app
         summary.set("min_pair_distance", std::isfinite(d_min) ? d_min : 0.0);
         summary.set("min_pair_distance_per_spacing", std::isfinite(d_min) ? d_min / spacing : 0.0);
       }
-      summary.set("n_threads", 1.0);
+      summary.set("n_threads", base::n_threads());
       summary.set("particle_steps_per_s", double(particles.n_real) * n_steps / wall);
+      summary.set("particle_steps_per_s_per_core",
+                  double(particles.n_real) * n_steps / wall / base::n_threads());
       summary.set("last_dt_reason", last_reason);
       summary.set("mass_error", std::abs(final.mass - initial.mass) / initial.mass);
       // In r-z only the axial momentum is conserved; the axis images' axial impulse counts as

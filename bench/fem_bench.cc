@@ -1,7 +1,9 @@
 // Google Benchmark of the FEM engine (not a test): one explicit central-difference step
 // (ghost exchange, K u with the assembled stiffness, traction, velocity and displacement updates,
-// energy sums) on a plane-strain steel square meshed with n x n Q1 (or Q2) elements.
-// Reports DoF-steps/s per core (items_per_second). Run: build/bin/fem_bench
+// energy sums) and the instability guard (check_state(), as the run loop calls it every step)
+// on a plane-strain steel square meshed with n x n Q1 (or Q2) elements. Reports DoF-steps/s
+// (items_per_second; per core with one thread). Threads: DEAL_II_NUM_THREADS (default: all
+// cores). Run: DEAL_II_NUM_THREADS=1 build/bin/fem_bench
 #include <fem/elastodynamics.h>
 
 #include <deal.II/base/mpi.h>
@@ -30,8 +32,12 @@ namespace
     solver.set_traction(0, std::make_shared<dealii::Functions::ConstantFunction<2>>(
                              std::vector<double>{1e6, 0.0}));
     const double dt = solver.stable_time_step().dt;
+    solver.step(dt); // warm-up
     for (auto _ : state)
-      solver.step(dt);
+      {
+        solver.step(dt);
+        benchmark::DoNotOptimize(solver.check_state());
+      }
     state.SetItemsProcessed(state.iterations() * solver.n_dofs());
     state.counters["n_dofs"] = solver.n_dofs();
   }
@@ -39,11 +45,11 @@ namespace
 
 // Q1: 1e4, 1e5, 1e6 DoFs (n = 70, 223, 707); Q2 at about 1e5 DoFs (n = 111).
 BENCHMARK(fem_step)->Args({70, 1})->Args({223, 1})->Args({707, 1})->Args({111, 2})
-  ->Unit(benchmark::kMicrosecond);
+  ->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 int main(int argc, char **argv)
 {
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

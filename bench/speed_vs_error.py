@@ -20,8 +20,10 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# case: (title, scene, error key, extra columns, [(mode/variant label, [overrides])],
-#        resolution entry, {level: [resolutions]})
+# case: (title, scene, error key, extra columns, [(mode/variant label, [overrides][, scene])],
+#        resolution entry, {level: [resolutions]}); a variant's own scene replaces the case's.
+# "reference": the finest run of each variant is the reference of its coarser runs, or, with
+# "shared_reference", the first variant's finest run is the reference of all variants.
 SOD_VARIANTS = [
     ("sph 2nd/van-leer", []),
     ("sph 2nd/minmod", ["SPH/Limiter=minmod"]),
@@ -85,11 +87,22 @@ CASES = [
          fixed=["Output/Picture times="],
          reference={"quick": 160000, "full": 200000},
          levels={"quick": [50000, 80000, 100000], "full": [50000, 80000, 100000, 160000]}),
+    # The hybrid's reason to exist: the wide plate (4 mm radius) in pure SPH and in the hybrid
+    # (SPH r < 0.6 mm, FE beyond), both against the finest pure-SPH run.
+    dict(name="wide_plate", title="Wide plate, r-z: hybrid vs pure SPH (residual vs finest SPH)",
+         scene="cases/wide_plate/sph.prm", error="residual_velocity",
+         error_label="residual_velocity vs finest sph",
+         extra=["hole_radius", "energy_error"],
+         variants=[("sph 2nd/shock, johnson-cook", []),
+                   ("hybrid sph + fem Q1", [], "cases/wide_plate/hybrid.prm")],
+         spacing=["Bodies/plate/Spacing", "Bodies/projectile/Spacing"], label="1/dx",
+         reference={"quick": 120000, "full": 150000}, shared_reference=True,
+         levels={"quick": [50000, 80000, 100000], "full": [50000, 80000, 100000, 120000]}),
 ]
 
 
 def run_case(binary, scene, overrides, workdir):
-    command = [binary, os.path.join(ROOT, scene), "--quiet", "--output", workdir,
+    command = [binary, os.path.join(ROOT, scene), "--quiet", "--threads", "1", "--output", workdir,
                "--set", "Output/Write snapshots=false"]
     for o in overrides:
         command += ["--set", o]
@@ -126,16 +139,20 @@ def main():
         for case in CASES:
             if level not in case["levels"]:
                 continue
-            for label, overrides in case["variants"]:
-                reference = None
+            reference = None
+            for variant in case["variants"]:
+                label, overrides = variant[0], variant[1]
+                scene = variant[2] if len(variant) > 2 else case["scene"]
+                if not case.get("shared_reference"):
+                    reference = None
                 resolutions = list(case["levels"][level])
-                if "reference" in case:
+                if "reference" in case and reference is None:
                     resolutions = [case["reference"][level]] + resolutions
                 for n in resolutions:
                     if case.get("skip") and case["skip"](label, n):
                         continue
                     spacing = ["%s=%.10g" % (entry, 1.0 / n) for entry in case["spacing"]]
-                    s = run_case(args.binary, case["scene"],
+                    s = run_case(args.binary, scene,
                                  case.get("fixed", []) + overrides + spacing,
                                  os.path.join(tmp, "run"))
                     if "reference" in case:
@@ -186,7 +203,8 @@ def main():
                                 squeeze=False)
     for k, case in enumerate(cases):
         ax = axes[k // columns][k % columns]
-        for label, _ in case["variants"]:
+        for variant in case["variants"]:
+            label = variant[0]
             points = [(r["wall"], abs(r["error"])) for r in rows
                       if r["case"] == case["name"] and r["variant"] == label]
             points = [p for p in points if p[1] > 0]

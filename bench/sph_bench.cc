@@ -1,9 +1,10 @@
 /**
- * Micro-benchmarks of the SPH core, single thread: the neighbour search, the rate evaluation
- * (pair loop, first and second order) and a full kick-drift-kick step, in 1D and 2D.
- * items_per_second is particles per second: for the step benchmarks, particle-steps/s per core.
+ * Micro-benchmarks of the SPH core: the neighbour search, the rate evaluation (pair loop, first
+ * and second order) and a full kick-drift-kick step, in 1D and 2D. items_per_second is
+ * particles per second of wall time: for the step benchmarks particle-steps/s, per core with
+ * one thread. Threads: DEAL_II_NUM_THREADS (default: all cores).
  *
- *   build/bin/sph_bench [--benchmark_filter=Step2D]
+ *   DEAL_II_NUM_THREADS=1 build/bin/sph_bench [--benchmark_filter=step]
  */
 #include <sph/riemann_hydro.h>
 #include <sph/time_integrator.h>
@@ -97,18 +98,19 @@ namespace
     sph::KickDriftKick<dim>   integrator(hydro, domain);
     integrator.initialize(p);
     const double dt = integrator.stable_time_step(p).dt;
+    integrator.step(p, dt); // warm-up: the first step allocates the step's work arrays
     for (auto _ : state)
       integrator.step(p, dt);
     state.SetItemsProcessed(state.iterations() * p.size());
   }
 } // namespace
 
-BENCHMARK(neighbour_search<1>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
-BENCHMARK(neighbour_search<2>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
-BENCHMARK(rates<1, sph::Reconstruction::first_order>)->Arg(100000)->Unit(benchmark::kMillisecond);
-BENCHMARK(rates<2, sph::Reconstruction::first_order>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
-BENCHMARK(rates<2, sph::Reconstruction::second_order>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
-BENCHMARK(step<1, sph::Reconstruction::second_order>)->Arg(100000)->Unit(benchmark::kMillisecond);
-BENCHMARK(step<2, sph::Reconstruction::second_order>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(neighbour_search<1>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(neighbour_search<2>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(rates<1, sph::Reconstruction::first_order>)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(rates<2, sph::Reconstruction::first_order>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(rates<2, sph::Reconstruction::second_order>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(step<1, sph::Reconstruction::second_order>)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(step<2, sph::Reconstruction::second_order>)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

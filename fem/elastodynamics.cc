@@ -1,6 +1,8 @@
+#include <base/parallel.h>
 #include <fem/elastodynamics.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
@@ -133,9 +135,18 @@ namespace sphfem::fem
                                      std::to_string(cell->vertex(v)[0]) + " < 0");
     triangulation.copy_triangulation(coarse);
     tractions.resize(n_bodies);
-    setup_dofs();
-    assemble();
-    setup_boundaries();
+    {
+      // The set-up on one thread: with several, deal.II's shape functions and Jacobians come
+      // out different in the last bits (measured: the lumped mass and K of bar_wall/fem.prm
+      // differ between 1 and 2 threads), and then the whole run would depend on the thread
+      // count. The set-up is done once; the steps use the threads.
+      const unsigned int threads = MultithreadInfo::n_threads();
+      MultithreadInfo::set_thread_limit(1);
+      setup_dofs();
+      assemble();
+      setup_boundaries();
+      MultithreadInfo::set_thread_limit(threads);
+    }
     local_sums.assign(5 + n_bodies + 10, 0.0);
     global_sums = local_sums;
   }
@@ -519,13 +530,17 @@ namespace sphfem::fem
   {
     const unsigned int *cols = column.data();
     const double *      vals = value.data();
-    for (unsigned int r = 0; r < n_owned; ++r)
-      {
-        double sum = 0.0;
-        for (unsigned int k = row_start[r]; k < row_start[r + 1]; ++k)
-          sum += vals[k] * u[cols[k]];
-        result[r] = sum;
-      }
+    // Rows are independent: threads share them in fixed blocks (each row's sum runs in its
+    // sorted column order, so K u is the same for any number of threads and ranks).
+    base::for_each_block(n_owned, 2048, [&](const std::size_t begin, const std::size_t end) {
+      for (std::size_t r = begin; r < end; ++r)
+        {
+          double sum = 0.0;
+          for (unsigned int k = row_start[r]; k < row_start[r + 1]; ++k)
+            sum += vals[k] * u[cols[k]];
+          result[r] = sum;
+        }
+    });
   }
 
   void ExplicitElastodynamics::step(const double dt)
@@ -535,12 +550,24 @@ namespace sphfem::fem
     double *     u     = displacement.begin();
     double *     v     = velocity.begin();
 
-    // Internal force K u^n.
+    // Internal force K u^n (the external force cleared in the same pass over the rows).
     displacement.update_ghost_values();
-    apply_stiffness(u, stiffness_times_u.data());
+    {
+      const unsigned int *cols = column.data();
+      const double *      vals = value.data();
+      base::for_each_block(n_owned, 2048, [&](const std::size_t begin, const std::size_t end) {
+        for (std::size_t r = begin; r < end; ++r)
+          {
+            double sum = 0.0;
+            for (unsigned int k = row_start[r]; k < row_start[r + 1]; ++k)
+              sum += vals[k] * u[cols[k]];
+            stiffness_times_u[r] = sum;
+            external_force[r]    = 0.0;
+          }
+      });
+    }
 
     // External force f(t_n) from the tractions.
-    std::fill(external_force.begin(), external_force.end(), 0.0);
     dealii::Vector<double> &traction_value = traction_buffer;
     for (const auto &p : traction_points)
       if (tractions[p.body])
@@ -552,24 +579,18 @@ namespace sphfem::fem
               p.weight * traction_shape[k] * traction_value[traction_component[k]];
         }
 
-    // The coupling forces (a point-force scatter, e.g. SPH on interface particles) act with
-    // the tractions.
-    for (unsigned int r = 0; r < n_owned; ++r)
-      external_force[r] += point_force[r];
-    const bool coupled = std::any_of(point_force.begin(), point_force.end(),
-                                     [](const double f) { return f != 0.0; }) ||
-                         previous_coupling_power != 0.0;
-
     // v^{n+1/2} = v^{n-1/2} + h a^n with h = (dt_{n-1} + dt_n) / 2, the kick of the leapfrog
     // with variable steps (the first step is a half step from v^0: dt_{-1} = 0).
     const double alpha = parameters.mass_damping;
     const double h     = 0.5 * (last_dt + dt);
     const double keep = (1.0 - 0.5 * alpha * h) / (1.0 + 0.5 * alpha * h), gain = h / (1.0 + 0.5 * alpha * h);
-    for (unsigned int r = 0; r < n_owned; ++r)
-      {
+    // The coupling forces (a point-force scatter, e.g. SPH on interface particles) act with
+    // the tractions.
+    base::parallel_for(n_owned, [&](const unsigned int r) {
+        external_force[r] += point_force[r];
         previous_velocity[r] = v[r];
         v[r] = keep * v[r] + gain * (external_force[r] - stiffness_times_u[r]) * inverse_mass[r];
-      }
+      }, 4096);
     std::fill(local_sums.begin(), local_sums.end(), 0.0);
     const unsigned int extra = 5 + n_bodies + 4 * probes.size();
     // Constraint reactions: the impulse that keeps constrained components at rest.
@@ -602,25 +623,7 @@ namespace sphfem::fem
     // Energies and momentum at t_n with v^n = v^{n-1/2} + (dt_{n-1} / 2) a^n (v^0 on the first
     // step; the mean of the two half-step velocities for constant steps).
     const double weight = last_dt / (2.0 * h);
-    double kinetic = 0, strain = 0, power = 0, damping = 0;
-    for (unsigned int r = 0; r < n_owned; ++r)
-      {
-        const double vn = previous_velocity[r] + weight * (v[r] - previous_velocity[r]);
-        kinetic += mass[r] * vn * vn;
-        strain += u[r] * stiffness_times_u[r];
-        power += (external_force[r] - point_force[r]) * vn;
-        if (coupled)
-          local_sums[extra + 7] += point_force[r] * vn;
-        local_sums[extra + component[r]] += mass[r] * vn;
-        local_sums[extra + 2] += mass[r] * std::abs(vn); // |m v| summed per component
-        local_sums[extra + 3 + component[r]] += external_force[r] - point_force[r];
-        local_sums[extra + 8 + component[r]] += point_force[r];
-      }
-    damping = alpha * kinetic;
-    local_sums[0] = 0.5 * kinetic;
-    local_sums[1] = 0.5 * strain;
-    local_sums[2] = power;
-    local_sums[3] = damping;
+    // The gauges (probes) at t_n, before u moves on.
     const unsigned int base = 5 + n_bodies;
     for (unsigned int k = 0; k < probes.size(); ++k)
       if (probes[k].owned)
@@ -631,6 +634,55 @@ namespace sphfem::fem
             local_sums[base + 4 * k + 2 + d] =
               previous_velocity[r] + weight * (v[r] - previous_velocity[r]);
           }
+    // The sums as a blocked reduction (the same for any number of threads), and in the same
+    // pass u^{n+1} = u^n + dt v^{n+1/2}.
+    struct Sums
+    {
+      double kinetic = 0, strain = 0, power = 0, coupling_power = 0, momentum_scale = 0;
+      double momentum[2]{}, external[2]{}, coupling[2]{};
+    };
+    const Sums sums = base::blocked_reduce(
+      n_owned, 4096, Sums(),
+      [&](const std::size_t begin, const std::size_t end, Sums &b) {
+        for (std::size_t r = begin; r < end; ++r)
+          {
+            const double vn = previous_velocity[r] + weight * (v[r] - previous_velocity[r]);
+            b.kinetic += mass[r] * vn * vn;
+            b.strain += u[r] * stiffness_times_u[r];
+            b.power += (external_force[r] - point_force[r]) * vn;
+            b.coupling_power += point_force[r] * vn; // exactly 0 without coupling forces
+            b.momentum[component[r]] += mass[r] * vn;
+            b.momentum_scale += mass[r] * std::abs(vn); // |m v| summed per component
+            b.external[component[r]] += external_force[r] - point_force[r];
+            b.coupling[component[r]] += point_force[r];
+            u[r] += dt * v[r];
+          }
+      },
+      [](Sums &total, const Sums &b) {
+        total.kinetic += b.kinetic;
+        total.strain += b.strain;
+        total.power += b.power;
+        total.coupling_power += b.coupling_power;
+        total.momentum_scale += b.momentum_scale;
+        for (unsigned int d = 0; d < 2; ++d)
+          {
+            total.momentum[d] += b.momentum[d];
+            total.external[d] += b.external[d];
+            total.coupling[d] += b.coupling[d];
+          }
+      });
+    for (unsigned int d = 0; d < 2; ++d)
+      {
+        local_sums[extra + d] += sums.momentum[d];
+        local_sums[extra + 3 + d] += sums.external[d];
+        local_sums[extra + 8 + d] += sums.coupling[d];
+      }
+    local_sums[extra + 2] += sums.momentum_scale;
+    local_sums[extra + 7] += sums.coupling_power;
+    local_sums[0] = 0.5 * sums.kinetic;
+    local_sums[1] = 0.5 * sums.strain;
+    local_sums[2] = sums.power;
+    local_sums[3] = alpha * sums.kinetic;
     MPI_Allreduce(local_sums.data(), global_sums.data(), local_sums.size(), MPI_DOUBLE, MPI_SUM,
                   communicator);
     {
@@ -651,9 +703,6 @@ namespace sphfem::fem
     }
     last_kick = h;
 
-    // u^{n+1}.
-    for (unsigned int r = 0; r < n_owned; ++r)
-      u[r] += dt * v[r];
 
     energies.kinetic = global_sums[0];
     energies.strain  = global_sums[1];
@@ -1066,50 +1115,76 @@ namespace sphfem::fem
   ExplicitElastodynamics::StateProblem ExplicitElastodynamics::check_state() const
   {
     StateProblem problem;
-    const double *u = displacement.begin(), *v = velocity.begin();
-    for (unsigned int r = 0; r < n_owned && problem.quantity.empty(); ++r)
-      if (!std::isfinite(u[r]) || !std::isfinite(v[r]))
-        {
-          problem.quantity = std::string("has a non-finite ") +
-                             (std::isfinite(u[r]) ? "velocity" : "displacement") + " (NaN or Inf)";
-          problem.what = "node";
-          problem.x    = support_point[r];
-          for (const auto &g : guard_cells)
-            if (std::find(g.dofs.begin(), g.dofs.end(), r) != g.dofs.end())
-              {
-                problem.body = g.body;
-                break;
-              }
-        }
-    if (problem.quantity.empty())
+    const double *    u    = displacement.begin(), *v = velocity.begin();
+    const std::size_t none = std::numeric_limits<std::size_t>::max();
+    auto first_of = [](std::size_t &total, const std::size_t &block) { total = std::min(total, block); };
+    // The first node with a non-finite value, and else the first inverted cell (blocked
+    // searches: the same answer for any number of threads).
+    const std::size_t bad_row = base::blocked_reduce(
+      n_owned, 4096, none,
+      [&](const std::size_t begin, const std::size_t end, std::size_t &first) {
+        for (std::size_t r = begin; r < end && first == none; ++r)
+          if (!std::isfinite(u[r]) || !std::isfinite(v[r]))
+            first = r;
+      },
+      first_of);
+    if (bad_row != none)
+      {
+        const unsigned int r = bad_row;
+        problem.quantity     = std::string("has a non-finite ") +
+                           (std::isfinite(u[r]) ? "velocity" : "displacement") + " (NaN or Inf)";
+        problem.what = "node";
+        problem.x    = support_point[r];
+        for (const auto &g : guard_cells)
+          if (std::find(g.dofs.begin(), g.dofs.end(), r) != g.dofs.end())
+            {
+              problem.body = g.body;
+              break;
+            }
+      }
+    else
       {
         displacement.update_ghost_values();
         const double *u_local = displacement.begin(); // owned, then ghost entries
-        for (const auto &g : guard_cells)
+        auto deformed = [&](const GuardCell &g) {
+          std::array<Point<2>, 4> x;
+          for (unsigned int k = 0; k < 4; ++k)
+            for (unsigned int c = 0; c < 2; ++c)
+              x[k][c] = g.corners[2 * k + c] + u_local[g.dofs[2 * k + c]];
+          return x;
+        };
+        // The smallest corner Jacobian, signed so that the undeformed cell's is positive.
+        auto worst_jacobian = [&](const GuardCell &g, const std::array<Point<2>, 4> &x) {
+          const double sign  = g.orientation < 0.0 ? -1.0 : 1.0;
+          double       worst = std::numeric_limits<double>::max();
+          for (unsigned int k = 0; k < 4; ++k)
+            {
+              const Point<2> &a = x[k], &b = x[(k + 1) % 4], &p = x[(k + 3) % 4];
+              worst = std::min(worst, sign * ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])));
+            }
+          return worst;
+        };
+        const std::size_t bad_cell = base::blocked_reduce(
+          guard_cells.size(), 2048, none,
+          [&](const std::size_t begin, const std::size_t end, std::size_t &first) {
+            for (std::size_t c = begin; c < end && first == none; ++c)
+              if (!(worst_jacobian(guard_cells[c], deformed(guard_cells[c])) > 0.0))
+                first = c;
+          },
+          first_of);
+        if (bad_cell != none)
           {
-            std::array<Point<2>, 4> x;
-            for (unsigned int k = 0; k < 4; ++k)
-              for (unsigned int c = 0; c < 2; ++c)
-                x[k][c] = g.corners[2 * k + c] + u_local[g.dofs[2 * k + c]];
-            const double sign  = g.orientation < 0.0 ? -1.0 : 1.0;
-            double       worst = std::numeric_limits<double>::max();
-            for (unsigned int k = 0; k < 4; ++k)
-              {
-                const Point<2> &a = x[k], &b = x[(k + 1) % 4], &p = x[(k + 3) % 4];
-                worst = std::min(worst, sign * ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])));
-              }
-            if (worst <= 0.0)
-              {
-                std::ostringstream what;
-                what << "is inverted (its deformed corner Jacobian is " << std::setprecision(3)
-                     << 100.0 * worst / std::abs(g.orientation) << " % of the undeformed)";
-                problem.quantity = what.str();
-                problem.what     = "cell " + std::to_string(g.index);
-                problem.x        = Point<2>(0.25 * (x[0][0] + x[1][0] + x[2][0] + x[3][0]),
-                                     0.25 * (x[0][1] + x[1][1] + x[2][1] + x[3][1]));
-                problem.body     = g.body;
-                break;
-              }
+            const GuardCell &g     = guard_cells[bad_cell];
+            const auto       x     = deformed(g);
+            const double     worst = worst_jacobian(g, x);
+            std::ostringstream what;
+            what << "is inverted (its deformed corner Jacobian is " << std::setprecision(3)
+                 << 100.0 * worst / std::abs(g.orientation) << " % of the undeformed)";
+            problem.quantity = what.str();
+            problem.what     = "cell " + std::to_string(g.index);
+            problem.x        = Point<2>(0.25 * (x[0][0] + x[1][0] + x[2][0] + x[3][0]),
+                                 0.25 * (x[0][1] + x[1][1] + x[2][1] + x[3][1]));
+            problem.body     = g.body;
           }
       }
     // The lowest rank with a problem reports it on every rank.

@@ -9,6 +9,7 @@
  *
  * with beta = 1.5 h (1D), 0.7 pi h^2 (2D), pi h^3 (3D). Support radius 2h.
  */
+#include <algorithm>
 #include <cmath>
 
 namespace sphfem::sph
@@ -47,16 +48,12 @@ namespace sphfem::sph
     /// dW/dr (<= 0). The gradient with respect to r_i is dW/dr (r_i - r_j)/r.
     static double derivative(const double r, const double h)
     {
-      const double q = r / h;
-      double       f = 0.0;
-      if (q < 1.0)
-        f = -3.0 * q + 2.25 * q * q;
-      else if (q < 2.0)
-        {
-          const double t = 2.0 - q;
-          f              = -0.75 * t * t;
-        }
-      return f / (beta(h) * h);
+      // Both pieces and a select (no branch: pair distances are random against q = 1).
+      const double q     = r / h;
+      const double inner = -3.0 * q + 2.25 * q * q;
+      const double t     = std::max(2.0 - q, 0.0);
+      const double outer = -0.75 * t * t;
+      return (q < 1.0 ? inner : outer) / (beta(h) * h);
     }
   };
 } // namespace sphfem::sph

@@ -1,3 +1,4 @@
+#include <base/parallel.h>
 #include <sph/neighbour_search.h>
 
 #include <algorithm>
@@ -16,9 +17,11 @@ namespace sphfem::sph
                                  const Periodicity<dim> &        periodicity,
                                  std::vector<Pair> &             pairs)
   {
-    pairs.clear();
     if (n == 0)
-      return;
+      {
+        pairs.clear();
+        return;
+      }
     const double h_max = *std::max_element(h.begin(), h.begin() + n);
     const double width = support_factor * h_max; // >= every pair's interaction radius
 
@@ -84,75 +87,105 @@ namespace sphfem::sph
 
     x_sorted.resize(n);
     h_sorted.resize(n);
-    for (unsigned int a = 0; a < n; ++a)
-      {
-        x_sorted[a] = x[sorted[a]];
-        h_sorted[a] = h[sorted[a]];
-      }
+    base::parallel_for(n, [&](const std::size_t a) {
+      x_sorted[a] = x[sorted[a]];
+      h_sorted[a] = h[sorted[a]];
+    }, 4096);
     bool periodic = false;
     for (unsigned int d = 0; d < dim; ++d)
       periodic = periodic || periodicity.period[d] > 0.0;
     const double half_support = 0.5 * support_factor;
-    pairs.reserve(pairs.capacity());
 
-    // Visit each unordered pair of neighbouring cells once (c' > c), and each cell with itself.
-    std::array<unsigned int, dim> index;
-    std::vector<std::size_t>      stencil;
-    stencil.reserve(27);
-    for (std::size_t c = 0; c < total; ++c)
-      {
-        if (cell_start[c] == cell_start[c + 1])
-          continue;
-        std::size_t rest = c;
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            index[d] = rest % n_cells[d];
-            rest /= n_cells[d];
-          }
-        stencil.clear();
-        constexpr int n_offsets = dim == 1 ? 3 : (dim == 2 ? 9 : 27);
-        for (int o = 0; o < n_offsets; ++o)
-          {
-            int         code = o;
-            std::size_t nc = 0, stride = 1;
-            bool        inside = true;
-            for (unsigned int d = 0; d < dim; ++d)
-              {
-                int k = static_cast<int>(index[d]) + (code % 3) - 1;
-                code /= 3;
-                if (k < 0 || k >= static_cast<int>(n_cells[d]))
-                  {
-                    if (periodicity.period[d] > 0.0)
-                      k = (k + n_cells[d]) % n_cells[d];
-                    else
-                      inside = false;
-                  }
-                nc += k * stride;
-                stride *= n_cells[d];
-              }
-            if (inside && nc >= c)
-              stencil.push_back(nc);
-          }
-        std::sort(stencil.begin(), stencil.end());
-        stencil.erase(std::unique(stencil.begin(), stencil.end()), stencil.end());
-
-        for (const std::size_t nc : stencil)
-          for (unsigned int a = cell_start[c]; a < cell_start[c + 1]; ++a)
+    // Blocks of consecutive cells (about 2048 particles each, a number that depends on the
+    // particles only) are searched in parallel, each into its own buffer; the buffers are
+    // joined in block order, so the pair list is the same for any number of threads: cell by
+    // cell, each cell with the neighbour cells c' >= c in increasing order.
+    const std::size_t cells_per_block =
+      std::max<std::size_t>(1, (2048 * total) / std::max<std::size_t>(n, 1));
+    const std::size_t n_blocks = (total + cells_per_block - 1) / cells_per_block;
+    block_pairs.resize(n_blocks);
+    block_count.assign(n_blocks, 0);
+    base::for_each_block(total, cells_per_block, [&](const std::size_t c_begin, const std::size_t c_end) {
+      const std::size_t  block = c_begin / cells_per_block;
+      std::vector<Pair> &out   = block_pairs[block];
+      std::size_t        count = 0;
+      std::array<unsigned int, dim> index;
+      std::array<std::size_t, 27>   stencil;
+      for (std::size_t c = c_begin; c < c_end; ++c)
+        {
+          if (cell_start[c] == cell_start[c + 1])
+            continue;
+          std::size_t rest = c;
+          for (unsigned int d = 0; d < dim; ++d)
             {
-              const unsigned int first = (nc == c) ? a + 1 : cell_start[nc];
-              for (unsigned int b = first; b < cell_start[nc + 1]; ++b)
+              index[d] = rest % n_cells[d];
+              rest /= n_cells[d];
+            }
+          unsigned int n_stencil = 0;
+          constexpr int n_offsets = dim == 1 ? 3 : (dim == 2 ? 9 : 27);
+          for (int o = 0; o < n_offsets; ++o)
+            {
+              int         code = o;
+              std::size_t nc = 0, stride = 1;
+              bool        inside = true;
+              for (unsigned int d = 0; d < dim; ++d)
                 {
-                  // Contiguous, cell-sorted copies: the inner loop streams through memory.
-                  const double      radius = half_support * (h_sorted[a] + h_sorted[b]);
-                  const Vector<dim> r      = periodic ?
-                                               periodicity.separation(x_sorted[a], x_sorted[b]) :
-                                               Vector<dim>(x_sorted[b] - x_sorted[a]);
-                  const double      r2     = r.norm_square();
-                  if (r2 < radius * radius && r2 > 0.0)
-                    pairs.push_back({sorted[a], sorted[b]});
+                  int k = static_cast<int>(index[d]) + (code % 3) - 1;
+                  code /= 3;
+                  if (k < 0 || k >= static_cast<int>(n_cells[d]))
+                    {
+                      if (periodicity.period[d] > 0.0)
+                        k = (k + n_cells[d]) % n_cells[d];
+                      else
+                        inside = false;
+                    }
+                  nc += k * stride;
+                  stride *= n_cells[d];
+                }
+              if (inside && nc >= c)
+                stencil[n_stencil++] = nc;
+            }
+          std::sort(stencil.begin(), stencil.begin() + n_stencil);
+          n_stencil = std::unique(stencil.begin(), stencil.begin() + n_stencil) - stencil.begin();
+
+          for (unsigned int s = 0; s < n_stencil; ++s)
+            {
+              const std::size_t nc = stencil[s];
+              // Room for every candidate, so that the inner loop writes without a branch.
+              const std::size_t n_candidates = std::size_t(cell_start[c + 1] - cell_start[c]) *
+                                               (cell_start[nc + 1] - cell_start[nc]);
+              if (count + n_candidates > out.size())
+                out.resize(std::max(2 * out.size(), count + n_candidates));
+              Pair *const buffer = out.data();
+              for (unsigned int a = cell_start[c]; a < cell_start[c + 1]; ++a)
+                {
+                  const unsigned int first = (nc == c) ? a + 1 : cell_start[nc];
+                  const Vector<dim>  xa    = x_sorted[a];
+                  const double       ha    = h_sorted[a];
+                  const unsigned int ia    = sorted[a];
+                  for (unsigned int b = first; b < cell_start[nc + 1]; ++b)
+                    {
+                      // Contiguous, cell-sorted copies: the inner loop streams through memory.
+                      const double      radius = half_support * (ha + h_sorted[b]);
+                      const Vector<dim> r      = periodic ? periodicity.separation(xa, x_sorted[b]) :
+                                                            Vector<dim>(x_sorted[b] - xa);
+                      const double      r2     = r.norm_square();
+                      buffer[count]            = {ia, sorted[b]};
+                      count += (r2 < radius * radius) & (r2 > 0.0);
+                    }
                 }
             }
-      }
+        }
+      block_count[block] = count;
+    });
+    std::vector<std::size_t> offset(n_blocks + 1, 0);
+    for (std::size_t b = 0; b < n_blocks; ++b)
+      offset[b + 1] = offset[b] + block_count[b];
+    pairs.resize(offset[n_blocks]);
+    base::parallel_for(n_blocks, [&](const std::size_t b) {
+      std::copy(block_pairs[b].begin(), block_pairs[b].begin() + block_count[b],
+                pairs.begin() + offset[b]);
+    }, 1);
   }
 
   template <int dim>

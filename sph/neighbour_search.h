@@ -66,6 +66,8 @@ namespace sphfem::sph
     std::vector<unsigned int>     cell_of;    ///< cell of each particle
     std::vector<Vector<dim>>      x_sorted;   ///< positions in cell order
     std::vector<double>           h_sorted;   ///< smoothing lengths in cell order
+    std::vector<std::vector<Pair>> block_pairs; ///< per block of cells: its pairs (and room)
+    std::vector<std::size_t>       block_count; ///< per block of cells: how many pairs it found
   };
 
   /// O(N^2) reference search, for tests.

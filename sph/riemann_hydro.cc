@@ -1,3 +1,4 @@
+#include <base/parallel.h>
 #include <sph/kernel.h>
 #include <sph/riemann_contact.h>
 #include <sph/riemann_hydro.h>
@@ -55,8 +56,7 @@ namespace sphfem::sph
   {
     const double eta = parameters.smoothing_factor;
     const bool   rz  = dim == 2 && parameters.axisymmetric;
-    for (unsigned int i = 0; i < particles.n_real; ++i)
-      {
+    base::parallel_for(particles.n_real, [&](const unsigned int i) {
         double volume = particles.mass[i] / particles.density[i];
         if (rz)
           {
@@ -74,14 +74,13 @@ namespace sphfem::sph
         else
           dx = std::cbrt(volume);
         particles.smoothing_length[i] = eta * dx;
-      }
+      });
   }
 
   template <int dim>
   void RiemannHydro<dim>::update_thermodynamics(ParticleData<dim> &particles) const
   {
-    for (unsigned int i = 0; i < particles.n_real; ++i)
-      {
+    base::parallel_for(particles.n_real, [&](const unsigned int i) {
         const auto &eos          = materials[particles.material[i]];
         const auto &s            = strength[particles.material[i]];
         particles.pressure[i]    = std::max(eos.pressure(particles.density[i], particles.internal_energy[i]),
@@ -90,7 +89,7 @@ namespace sphfem::sph
         if (s.has_strength())
           particles.sound_speed[i] = std::sqrt(particles.sound_speed[i] * particles.sound_speed[i] +
                                                4.0 * s.shear_modulus / (3.0 * particles.density[i]));
-      }
+      });
   }
 
   template <int dim>
@@ -120,25 +119,24 @@ namespace sphfem::sph
     {
       const auto &x = particles.position;
       const auto &h = particles.smoothing_length;
-      for (std::size_t k = 0; k < pairs.size(); ++k)
-        {
+      base::parallel_for(pairs.size(), [&](const std::size_t k) {
           const unsigned int i = pairs[k].i, j = pairs[k].j;
           const Vector<dim>  r = periodicity.separation(x[i], x[j]);
           const double       d = r.norm();
           geometry[k]          = {r / d, d, -CubicSpline<dim>::derivative(d, 0.5 * (h[i] + h[j]))};
-        }
+        }, 2048);
     }
+    build_incidence(n);
 
     // Per-particle factors of the solid contact and of the tensile remedy (ghosts included).
     if (any_strength)
       {
         shear_impedance.assign(n, 0.0);
-        for (unsigned int i = 0; i < n; ++i)
-          {
+        base::parallel_for(n, [&](const unsigned int i) {
             const auto &model = strength[particles.material[i]];
             if (model.has_strength() && !particles.failed[i])
               shear_impedance[i] = std::sqrt(particles.density[i] * model.shear_modulus);
-          }
+          });
       }
     if (parameters.artificial_stress > 0.0)
       {
@@ -166,10 +164,11 @@ namespace sphfem::sph
     if (parameters.reconstruction == Reconstruction::second_order)
       {
         compute_gradients(particles);
-        compute_forces<true>(particles, rates);
+        compute_pair_fluxes<true>(particles);
       }
     else
-      compute_forces<false>(particles, rates);
+      compute_pair_fluxes<false>(particles);
+    gather_rates(particles, rates);
 
     // The velocity gradient of the Jaumann rate with the kernel correction L M^-1, so that a
     // linear velocity field gives its exact gradient on any particle arrangement (the lattice
@@ -178,12 +177,11 @@ namespace sphfem::sph
       {
         if (parameters.reconstruction != Reconstruction::second_order)
           compute_moments(particles);
-        for (unsigned int i = 0; i < particles.n_real; ++i)
-          {
+        base::parallel_for(particles.n_real, [&](const unsigned int i) {
             Matrix<dim> inv;
             if (invert_moment(i, inv))
               rates.velocity_gradient[i] = rates.velocity_gradient[i] * inv;
-          }
+          });
       }
 
     // r-z: the hoop force A (p - S_thth) e_r and the hoop terms of continuity and strain rate.
@@ -192,8 +190,7 @@ namespace sphfem::sph
         {
           if (any_strength)
             rates.hoop_strain_rate.assign(particles.n_real, 0.0);
-          for (unsigned int i = 0; i < particles.n_real; ++i)
-            {
+          base::parallel_for(particles.n_real, [&](const unsigned int i) {
               const double r_eff = std::max(std::abs(particles.position[i][0]),
                                             0.25 * particles.smoothing_length[i]);
               const double hoop  = particles.velocity[i][0] / r_eff;
@@ -202,7 +199,7 @@ namespace sphfem::sph
               rates.density_rate[i] -= particles.density[i] * hoop;
               if (any_strength)
                 rates.hoop_strain_rate[i] = hoop;
-            }
+            });
         }
 
     // The interface particles' share: the forces of their pairs with real particles.
@@ -224,9 +221,10 @@ namespace sphfem::sph
         interface->n_pairs = n;
       }
 
-    for (unsigned int i = 0; i < particles.n_real; ++i)
+    base::parallel_for(particles.n_real, [&](const unsigned int i) {
       rates.energy_rate[i] =
         -(particles.velocity[i] * rates.force[i] - rates.work[i]) / particles.mass[i];
+    });
 
     particles.remove_ghosts();
     rates.force.resize(particles.n_real);
@@ -238,17 +236,44 @@ namespace sphfem::sph
   }
 
   template <int dim>
-  void RiemannHydro<dim>::compute_moments(const ParticleData<dim> &particles)
+  void RiemannHydro<dim>::build_incidence(const unsigned int n)
   {
-    moment.assign(particles.size(), Matrix<dim>());
+    // For every particle the pairs it belongs to, in pair order: entry 2 k for the i side of
+    // pair k, 2 k + 1 for the j side. A particle's sums over its pairs run in this order, the
+    // order of the pair list, which is the same for any number of threads.
+    incidence_start.assign(n + 1, 0);
+    for (const auto &pair : pairs)
+      {
+        ++incidence_start[pair.i + 1];
+        ++incidence_start[pair.j + 1];
+      }
+    for (unsigned int i = 0; i < n; ++i)
+      incidence_start[i + 1] += incidence_start[i];
+    incidence.resize(2 * pairs.size());
+    cursor.assign(incidence_start.begin(), incidence_start.end() - 1);
     for (std::size_t k = 0; k < pairs.size(); ++k)
       {
-        const unsigned int i = pairs[k].i, j = pairs[k].j;
-        const Matrix<dim>  ee =
-          dealii::outer_product(geometry[k].e, geometry[k].e) * (geometry[k].d * geometry[k].g);
-        moment[i] += particles.volume[j] * ee;
-        moment[j] += particles.volume[i] * ee;
+        incidence[cursor[pairs[k].i]++] = 2 * k;
+        incidence[cursor[pairs[k].j]++] = 2 * k + 1;
       }
+  }
+
+  template <int dim>
+  void RiemannHydro<dim>::compute_moments(const ParticleData<dim> &particles)
+  {
+    moment.resize(particles.size());
+    base::parallel_for(particles.size(), [&](const unsigned int s) {
+        Matrix<dim> m;
+        for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
+          {
+            const std::size_t  k     = incidence[a] >> 1;
+            const unsigned int other = (incidence[a] & 1) ? pairs[k].i : pairs[k].j;
+            const Matrix<dim>  ee =
+              dealii::outer_product(geometry[k].e, geometry[k].e) * (geometry[k].d * geometry[k].g);
+            m += particles.volume[other] * ee;
+          }
+        moment[s] = m;
+      });
   }
 
   template <int dim>
@@ -269,47 +294,52 @@ namespace sphfem::sph
   void RiemannHydro<dim>::compute_gradients(const ParticleData<dim> &particles)
   {
     const unsigned int n = particles.size();
-    grad_p.assign(n, Vector<dim>());
-    grad_v.assign(n, Matrix<dim>());
+    grad_p.resize(n);
+    grad_v.resize(n);
     if (any_strength)
-      grad_s.assign(n, DeviatorGradient());
-    compute_moments(particles);
+      grad_s.resize(n);
+    moment.resize(n);
 
+    // Gathered per particle over its pairs (in pair order), so particles are independent; the
+    // kernel-gradient moment M in the same pass.
     const auto &v = particles.velocity;
     const auto &p = particles.pressure;
-    for (std::size_t k = 0; k < pairs.size(); ++k)
-      {
-        const unsigned int i = pairs[k].i, j = pairs[k].j;
-        const Vector<dim> &e  = geometry[k].e;
-        const double       g  = geometry[k].g;
-        const Vector<dim>  gw = g * e; // grad_i W_ij = -grad_j W_ij
-        const double       vi = particles.volume[i];
-        const double       vj = particles.volume[j];
-
-        const double dp = p[j] - p[i];
-        grad_p[i] += (vj * dp) * gw;
-        grad_p[j] += (vi * dp) * gw;
-        const Matrix<dim> dv = dealii::outer_product(v[j] - v[i], gw);
-        grad_v[i] += vj * dv;
-        grad_v[j] += vi * dv;
-        if (any_strength)
+    base::parallel_for(n, [&](const unsigned int s) {
+        Vector<dim>      gp;
+        Matrix<dim>      gv, m;
+        DeviatorGradient gs;
+        for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
           {
-            const auto &si = particles.deviator[i], &sj = particles.deviator[j];
-            grad_s[i].xx += (vj * (sj.xx - si.xx)) * gw;
-            grad_s[j].xx += (vi * (sj.xx - si.xx)) * gw;
-            grad_s[i].yy += (vj * (sj.yy - si.yy)) * gw;
-            grad_s[j].yy += (vi * (sj.yy - si.yy)) * gw;
-            grad_s[i].xy += (vj * (sj.xy - si.xy)) * gw;
-            grad_s[j].xy += (vi * (sj.xy - si.xy)) * gw;
+            const std::size_t  k = incidence[a] >> 1;
+            const unsigned int i = pairs[k].i, j = pairs[k].j;
+            const double       vo = particles.volume[(incidence[a] & 1) ? i : j];
+            const Vector<dim>  gw = geometry[k].g * geometry[k].e; // grad_i W_ij = -grad_j W_ij
+            // The moment M (as compute_moments() sums it).
+            m += vo * (dealii::outer_product(geometry[k].e, geometry[k].e) * (geometry[k].d * geometry[k].g));
+
+            const double dp = p[j] - p[i];
+            gp += (vo * dp) * gw;
+            gv += vo * dealii::outer_product(v[j] - v[i], gw);
+            if (any_strength)
+              {
+                const auto &si = particles.deviator[i], &sj = particles.deviator[j];
+                gs.xx += (vo * (sj.xx - si.xx)) * gw;
+                gs.yy += (vo * (sj.yy - si.yy)) * gw;
+                gs.xy += (vo * (sj.xy - si.xy)) * gw;
+              }
           }
-      }
+        moment[s] = m;
+        grad_p[s] = gp;
+        grad_v[s] = gv;
+        if (any_strength)
+          grad_s[s] = gs;
+      });
 
     // Real and interface particles get kernel-corrected gradients (an interface particle's
     // support is one-sided at the layer's outer edge; the correction keeps it consistent).
-    for (unsigned int i = 0; i < n; ++i)
-      {
+    base::parallel_for(n, [&](const unsigned int i) {
         if (i >= particles.n_real && i < interface_begin)
-          continue; // wall ghosts: mirrored below
+          return; // wall ghosts: mirrored below
         Matrix<dim> inv;
         if (invert_moment(i, inv))
           {
@@ -322,7 +352,7 @@ namespace sphfem::sph
                 grad_s[i].xy = inv * grad_s[i].xy;
               }
           }
-      }
+      });
     // Ghosts carry the mirrored gradients of their sources.
     const auto &images = ghosts.images();
     for (unsigned int k = 0; k < images.size(); ++k)
@@ -345,7 +375,7 @@ namespace sphfem::sph
 
   template <int dim>
   template <bool second_order>
-  void RiemannHydro<dim>::compute_forces(const ParticleData<dim> &particles, Rates<dim> &rates) const
+  void RiemannHydro<dim>::compute_pair_fluxes(const ParticleData<dim> &particles)
   {
     const auto &x   = particles.position;
     const auto &v   = particles.velocity;
@@ -364,15 +394,25 @@ namespace sphfem::sph
     const double shock_switch    = parameters.shock_switch;
     const unsigned int n_real    = particles.n_real;
     const unsigned int interface_begin = this->interface_begin;
-    const auto &       images    = ghosts.images();
 
-    for (std::size_t k = 0; k < pairs.size(); ++k)
-      {
+    pair_force.resize(pairs.size());
+    pair_power.resize(pairs.size());
+    pair_normal_velocity.resize(pairs.size());
+    if (any_strength)
+      pair_velocity.resize(pairs.size());
+    base::parallel_for(pairs.size(), [&](const std::size_t k) {
         const unsigned int i = pairs[k].i, j = pairs[k].j;
         // Only pairs with a real particle carry force (ghost-ghost, interface-interface and
         // ghost-interface pairs do not).
         if (i >= n_real && j >= n_real)
-          continue;
+          {
+            pair_force[k]           = Vector<dim>();
+            pair_power[k]           = 0.0;
+            pair_normal_velocity[k] = 0.0;
+            if (any_strength)
+              pair_velocity[k] = Vector<dim>();
+            return;
+          }
         const Vector<dim> &e = geometry[k].e;
         const double       g = geometry[k].g;
         const Vector<dim>  r = geometry[k].d * e; // r_j - r_i
@@ -502,62 +542,131 @@ namespace sphfem::sph
         if (rz)
           weight *= 0.5 * (x[i][0] + x[j][0]); // the contact radius r*, signed across the axis
         const Vector<dim> f = weight * traction;
-        rates.force[i] += f;
-        rates.force[j] -= f;
-        // A pair of a real particle and a mirror image is a wall force (or the axis' force).
-        if ((i < n_real) != (j < n_real) && std::max(i, j) < interface_begin)
-          {
-            const unsigned int ghost = std::max(i, j);
-            const Vector<dim>  fr    = (i < n_real) ? f : -f;
-            if (images[ghost - n_real].axis_only)
-              rates.axis_force += fr;
-            else
-              rates.wall_force += fr;
-          }
         // The contact power; with an interface particle it is taken at the velocity where its
         // solver takes the force back: that solver receives exactly this power
         // (coupling/interface_layer.h), so the coupling does no work of its own, and the real
         // particle keeps the pair's whole dissipation (the interface particle has no internal
         // energy to hold its half).
         const unsigned int other = std::max(i, j);
-        const double       power =
+        pair_force[k]            = f;
+        pair_power[k] =
           f * (other >= interface_begin ? interface->work_velocity[other - interface_begin] : v_star);
-        rates.work[i] += power;
-        rates.work[j] -= power;
-        rates.density_rate[i] += 2.0 * rho[i] * vol[j] * (ui - star.velocity) * g;
-        rates.density_rate[j] += 2.0 * rho[j] * vol[i] * (star.velocity - uj) * g;
+        pair_normal_velocity[k] = star.velocity;
         if (any_strength)
+          pair_velocity[k] = v_star;
+      }, 1024);
+  }
+
+  template <int dim>
+  void RiemannHydro<dim>::gather_rates(const ParticleData<dim> &particles, Rates<dim> &rates) const
+  {
+    const auto &       v      = particles.velocity;
+    const auto &       rho    = particles.density;
+    const auto &       vol    = particles.volume;
+    const unsigned int n_real = particles.n_real;
+    // Every particle sums its pairs' fluxes in pair order (see build_incidence()): f on the
+    // i side, -f on the j side, and for the real particles the continuity equation and
+    // L_i = 2 sum_j V_j (v*_ij - v_i) (x) e g (its trace is the continuity equation's
+    // divergence).
+    base::parallel_for(particles.size(), [&](const unsigned int s) {
+        Vector<dim> force;
+        double      work = 0.0, density_rate = 0.0;
+        Matrix<dim> l;
+        const bool  real = s < n_real;
+        for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
           {
-            // L_i = 2 sum_j V_j (v*_ij - v_i) (x) e g: its trace is the continuity equation's
-            // divergence.
-            rates.velocity_gradient[i] += (2.0 * vol[j] * g) * outer_product(v_star - v[i], e);
-            rates.velocity_gradient[j] -= (2.0 * vol[i] * g) * outer_product(v_star - v[j], e);
+            const std::size_t k      = incidence[a] >> 1;
+            const bool        i_side = (incidence[a] & 1) == 0;
+            if (i_side)
+              {
+                force += pair_force[k];
+                work += pair_power[k];
+              }
+            else
+              {
+                force -= pair_force[k];
+                work -= pair_power[k];
+              }
+            if (!real)
+              continue;
+            const unsigned int i = pairs[k].i, j = pairs[k].j;
+            const Vector<dim> &e = geometry[k].e;
+            const double       g = geometry[k].g;
+            if (i_side)
+              {
+                density_rate += 2.0 * rho[i] * vol[j] * (v[i] * e - pair_normal_velocity[k]) * g;
+                if (any_strength)
+                  l += (2.0 * vol[j] * g) * outer_product(pair_velocity[k] - v[i], e);
+              }
+            else
+              {
+                density_rate += 2.0 * rho[j] * vol[i] * (pair_normal_velocity[k] - v[j] * e) * g;
+                if (any_strength)
+                  l -= (2.0 * vol[i] * g) * outer_product(pair_velocity[k] - v[j], e);
+              }
           }
-      }
+        rates.force[s] = force;
+        rates.work[s]  = work;
+        if (real)
+          {
+            rates.density_rate[s] = density_rate;
+            if (any_strength)
+              rates.velocity_gradient[s] = l;
+          }
+      }, 512);
+
+    // The walls' (mirror images') force on the particles is what the images feel, reversed;
+    // the axis images' likewise.
+    const auto &images = ghosts.images();
+    for (unsigned int k = 0; k < images.size(); ++k)
+      (images[k].axis_only ? rates.axis_force : rates.wall_force) -= rates.force[n_real + k];
   }
 
   template <int dim>
   TimeStep RiemannHydro<dim>::stable_time_step(const ParticleData<dim> &particles,
                                                const Rates<dim> &       rates) const
   {
-    double       dt_cfl = std::numeric_limits<double>::max(), dt_rho = dt_cfl;
-    unsigned int i_cfl = 0, i_rho = 0;
-    for (unsigned int i = 0; i < particles.n_real; ++i)
-      {
-        const double signal = particles.sound_speed[i] + particles.velocity[i].norm();
-        const double dt     = parameters.cfl * particles.smoothing_length[i] / std::max(signal, 1e-300);
-        if (dt < dt_cfl)
+    // The smallest of each limit and the first particle that sets it (a blocked reduction:
+    // the same particle for any number of threads).
+    struct Limits
+    {
+      double       dt_cfl = std::numeric_limits<double>::max(), dt_rho = dt_cfl;
+      unsigned int i_cfl = 0, i_rho = 0;
+    };
+    const Limits limits = base::blocked_reduce(
+      particles.n_real, 4096, Limits(),
+      [&](const std::size_t begin, const std::size_t end, Limits &l) {
+        for (unsigned int i = begin; i < end; ++i)
           {
-            dt_cfl = dt;
-            i_cfl  = i;
+            const double signal = particles.sound_speed[i] + particles.velocity[i].norm();
+            const double dt = parameters.cfl * particles.smoothing_length[i] / std::max(signal, 1e-300);
+            if (dt < l.dt_cfl)
+              {
+                l.dt_cfl = dt;
+                l.i_cfl  = i;
+              }
+            const double rate = std::abs(rates.density_rate[i]) / particles.density[i];
+            if (rate > 0.0 && parameters.density_change / rate < l.dt_rho)
+              {
+                l.dt_rho = parameters.density_change / rate;
+                l.i_rho  = i;
+              }
           }
-        const double rate = std::abs(rates.density_rate[i]) / particles.density[i];
-        if (rate > 0.0 && parameters.density_change / rate < dt_rho)
+      },
+      [](Limits &total, const Limits &l) {
+        if (l.dt_cfl < total.dt_cfl)
           {
-            dt_rho = parameters.density_change / rate;
-            i_rho  = i;
+            total.dt_cfl = l.dt_cfl;
+            total.i_cfl  = l.i_cfl;
           }
-      }
+        if (l.dt_rho < total.dt_rho)
+          {
+            total.dt_rho = l.dt_rho;
+            total.i_rho  = l.i_rho;
+          }
+      });
+    const double       dt_cfl = limits.dt_cfl, dt_rho = limits.dt_rho;
+    const unsigned int i_cfl = limits.i_cfl, i_rho = limits.i_rho;
     const bool         cfl = dt_cfl <= dt_rho;
     const unsigned int i   = cfl ? i_cfl : i_rho;
     std::ostringstream reason;

@@ -220,8 +220,13 @@ namespace sphfem::sph
     void compute_moments(const ParticleData<dim> &particles);
     /// M_i^-1, or (dim / tr M) I where M is near singular; false where particle i is alone.
     bool invert_moment(unsigned int i, Matrix<dim> &inverse) const;
+    /// The per-particle lists of pairs (incidence_start, incidence) for n particles.
+    void build_incidence(unsigned int n);
+    /// The contact solution of every pair: its force, power and contact velocities.
     template <bool second_order>
-    void compute_forces(const ParticleData<dim> &particles, Rates<dim> &rates) const;
+    void compute_pair_fluxes(const ParticleData<dim> &particles);
+    /// Every particle's rates from its pairs' fluxes.
+    void gather_rates(const ParticleData<dim> &particles, Rates<dim> &rates) const;
 
     SchemeParameters                        parameters;
     std::vector<materials::EquationOfState> materials;
@@ -241,6 +246,15 @@ namespace sphfem::sph
       double      g;
     };
     std::vector<PairGeometry> geometry;
+    /// Per particle s: its pairs incidence[incidence_start[s] .. incidence_start[s + 1]), in
+    /// pair order, as 2 k (the i side of pair k) or 2 k + 1 (the j side).
+    std::vector<unsigned int> incidence_start, cursor;
+    std::vector<std::size_t>  incidence;
+    /// Per pair: the force on i (f_ij = 2 V_i V_j g t*), the contact power, U* and (solids) v*.
+    std::vector<Vector<dim>> pair_force;
+    std::vector<double>      pair_power;
+    std::vector<double>      pair_normal_velocity;
+    std::vector<Vector<dim>> pair_velocity;
     std::vector<Vector<dim>>                grad_p;
     std::vector<Matrix<dim>>                grad_v; ///< grad_v[a][b] = d v_a / d x_b
     std::vector<Matrix<dim>>                moment; ///< kernel-gradient correction matrix

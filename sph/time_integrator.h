@@ -15,6 +15,7 @@
  * that kick: the kinetic energy a kick adds is exactly what the internal energy loses, so total
  * energy is conserved to round-off (see sph/riemann_hydro.h).
  */
+#include <base/parallel.h>
 #include <sph/boundaries.h>
 #include <sph/riemann_hydro.h>
 
@@ -51,8 +52,7 @@ namespace sphfem::sph
     {
       const unsigned int n = particles.n_real;
       kick(particles, 0.5 * dt);
-      for (unsigned int i = 0; i < n; ++i)
-        particles.position[i] += dt * particles.velocity[i];
+      base::parallel_for(n, [&](const unsigned int i) { particles.position[i] += dt * particles.velocity[i]; }, 4096);
       hold(particles);
       impulse += boundaries.enforce(particles);
       boundaries.wrap(particles);
@@ -63,12 +63,11 @@ namespace sphfem::sph
       e_half   = particles.internal_energy;
       if (hydro.has_strength())
         s_half = particles.deviator;
-      for (unsigned int i = 0; i < n; ++i)
-        {
+      base::parallel_for(n, [&](const unsigned int i) {
           particles.velocity[i] += (0.5 * dt / particles.mass[i]) * rates.force[i];
           particles.density[i] = pade(particles.density[i], rates.density_rate[i], 0.5 * dt);
           particles.internal_energy[i] += 0.5 * dt * rates.energy_rate[i];
-        }
+        }, 2048);
       hold(particles);
       if (hydro.has_strength())
         {
@@ -157,15 +156,14 @@ namespace sphfem::sph
     {
       impulse += dt * rates.wall_force;
       impulse_axis += dt * rates.axis_force;
-      for (unsigned int i = 0; i < particles.n_real; ++i)
-        {
+      base::parallel_for(particles.n_real, [&](const unsigned int i) {
           const Vector<dim> v_old = particles.velocity[i];
           particles.velocity[i] += (dt / particles.mass[i]) * rates.force[i];
           const Vector<dim> v_bar = 0.5 * (v_old + particles.velocity[i]);
           particles.internal_energy[i] -=
             dt * (v_bar * rates.force[i] - rates.work[i]) / particles.mass[i];
           particles.density[i] = pade(particles.density[i], rates.density_rate[i], dt);
-        }
+        }, 2048);
       hold(particles);
       if (hydro.has_strength())
         advance_deviators(particles, dt);
@@ -176,9 +174,10 @@ namespace sphfem::sph
     {
       if (fixed_body.empty())
         return;
-      for (unsigned int i = 0; i < particles.n_real; ++i)
+      base::parallel_for(particles.n_real, [&](const unsigned int i) {
         if (fixed_body[particles.body[i]])
           particles.velocity[i] = Vector<dim>();
+      }, 4096);
     }
 
     /// S += dt dS/dt with the Jaumann rate of the present velocity gradients (and, in r-z, the
@@ -186,11 +185,10 @@ namespace sphfem::sph
     void advance_deviators(ParticleData<dim> &particles, const double dt)
     {
       const bool rz = !rates.hoop_strain_rate.empty();
-      for (unsigned int i = 0; i < particles.n_real; ++i)
-        {
+      base::parallel_for(particles.n_real, [&](const unsigned int i) {
           const auto &model = hydro.strength_of(particles.material[i]);
           if (!model.has_strength() || particles.failed[i])
-            continue;
+            return;
           const Matrix<dim> &l = rates.velocity_gradient[i];
           materials::Deviator &s = particles.deviator[i];
           materials::Deviator  rate;
@@ -204,7 +202,7 @@ namespace sphfem::sph
           s.yy += dt * rate.yy;
           s.zz += dt * rate.zz;
           s.xy += dt * rate.xy;
-        }
+        }, 1024);
     }
 
     /// The equivalent strain rate of particle i from its velocity gradient.
@@ -226,18 +224,17 @@ namespace sphfem::sph
      */
     void return_map(ParticleData<dim> &particles, const bool accumulate)
     {
-      for (unsigned int i = 0; i < particles.n_real; ++i)
-        {
+      base::parallel_for(particles.n_real, [&](const unsigned int i) {
           const auto &model = hydro.strength_of(particles.material[i]);
           if (!model.is_plastic() || particles.failed[i])
-            continue;
+            return;
           const auto u = materials::plastic_correction(model, particles.deviator[i],
                                                        particles.plastic_strain[i], strain_rate(i),
                                                        particles.temperature[i],
                                                        particles.pressure[i], particles.density[i]);
           particles.deviator[i] = u.stress;
           if (!accumulate)
-            continue;
+            return;
           particles.plastic_strain[i] += u.plastic_strain_increment;
           particles.temperature[i] += u.temperature_increment;
           particles.damage[i] = std::min(particles.damage[i] + u.damage_increment, 1.0);
@@ -246,7 +243,7 @@ namespace sphfem::sph
               particles.failed[i]   = 1;
               particles.deviator[i] = materials::Deviator();
             }
-        }
+        }, 256);
     }
 
     RiemannHydro<dim> &      hydro;

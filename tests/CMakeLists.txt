@@ -19,7 +19,10 @@ function(sphfem_test name source)
   if(T_LABELS)
     set(labels ${T_LABELS})
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  # One thread per test: ctest runs as many tests at once as there are cores (the threads
+  # test asks for its thread counts itself).
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" ENVIRONMENT DEAL_II_NUM_THREADS=1
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 sphfem_test(kernel_test sph/kernel_test.cc LIBRARIES sphfem_sph)
@@ -38,6 +41,8 @@ sphfem_test(restart_test app/restart_test.cc LABELS regression)
 add_dependencies(restart_test sphfem)
 sphfem_test(solver_restart_test app/solver_restart_test.cc LABELS regression)
 add_dependencies(solver_restart_test sphfem)
+sphfem_test(threads_test app/threads_test.cc LABELS regression)
+add_dependencies(threads_test sphfem)
 sphfem_test(cases_test cases/cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 sphfem_test(penetration_test cases/penetration_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 
@@ -52,7 +57,8 @@ sphfem_test(fem_cases_test cases/fem_cases_test.cc MPI LIBRARIES sphfem_app LABE
 add_test(NAME SpeedVsError.SmokeReportWritesTableAndPlot
   COMMAND bash -c "rm -rf report_smoke && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/speed_vs_error.py report_smoke --smoke --binary $<TARGET_FILE:sphfem> && test $(grep -c '^| sod_1d\\|^| plane_wave' report_smoke/speed_vs_error.md) -eq 12 && /usr/bin/python3 -c \"import matplotlib.image as m; a = m.imread('report_smoke/speed_vs_error.png'); assert a.shape[:2] == (400, 1000), a.shape\""
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(SpeedVsError.SmokeReportWritesTableAndPlot PROPERTIES LABELS regression)
+set_tests_properties(SpeedVsError.SmokeReportWritesTableAndPlot PROPERTIES LABELS regression
+  ENVIRONMENT DEAL_II_NUM_THREADS=1)
 
 sphfem_test(interface_layer_test coupling/interface_layer_test.cc MPI LIBRARIES sphfem_app)
 sphfem_test(hybrid_cases_test cases/hybrid_cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
