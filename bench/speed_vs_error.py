@@ -46,7 +46,7 @@ CASES = [
          levels={"quick": [150, 200, 300, 400], "full": [150, 200, 300, 400, 800]}),
     # The precursor speed shows the resolution; the Hugoniot pressure error has a 1 % floor: with
     # strength the mean pressure behind the shock lies below the hydrodynamic p_H of DESIGN.md.
-    dict(name="plate_impact", title="Al plate impact, SPH + strength (precursor speed error)",
+    dict(name="plate_impact", title="Al plate impact (precursor speed error)",
          scene="cases/plate_impact/aluminium_1d.prm", error="precursor_speed_error",
          extra=["hugoniot_velocity_error", "hugoniot_pressure_error", "hel_error"],
          variants=[("sph 2nd/van-leer/shock", []),
@@ -89,7 +89,7 @@ CASES = [
          levels={"quick": [50000, 80000, 100000], "full": [50000, 80000, 100000, 160000]}),
     # The hybrid's reason to exist: the wide plate (4 mm radius) in pure SPH and in the hybrid
     # (SPH r < 0.6 mm, FE beyond), both against the finest pure-SPH run.
-    dict(name="wide_plate", title="Wide plate, r-z: hybrid vs pure SPH (residual vs finest SPH)",
+    dict(name="wide_plate", title="Wide plate r-z: hybrid vs SPH (residual)",
          scene="cases/wide_plate/sph.prm", error="residual_velocity",
          error_label="residual_velocity vs finest sph",
          extra=["hole_radius", "energy_error"],

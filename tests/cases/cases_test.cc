@@ -1,4 +1,5 @@
 // Regression runs of the shipped verification scenes (label: regression).
+#include <tests/run_case.h>
 #include <app/scene_parameters.h>
 #include <app/sph_simulation.h>
 
@@ -11,15 +12,11 @@ using namespace sphfem;
 
 namespace
 {
+  /// The shipped scene with overrides, without snapshots (tests/run_case.h).
   base::Summary run_case(const std::string &scene, const std::vector<std::string> &overrides,
                          const std::string &tag)
   {
-    const auto params = app::SceneParameters::read(std::string(SPHFEM_SOURCE_DIR) + "/cases/" + scene,
-                                                   overrides);
-    app::RunOptions options;
-    options.quiet            = true;
-    options.output_directory = testing::TempDir() + "case_" + tag;
-    return app::run_scene(params, options);
+    return testing_support::run_case_in("case_", scene, overrides, tag);
   }
 } // namespace
 

@@ -1,5 +1,6 @@
 // Regression runs of the shipped FEM verification scenes (label: regression), against the
 // analytic references of DESIGN.md section 8, with the tolerances of issue 4.
+#include <tests/run_case.h>
 #include <app/scene_parameters.h>
 #include <app/sph_simulation.h>
 
@@ -11,16 +12,11 @@ using namespace sphfem;
 
 namespace
 {
-  base::Summary run_case(const std::string &scene, std::vector<std::string> overrides,
+  /// The shipped scene with overrides, without snapshots (tests/run_case.h).
+  base::Summary run_case(const std::string &scene, const std::vector<std::string> &overrides,
                          const std::string &tag)
   {
-    overrides.push_back("Output/Write snapshots=false");
-    const auto params = app::SceneParameters::read(std::string(SPHFEM_SOURCE_DIR) + "/cases/" + scene,
-                                                   overrides);
-    app::RunOptions options;
-    options.quiet            = true;
-    options.output_directory = testing::TempDir() + "fem_case_" + tag;
-    return app::run_scene(params, options);
+    return testing_support::run_case_in("fem_case_", scene, overrides, tag);
   }
 } // namespace
 

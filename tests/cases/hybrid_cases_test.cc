@@ -2,6 +2,7 @@
 // DESIGN.md section 7) against exact references: a pulse crossing the interface in one
 // material (no reflection, full transmission), steel into aluminium (the acoustic R and T),
 // conservation, and particles driven hard against the interface (label: regression).
+#include <tests/run_case.h>
 #include <app/scene_parameters.h>
 #include <app/sph_simulation.h>
 
@@ -13,16 +14,11 @@ using namespace sphfem;
 
 namespace
 {
-  base::Summary run_case(const std::string &scene, std::vector<std::string> overrides,
+  /// The shipped scene with overrides, without snapshots (tests/run_case.h).
+  base::Summary run_case(const std::string &scene, const std::vector<std::string> &overrides,
                          const std::string &tag)
   {
-    overrides.push_back("Output/Write snapshots=false");
-    const auto params = app::SceneParameters::read(std::string(SPHFEM_SOURCE_DIR) + "/cases/" + scene,
-                                                   overrides);
-    app::RunOptions options;
-    options.quiet            = true;
-    options.output_directory = testing::TempDir() + "hybrid_case_" + tag;
-    return app::run_scene(params, options);
+    return testing_support::run_case_in("hybrid_case_", scene, overrides, tag);
   }
 } // namespace
 
