@@ -4,3 +4,6 @@ target_link_libraries(sph_bench PRIVATE sphfem_sph benchmark::benchmark)
 # build/bin/fem_bench: one explicit FEM step, DoF-steps/s per core
 add_executable(fem_bench fem_bench.cc)
 target_link_libraries(fem_bench PRIVATE sphfem_fem benchmark::benchmark)
+# build/bin/coupling_bench: the SPH-FEM exchange through the interface layer
+add_executable(coupling_bench coupling_bench.cc)
+target_link_libraries(coupling_bench PRIVATE sphfem_coupling benchmark::benchmark)

@@ -45,6 +45,20 @@ namespace sphfem::fem
       return {0.0, gradient[1], gradient[0], 0.0};
     }
 
+    /// result[r] = sum_k K_rk u_k for the rows [begin, end) of a CSR matrix.
+    void multiply_rows(const unsigned int *row_start, const unsigned int *columns,
+                       const double *values, const std::size_t begin, const std::size_t end,
+                       const double *u, double *result)
+    {
+      for (std::size_t r = begin; r < end; ++r)
+        {
+          double sum = 0.0;
+          for (unsigned int k = row_start[r]; k < row_start[r + 1]; ++k)
+            sum += values[k] * u[columns[k]];
+          result[r] = sum;
+        }
+    }
+
     /**
      * FEValues::reinit() reuses the previous cell's Jacobians when the new cell is a translation
      * of it (deal.II's CellSimilarity), so the values on a cell depend, in the last bits, on the
@@ -528,18 +542,10 @@ namespace sphfem::fem
 
   void ExplicitElastodynamics::apply_stiffness(const double *u, double *result) const
   {
-    const unsigned int *cols = column.data();
-    const double *      vals = value.data();
     // Rows are independent: threads share them in fixed blocks (each row's sum runs in its
     // sorted column order, so K u is the same for any number of threads and ranks).
     base::for_each_block(n_owned, 2048, [&](const std::size_t begin, const std::size_t end) {
-      for (std::size_t r = begin; r < end; ++r)
-        {
-          double sum = 0.0;
-          for (unsigned int k = row_start[r]; k < row_start[r + 1]; ++k)
-            sum += vals[k] * u[cols[k]];
-          result[r] = sum;
-        }
+      multiply_rows(row_start.data(), column.data(), value.data(), begin, end, u, result);
     });
   }
 
@@ -552,20 +558,11 @@ namespace sphfem::fem
 
     // Internal force K u^n (the external force cleared in the same pass over the rows).
     displacement.update_ghost_values();
-    {
-      const unsigned int *cols = column.data();
-      const double *      vals = value.data();
-      base::for_each_block(n_owned, 2048, [&](const std::size_t begin, const std::size_t end) {
-        for (std::size_t r = begin; r < end; ++r)
-          {
-            double sum = 0.0;
-            for (unsigned int k = row_start[r]; k < row_start[r + 1]; ++k)
-              sum += vals[k] * u[cols[k]];
-            stiffness_times_u[r] = sum;
-            external_force[r]    = 0.0;
-          }
-      });
-    }
+    base::for_each_block(n_owned, 2048, [&](const std::size_t begin, const std::size_t end) {
+      multiply_rows(row_start.data(), column.data(), value.data(), begin, end, u,
+                    stiffness_times_u.data());
+      std::fill(external_force.begin() + begin, external_force.begin() + end, 0.0);
+    });
 
     // External force f(t_n) from the tractions.
     dealii::Vector<double> &traction_value = traction_buffer;
