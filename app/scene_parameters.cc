@@ -30,7 +30,7 @@ namespace sphfem::app
     const Double   non_negative(0.0);
     const Double   any_double;
     const List     coordinates(Double(), 1, 3, ",");
-    const List     boundary_list(Selection("free|wall|periodic|axis"), 1, 3, ",");
+    const List     boundary_list(Selection("free|wall|periodic|axis|clamped"), 1, 3, ",");
     const Anything any_text;
   } // namespace
 
@@ -240,8 +240,9 @@ namespace sphfem::app
           "Highest corner of the domain box, one coordinate per dimension (m).", coordinates);
     r.add("Lower boundary", lower_boundary,
           "Boundary on the lower face of each direction: free (free surface), wall (free-slip "
-          "mirror wall), periodic (both faces of that direction) or axis (r-z SPH: the symmetry "
-          "axis, lower x face at x = 0).",
+          "mirror wall), periodic (both faces of that direction), axis (r-z SPH: the symmetry "
+          "axis, lower x face at x = 0) or clamped (SPH: a rigid no-slip face, mirror images "
+          "with the velocity reversed and the stress kept: a built-in end).",
           boundary_list);
     r.add("Upper boundary", upper_boundary, "As 'Lower boundary', for the upper faces.",
           boundary_list);
@@ -320,6 +321,13 @@ namespace sphfem::app
           non_negative);
     r.add("Artificial stress exponent", artificial_stress_exponent,
           "n of the artificial stress, f = W(d, h) / W(h / eta, h) (-), > 0.", non_negative);
+    r.add("Corrected forces", corrected_forces,
+          "Second order, solids: the pair forces with the kernel correction (the pair stress on "
+          "(B_i + B_j) e / 2, B = M^-1 the inverse kernel moment), so the particles next to a "
+          "free surface transmit their full stress: a plate of 8 rows bends 5 % too softly "
+          "without it, an axial wave runs 5 % slow (cases/oscillating_plate/sph.prm). Momentum "
+          "stays conserved pair by pair; default false (the published cases were run without).",
+          Bool());
   }
 
   sph::SchemeParameters SchemeEntries::to_scheme() const
@@ -337,6 +345,7 @@ namespace sphfem::app
     s.density_change   = density_change;
     s.artificial_stress          = artificial_stress;
     s.artificial_stress_exponent = artificial_stress_exponent;
+    s.corrected_forces           = corrected_forces;
     return s;
   }
 
@@ -348,6 +357,8 @@ namespace sphfem::app
     d += "/" + dissipation + "-dissipation/" + impedance + "-impedance";
     if (artificial_stress > 0.0)
       d += "/artificial-stress";
+    if (corrected_forces)
+      d += "/corrected-forces";
     return d;
   }
 
@@ -865,6 +876,8 @@ namespace sphfem::app
     positive("SPH/Density change", scheme.density_change);
     if (scheme.density_change > 0.5)
       scene.fail("SPH/Density change", "must be <= 0.5");
+    if (scheme.corrected_forces && scheme.reconstruction != "second-order")
+      scene.fail("SPH/Corrected forces", "needs 'Reconstruction = second-order'");
 
     check_dim("Domain/Lower corner", domain.lower_corner);
     check_dim("Domain/Upper corner", domain.upper_corner);

@@ -143,6 +143,7 @@ namespace sphfem::app
     double       density_change   = 0.05;
     double       artificial_stress = 0.0;
     double       artificial_stress_exponent = 4.0;
+    bool         corrected_forces = false;
 
     void                  declare(base::ParameterRegistry &registry);
     sph::SchemeParameters to_scheme() const;

@@ -15,6 +15,8 @@ namespace sphfem::sph
       return BoundaryType::periodic;
     if (name == "axis")
       return BoundaryType::axis;
+    if (name == "clamped")
+      return BoundaryType::clamped;
     throw std::invalid_argument("unknown boundary type '" + name + "'");
   }
 
@@ -67,21 +69,30 @@ namespace sphfem::sph
         // One image for every non-empty subset of those walls (faces, edges, corners).
         for (unsigned int mask = near_mask; mask != 0; mask = (mask - 1) & near_mask)
           {
-            const unsigned int g = particles.add_copy(i);
+            const unsigned int g       = particles.add_copy(i);
+            bool               clamped = false;
             for (unsigned int d = 0; d < dim; ++d)
               if (mask & (1u << d))
                 {
                   const double wall        = side[d] == 0 ? domain.lower[d] : domain.upper[d];
                   particles.position[g][d] = 2.0 * wall - particles.position[g][d];
                   particles.velocity[g][d] = -particles.velocity[g][d];
+                  clamped = clamped || domain.type[d][side[d]] == BoundaryType::clamped;
                 }
-            // A mirror in one of x, y flips the shear stress; in both, it keeps it.
-            if constexpr (dim >= 2)
-              if (((mask & 1u) != 0) != ((mask & 2u) != 0))
-                particles.deviator[g].xy = -particles.deviator[g].xy;
+            if (clamped)
+              {
+                // No slip: the whole velocity reversed; the stress is continued evenly.
+                particles.velocity[g] = -particles.velocity[i];
+              }
+            else if constexpr (dim >= 2)
+              {
+                // A mirror in one of x, y flips the shear stress; in both, it keeps it.
+                if (((mask & 1u) != 0) != ((mask & 2u) != 0))
+                  particles.deviator[g].xy = -particles.deviator[g].xy;
+              }
             const bool axis_only =
               mask == 1u && side[0] == 0 && domain.type[0][0] == BoundaryType::axis;
-            ghost_images.push_back({i, mask, axis_only});
+            ghost_images.push_back({i, mask, axis_only, clamped});
           }
       }
     return static_cast<unsigned int>(ghost_images.size());
@@ -104,6 +115,19 @@ namespace sphfem::sph
     for (unsigned int r = 0; r < dim; ++r)
       for (unsigned int c = 0; c < dim; ++c)
         if (((mask >> r) ^ (mask >> c)) & 1u)
+          m[r][c] = -m[r][c];
+    return m;
+  }
+
+  template <int dim>
+  Matrix<dim> WallGhosts<dim>::mirror_velocity_gradient(const Matrix<dim> &a, const GhostImage &image)
+  {
+    if (!image.clamped)
+      return mirror(a, image.mirror_mask);
+    Matrix<dim> m = -a;
+    for (unsigned int c = 0; c < dim; ++c)
+      if (image.mirror_mask & (1u << c))
+        for (unsigned int r = 0; r < dim; ++r)
           m[r][c] = -m[r][c];
     return m;
   }

@@ -9,7 +9,14 @@
  *  - periodic: both faces of the direction; handled by the neighbour search's minimum image;
  *  - axis:     the symmetry axis r = 0 of the r-z geometry (lower x face at x = 0): mirrored like a
  *              wall, so fields are extended across it with their symmetry (v_r, S_rz odd), but
- *              it is not a wall: the pair forces of its images are not part of the wall force.
+ *              it is not a wall: the pair forces of its images are not part of the wall force;
+ *  - clamped:  a rigid no-slip face (a clamp, a built-in end): mirror images with the whole
+ *              velocity reversed and the stress (pressure and deviator) copied unchanged, so the
+ *              contact with a particle's own image has v* = 0 exactly, normal and tangential,
+ *              and the face takes the particle's full traction (normal and shear) plus the
+ *              impedance reaction. (A block of particles held at rest is no clamp: their
+ *              stresses answer their neighbours' motion and the block yields like a soft body,
+ *              the oscillating plate's period came out 22 % long with one.)
  */
 #include <sph/neighbour_search.h>
 #include <sph/particles.h>
@@ -25,13 +32,14 @@ namespace sphfem::sph
     free,
     wall,
     periodic,
-    axis
+    axis,
+    clamped
   };
 
   /// Whether the face is modelled by mirror images (a wall or the axis).
   inline bool is_mirror(const BoundaryType type)
   {
-    return type == BoundaryType::wall || type == BoundaryType::axis;
+    return type == BoundaryType::wall || type == BoundaryType::axis || type == BoundaryType::clamped;
   }
 
   BoundaryType boundary_type_from_string(const std::string &name);
@@ -52,6 +60,7 @@ namespace sphfem::sph
     unsigned int source;
     unsigned int mirror_mask; ///< bit d set: reflected across a wall normal to direction d
     bool         axis_only;   ///< the image across the r-z axis alone (not a wall image)
+    bool         clamped;     ///< across a clamped face: velocity reversed, stress unchanged
   };
 
   template <int dim>
@@ -78,6 +87,9 @@ namespace sphfem::sph
     static Vector<dim> mirror(const Vector<dim> &v, unsigned int mask);
     /// Mirrors a rank-2 tensor: M A M with M the reflection.
     static Matrix<dim> mirror(const Matrix<dim> &a, unsigned int mask);
+    /// The velocity gradient of an image: M A M for a slip image (v' = M v(M x)), -A M for a
+    /// clamped one (v' = -v(M x)).
+    static Matrix<dim> mirror_velocity_gradient(const Matrix<dim> &a, const GhostImage &image);
 
     /// Keeps real particles inside the walls: a particle that crossed one is reflected back.
     /// Returns the momentum this gave the particles (part of the walls' impulse).

@@ -337,10 +337,22 @@ namespace sphfem::sph
 
     // Real and interface particles get kernel-corrected gradients (an interface particle's
     // support is one-sided at the layer's outer edge; the correction keeps it consistent).
+    // With corrected forces, B_i = M_i^-1 where M_i is well conditioned (det M > (tr M / dim)^dim
+    // / 4: a particle with a half-empty support, on a plane free surface, has det M ~ 1/2 of
+    // that), the identity elsewhere (failed particles, spray, corners of a few neighbours).
+    const bool corrected = parameters.corrected_forces;
+    if (corrected)
+      correction.assign(n, Matrix<dim>(dealii::unit_symmetric_tensor<dim>()));
+    else
+      correction.clear();
     base::parallel_for(n, [&](const unsigned int i) {
         if (i >= particles.n_real && i < interface_begin)
           return; // wall ghosts: mirrored below
         Matrix<dim> inv;
+        const double trace = dealii::trace(moment[i]);
+        if (corrected && !particles.failed[i] && trace > 0.0 &&
+            dealii::determinant(moment[i]) > 0.25 * std::pow(trace / dim, dim))
+          correction[i] = dealii::invert(moment[i]);
         if (invert_moment(i, inv))
           {
             grad_p[i] = inv * grad_p[i];
@@ -359,15 +371,18 @@ namespace sphfem::sph
       {
         const unsigned int g = particles.n_real + k;
         grad_p[g]            = WallGhosts<dim>::mirror(grad_p[images[k].source], images[k].mirror_mask);
-        grad_v[g]            = WallGhosts<dim>::mirror(grad_v[images[k].source], images[k].mirror_mask);
+        grad_v[g]            = WallGhosts<dim>::mirror_velocity_gradient(grad_v[images[k].source], images[k]);
+        if (corrected)
+          correction[g] = WallGhosts<dim>::mirror(correction[images[k].source], images[k].mirror_mask);
         if (any_strength)
           {
             const unsigned int mask = images[k].mirror_mask;
             const auto &       src  = grad_s[images[k].source];
             grad_s[g].xx            = WallGhosts<dim>::mirror(src.xx, mask);
             grad_s[g].yy            = WallGhosts<dim>::mirror(src.yy, mask);
-            // S_xy flips sign under a mirror in one of x, y (as the ghost's S_xy does).
-            const bool flip = dim >= 2 && (((mask & 1u) != 0) != ((mask & 2u) != 0));
+            // S_xy flips sign under a mirror in one of x, y (as the ghost's S_xy does; a
+            // clamped image keeps it).
+            const bool flip = dim >= 2 && !images[k].clamped && (((mask & 1u) != 0) != ((mask & 2u) != 0));
             grad_s[g].xy    = (flip ? -1.0 : 1.0) * WallGhosts<dim>::mirror(src.xy, mask);
           }
       }
@@ -394,6 +409,7 @@ namespace sphfem::sph
     const double shock_switch    = parameters.shock_switch;
     const unsigned int n_real    = particles.n_real;
     const unsigned int interface_begin = this->interface_begin;
+    const auto &       images          = ghosts.images();
 
     pair_force.resize(pairs.size());
     pair_power.resize(pairs.size());
@@ -477,6 +493,32 @@ namespace sphfem::sph
               }
           }
 
+        // Corrected forces: the pair's stress sigma* (the mean of the two reconstructed
+        // stresses, its traction on the contact face e replaced by the contact solution's)
+        // acts on e~ = (B_i + B_j) e / 2 instead of e: the kernel-corrected gradients of
+        // Bonet & Lok (1999) in a form that keeps f_ij = -f_ji. In a full support B = I and
+        // the force is the plain one; next to a free surface the pairs that are there carry
+        // the stress the missing ones would have carried (the plain sum transmits too little
+        // axial stress in the outer rows of a plate: a plate bends too softly).
+        const bool  corrected = second_order && !correction.empty();
+        Matrix<dim> sigma_bar;
+        if (corrected)
+          {
+            for (unsigned int a = 0; a < dim; ++a)
+              sigma_bar[a][a] = -0.5 * (pl + pr);
+            if (any_strength)
+              {
+                sigma_bar[0][0] += 0.5 * (dev_l.xx + dev_r.xx);
+                if constexpr (dim >= 2)
+                  {
+                    sigma_bar[1][1] += 0.5 * (dev_l.yy + dev_r.yy);
+                    sigma_bar[0][1] += 0.5 * (dev_l.xy + dev_r.xy);
+                    sigma_bar[1][0] = sigma_bar[0][1];
+                  }
+                if constexpr (dim == 3)
+                  sigma_bar[2][2] += 0.5 * (dev_l.zz + dev_r.zz);
+              }
+          }
         // Solids: the normal stress -p + e.S.e meets at the contact, i.e. p - e.S.e plays the
         // pressure's part (the deviator reconstructed as above); tau = S e - (e.S.e) e.
         Vector<dim> tau_i, tau_j;
@@ -541,16 +583,29 @@ namespace sphfem::sph
         double weight = 2.0 * vol[i] * vol[j] * g;
         if (rz)
           weight *= 0.5 * (x[i][0] + x[j][0]); // the contact radius r*, signed across the axis
+        if (corrected && !unbonded)
+          {
+            const Vector<dim> et = 0.5 * ((correction[i] + correction[j]) * e);
+            const Vector<dim> se = sigma_bar * e;
+            const Vector<dim> dt = traction - se;
+            const double      ee = e * et;
+            traction = sigma_bar * et + ee * dt + (dt * et) * e - ((dt * e) * ee) * e;
+          }
         const Vector<dim> f = weight * traction;
         // The contact power; with an interface particle it is taken at the velocity where its
         // solver takes the force back: that solver receives exactly this power
         // (coupling/interface_layer.h), so the coupling does no work of its own, and the real
         // particle keeps the pair's whole dissipation (the interface particle has no internal
-        // energy to hold its half).
+        // energy to hold its half). With the image across a clamped face it is taken at the
+        // clamp's velocity, zero: a rigid clamp does no work.
         const unsigned int other = std::max(i, j);
         pair_force[k]            = f;
-        pair_power[k] =
-          f * (other >= interface_begin ? interface->work_velocity[other - interface_begin] : v_star);
+        if (other >= interface_begin)
+          pair_power[k] = f * interface->work_velocity[other - interface_begin];
+        else if (other >= n_real && images[other - n_real].clamped)
+          pair_power[k] = 0.0;
+        else
+          pair_power[k] = f * v_star;
         pair_normal_velocity[k] = star.velocity;
         if (any_strength)
           pair_velocity[k] = v_star;

@@ -98,6 +98,8 @@ namespace sphfem::sph
     bool           axisymmetric     = false; ///< 2D r-z (x = r) instead of plane strain
     double         artificial_stress = 0.0;  ///< eps of the tensile-instability remedy; 0: off
     double         artificial_stress_exponent = 4.0; ///< n
+    /// Pair forces with the kernel correction (second order only; see compute_pair_fluxes()).
+    bool corrected_forces = false;
   };
 
   template <int dim>
@@ -258,6 +260,8 @@ namespace sphfem::sph
     std::vector<Vector<dim>>                grad_p;
     std::vector<Matrix<dim>>                grad_v; ///< grad_v[a][b] = d v_a / d x_b
     std::vector<Matrix<dim>>                moment; ///< kernel-gradient correction matrix
+    /// Per particle B_i = M_i^-1 (I where it cannot be inverted), for the corrected forces.
+    std::vector<Matrix<dim>> correction;
     /// Gradients of the deviator components (solids, second order).
     struct DeviatorGradient
     {

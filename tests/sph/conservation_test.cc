@@ -79,7 +79,7 @@ namespace
   /// A 2D steel block (Mie-Gruneisen, elastic-perfectly-plastic) with random velocities of
   /// 200 m/s, 500 steps: the deviator's work goes to the internal energy through the same pair
   /// forces, so energy and momentum stay exact; some particles must yield.
-  void run_solid(const sph::BoundaryType boundary)
+  void run_solid(const sph::BoundaryType boundary, const sph::SchemeParameters &scheme = {})
   {
     const unsigned int n = 20;
     const double       dx = 1e-3;
@@ -101,7 +101,7 @@ namespace
     strength.kind          = materials::StrengthModel::Kind::perfectly_plastic;
     strength.shear_modulus = 80e9;
     strength.yield_stress  = 0.5e9;
-    sph::RiemannHydro<2>  hydro(sph::SchemeParameters(), eos, domain, {strength});
+    sph::RiemannHydro<2>  hydro(scheme, eos, domain, {strength});
     sph::KickDriftKick<2> integrator(hydro, domain);
     integrator.initialize(p);
     const Totals before = totals(p);
@@ -130,6 +130,24 @@ TEST(Conservation, SolidWithStrengthPeriodic)
 TEST(Conservation, SolidWithStrengthInAClosedBox)
 {
   run_solid(sph::BoundaryType::wall);
+}
+
+// A clamped face (no-slip mirror images) takes force but does no work: the power of the pairs
+// with its images is taken at the clamp's velocity, zero. Energy stays exact, momentum
+// changes by the clamps' impulse only.
+TEST(Conservation, SolidWithStrengthInAClampedBox)
+{
+  run_solid(sph::BoundaryType::clamped);
+}
+
+// The corrected forces act on (B_i + B_j) e / 2 instead of e, equal and opposite on the two
+// particles of a pair: momentum and energy stay exact (periodic, and against walls).
+TEST(Conservation, SolidWithCorrectedForces)
+{
+  sph::SchemeParameters s;
+  s.corrected_forces = true;
+  run_solid(sph::BoundaryType::periodic, s);
+  run_solid(sph::BoundaryType::wall, s);
 }
 
 TEST(Conservation, PeriodicFirstOrder)
