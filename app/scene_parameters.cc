@@ -181,7 +181,9 @@ namespace sphfem::app
           "Empty: the bodies only touch (compression, no friction).",
           List(Anything(), 0, 100, ","));
     r.add("Fixed", fixed,
-          "SPH: the body's particles are held at rest (a clamp; weld it to the body it holds). "
+          "SPH: the body's particles are held at rest (weld it to the body it holds; their "
+          "stresses still answer their neighbours' motion, so the block yields like a soft "
+          "support: a rigid built-in end is a 'clamped' domain face instead). "
           "FEM bodies are clamped with 'Lower faces' / 'Upper faces' = fixed instead.",
           Bool());
     r.add("Spacing", spacing,

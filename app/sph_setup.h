@@ -299,6 +299,17 @@ namespace sphfem::app
       for (std::size_t n = 0; n < time.size(); ++n)
         peak = std::max(peak, std::abs(samples[0][5 * n + 1]));
       summary.set("tip_peak_velocity", peak);
+      // The peak of the last whole half period (between the last two sign changes): against
+      // tip_peak_velocity, how much of the motion is left (an elastic plate keeps it all).
+      std::vector<std::size_t> changes;
+      for (std::size_t n = 1; n < time.size(); ++n)
+        if ((samples[0][5 * (n - 1) + 1] < 0.0) != (samples[0][5 * n + 1] < 0.0))
+          changes.push_back(n);
+      double last_peak = 0.0;
+      if (changes.size() >= 2)
+        for (std::size_t n = changes[changes.size() - 2]; n < changes.back(); ++n)
+          last_peak = std::max(last_peak, std::abs(samples[0][5 * n + 1]));
+      summary.set("tip_last_peak_velocity", last_peak);
     }
   } // namespace sph_setup
 } // namespace sphfem::app

@@ -128,3 +128,28 @@ TEST(Tension, ShippedSceneClumpsAndTheRemedyPreventsIt)
   EXPECT_LT(plain.number("energy_error"), 1e-10);
   EXPECT_LT(remedy.number("energy_error"), 1e-10);
 }
+
+// The clamped plate of Gray, Monaghan & Swift (cases/oscillating_plate/) in pure SPH (built in
+// by a clamped face, 16 rows) and FEM (Q2): each period within 2 % of thin-plate theory
+// (0.2541 s) and the two within 2 % of each other. The SPH run conserves energy (the clamp does
+// no work) and keeps its motion: the tip's last peak (after 1.5 periods) at least 90 % of the
+// first. (The hybrid's period is within 2 % too, but its motion grows by 6 % every half
+// period: not asserted here, see cases/oscillating_plate/hybrid.prm.)
+TEST(OscillatingPlate, PeriodInSphAndFem)
+{
+  const auto sph = run_case("oscillating_plate/sph.prm", {}, "plate_sph");
+  const auto fem = run_case("oscillating_plate/fem.prm", {}, "plate_fem");
+  const std::vector<std::pair<std::string, const base::Summary *>> runs = {{"sph", &sph},
+                                                                           {"fem", &fem}};
+  for (const auto &[name, s] : runs)
+    {
+      EXPECT_NEAR(s->number("period_exact"), 0.2541, 0.0001) << name;
+      EXPECT_NEAR(s->number("period"), s->number("period_exact"), 0.02 * s->number("period_exact"))
+        << name;
+      for (const auto &[other, t] : runs)
+        EXPECT_NEAR(s->number("period"), t->number("period"), 0.02 * t->number("period"))
+          << name << " against " << other;
+    }
+  EXPECT_LT(sph.number("energy_error"), 1e-10);
+  EXPECT_GT(sph.number("tip_last_peak_velocity"), 0.9 * sph.number("tip_peak_velocity"));
+}

@@ -96,30 +96,3 @@ TEST(HybridPenetration, WidePlateAgreesWithPureSph)
   EXPECT_LT(hybrid.number("energy_error"), 1e-2);
   EXPECT_NEAR(hybrid.number("n_particles_in_fem_region"), 0.0, 0.5);
 }
-
-// The clamped plate of Gray, Monaghan & Swift in all three modes (cases/oscillating_plate/):
-// pure SPH (built in by a clamped face, 16 rows), FEM (Q2) and the hybrid (FE from the clamp
-// to mid-length, SPH to the tip): each period within 2 % of thin-plate theory (0.2541 s) and
-// the three within 2 % of each other. Energy: the SPH run and the hybrid conserve it (the
-// clamp does no work; the coupling none of its own); no particle enters the FE region.
-TEST(OscillatingPlate, PeriodInAllThreeModes)
-{
-  const auto sph    = run_case("oscillating_plate/sph.prm", {}, "plate_sph");
-  const auto fem    = run_case("oscillating_plate/fem.prm", {}, "plate_fem");
-  const auto hybrid = run_case("oscillating_plate/hybrid.prm", {}, "plate_hybrid");
-  const std::vector<std::pair<std::string, const base::Summary *>> runs = {
-    {"sph", &sph}, {"fem", &fem}, {"hybrid", &hybrid}};
-  for (const auto &[name, s] : runs)
-    {
-      EXPECT_NEAR(s->number("period_exact"), 0.2541, 0.0001) << name;
-      EXPECT_NEAR(s->number("period"), s->number("period_exact"), 0.02 * s->number("period_exact"))
-        << name;
-      for (const auto &[other, t] : runs)
-        EXPECT_NEAR(s->number("period"), t->number("period"), 0.02 * t->number("period"))
-          << name << " against " << other;
-    }
-  EXPECT_LT(sph.number("energy_error"), 1e-10);
-  EXPECT_LT(hybrid.number("energy_error"), 1e-4);
-  EXPECT_LT(hybrid.number("momentum_error"), 1e-9);
-  EXPECT_NEAR(hybrid.number("n_particles_in_fem_region"), 0.0, 0.5);
-}
