@@ -64,12 +64,16 @@ CASES = [
          scene="cases/bar_wall/fem.prm", error="contact_time_error", extra=["contact_stress_error"],
          variants=[("fem Q1", ["FEM/Degree=1"])], spacing=["Bodies/bar/Spacing"], label="1/h",
          levels={"quick": [1000, 2000, 4000, 8000], "full": [1000, 2000, 4000, 8000, 16000]}),
+    # SPH: the plate built in by a clamped face (sph.prm, eta 1.2, corrected forces) at 8, 12
+    # and 16 particles through the thickness (1/h = 400, 600, 800).
     dict(name="oscillating_plate", title="Oscillating plate (period error)",
          scene="cases/oscillating_plate/fem.prm", error="period_error", extra=["energy_error"],
-         variants=[("fem Q1", ["FEM/Degree=1"]), ("fem Q2", ["FEM/Degree=2"])],
+         variants=[("fem Q1", ["FEM/Degree=1"]), ("fem Q2", ["FEM/Degree=2"]),
+                   ("sph clamped face", [], "cases/oscillating_plate/sph.prm")],
          spacing=["Bodies/plate/Spacing"], label="1/h",
-         levels={"quick": [100, 200, 400, 800], "full": [100, 200, 400, 800, 1600]},
-         skip=lambda variant, n: variant == "fem Q2" and n > 400),
+         levels={"quick": [100, 200, 400, 600, 800], "full": [100, 200, 400, 600, 800, 1600]},
+         skip=lambda variant, n: (variant == "fem Q2" and n > 400) or
+                                 (variant.startswith("sph") and not 400 <= n <= 800)),
     dict(name="lame", title="Lame cylinder, r-z (u_r error)", scene="cases/lame/fem.prm",
          error="lame_displacement_error", extra=[],
          variants=[("fem Q1", ["FEM/Degree=1"]), ("fem Q2", ["FEM/Degree=2"])],
