@@ -193,8 +193,15 @@ namespace sphfem::app
     fem_parameters.mass_damping = scene.fem.mass_damping;
     // The interface layer's elements share the stress flux with the SPH pairs that reach into
     // them (coupling/interface_layer.h).
+    // With their own stress the layer's particles are part of the SPH body, which ends at the
+    // layer's edge: the weights follow from its n_rows particle rows (the lattice points at
+    // depths (k + 1/2) spacings within the layer thickness 2 eta L spacings).
+    const bool own_stress = scene.hybrid.interface_stress == "sph";
+    const unsigned int n_layer_rows = static_cast<unsigned int>(
+      std::floor(2.0 * scene.scheme.smoothing_factor * scene.hybrid.layer_thickness + 0.5 + 1e-9));
     const std::vector<double> layer_weights =
-      coupling::InterfaceLayer::stiffness_weights(scene.scheme.smoothing_factor);
+      own_stress ? coupling::InterfaceLayer::own_stress_weights(scene.scheme.smoothing_factor, n_layer_rows) :
+                   coupling::InterfaceLayer::stiffness_weights(scene.scheme.smoothing_factor);
     if (scene.hybrid.force_return == "layer")
       fem_parameters.stiffness_weight = [&](const dealii::Point<2> &x, const unsigned int block) {
       const double       spacing = scene.bodies[part.body_of_block[block]].spacing;
@@ -269,7 +276,11 @@ namespace sphfem::app
     std::unique_ptr<coupling::InterfaceLayer> interface;
     try
       {
-        interface = std::make_unique<coupling::InterfaceLayer>(*fem, sites);
+        interface = std::make_unique<coupling::InterfaceLayer>(
+          *fem, sites,
+          own_stress ? coupling::InterfaceLayer::StressSource::own :
+                       coupling::InterfaceLayer::StressSource::finite_element,
+          axisymmetric);
       }
     catch (const std::runtime_error &e)
       {
@@ -358,6 +369,7 @@ namespace sphfem::app
     unsigned int n_checkpoints   = 0;
     std::vector<double> particle_times, mesh_times; // the series so far
     std::array<double, 2> heat_state{{0.0, 0.0}};
+    std::vector<double>   interface_stress_state; // an own interface stress (else empty)
 
     // The loop's own state, as a checkpoint keeps it.
     LoopState loop;
@@ -370,6 +382,7 @@ namespace sphfem::app
            {"next_checkpoint", &next_checkpoint}, {"heat", &heat_state[0]},
            {"heat_rate", &heat_state[1]}})
       loop.add(name, *x);
+    loop.add("interface_stress", interface_stress_state);
     loop.add("n_steps", n_steps);
     loop.add("max_in_fem", max_in_fem);
     loop.add("n_pictures_done", n_pictures_done);
@@ -422,6 +435,14 @@ namespace sphfem::app
                                  std::to_string(n_real));
         integrator.restore(integrator_state);
         interface->restore_heat_state(heat_state);
+        try
+          {
+            interface->restore_stress_state(interface_stress_state);
+          }
+        catch (const std::runtime_error &e)
+          {
+            throw base::InputError(options.restart_file + ": " + e.what());
+          }
         particle_series.resume(particle_times);
         mesh_series.resume(mesh_times);
         if (!quiet)
@@ -434,6 +455,7 @@ namespace sphfem::app
       fem_state        = fem->state();
       integrator_state = integrator.state();
       heat_state       = interface->heat_state();
+      interface_stress_state = interface->stress_state();
       particle_times   = particle_series.times();
       mesh_times       = mesh_series.times();
       const std::string file = dir + "/" + name;
@@ -466,7 +488,7 @@ namespace sphfem::app
         const double        heat_before  = interface->interface_energy();
 
         fem->step(step.dt);                       // FE to t_{n+1} with the SPH forces of t_n
-        interface->update(*fem);                  // interface particles from the FE at t_{n+1}
+        interface->update(*fem, step.dt);         // interface particles from the FE at t_{n+1}
         integrator.step(particles, step.dt);      // SPH to t_{n+1}, interface forces of t_{n+1}
         interface->apply_forces(*fem, step.dt);   // those forces act on the FE's next step
         t += step.dt;
@@ -477,26 +499,27 @@ namespace sphfem::app
         const auto & fe = fem->energy();
         const auto & fm = fem->momentum();
         // The physical energy: what the particles and the elements hold (the interface
-        // particles hold none), against the work of the tractions.
-        const double energy = sph_before.energy + fe.kinetic + fe.strain + fe.damping_loss +
+        // particles hold none, or, with their own stress, their internal energy), against the
+        // work of the tractions.
+        const double sph_energy = sph_before.energy + (own_stress ? heat_before : 0.0);
+        const double energy = sph_energy + fe.kinetic + fe.strain + fe.damping_loss +
                               fe.contact_loss - fe.external_work;
         last_energy_error = energy;
         if ((n_steps - 1) % scene.output.history_every == 0)
           {
             history_time.push_back(t - step.dt);
-            history_sph.push_back(sph_before.energy);
+            history_sph.push_back(sph_energy);
             history_kinetic.push_back(fe.kinetic);
             history_strain.push_back(fe.strain);
             history_work.push_back(fe.external_work - fe.damping_loss - fe.contact_loss);
           }
-        (void)heat_before;
         Vector2 momentum = sph_before.momentum - wall_before + fm.momentum - fm.external - fm.reactions;
         if (n_steps == 1)
           {
             initial_energy   = initial_sph_energy + fe.initial_total;
             initial_momentum = momentum;
           }
-        energy_scale   = std::max({energy_scale, std::abs(sph_before.energy) + fe.kinetic + fe.strain,
+        energy_scale   = std::max({energy_scale, std::abs(sph_energy) + fe.kinetic + fe.strain,
                                    std::abs(fe.external_work)});
         momentum_scale = std::max(momentum_scale, sph_before.momentum_scale + fm.scale);
         Vector2 dp     = momentum - initial_momentum;

@@ -424,6 +424,15 @@ namespace sphfem::app
           "stiffness fraction the pairs leave them; first order in the spacing (plane wave: "
           "R = 5.9 % at 29 particles per pulse width, against 0.9 % for face).",
           Selection("layer|face"));
+    r.add("Interface stress", interface_stress,
+          "Mode = hybrid: the interface particles' stress. fe: the FE stress at the particle "
+          "(C eps(X_p)); sph: a stress of their own, advanced with the SPH rates of their pairs "
+          "as a real particle's (elastic, the FE material's moduli), with the pairs of two "
+          "interface particles carrying force too: the layer is part of the SPH body and the "
+          "coupling is conservative (coupling/interface_layer.h). sph needs Force return = "
+          "layer; fe does a net work on the interface over a long oscillation (the hybrid "
+          "oscillating plate's motion grows 5 % every half period with it).",
+          Selection("fe|sph"));
   }
 
   void SceneParameters::declare(base::ParameterRegistry &r,
@@ -844,6 +853,10 @@ namespace sphfem::app
         if (!(hybrid.layer_thickness >= 1.0))
           scene.fail("Hybrid/Interface layer",
                      "must be >= 1 kernel support (got " + std::to_string(hybrid.layer_thickness) + ")");
+        if (hybrid.interface_stress == "sph" && hybrid.force_return != "layer")
+          scene.fail("Hybrid/Interface stress",
+                     "sph needs 'Force return = layer' (the layer's forces go back where its "
+                     "particles are; got Force return = " + hybrid.force_return + ")");
         positive("FEM/CFL number", fem.cfl);
         if (fem.cfl > 1.0)
           scene.fail("FEM/CFL number", "must be <= 1 (got " + std::to_string(fem.cfl) + ")");

@@ -157,6 +157,7 @@ namespace sphfem::app
     std::vector<double> zone_upper{0.0, 0.0};
     double              layer_thickness = 1.0; ///< in kernel supports 2 h
     std::string         force_return    = "face";
+    std::string         interface_stress = "fe";
 
     void declare(base::ParameterRegistry &registry);
   };

@@ -1,15 +1,22 @@
 #include <coupling/interface_layer.h>
 #include <sph/kernel.h>
 
+#include <deal.II/base/exceptions.h>
+
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <sstream>
 #include <stdexcept>
 
 namespace sphfem::coupling
 {
   InterfaceLayer::InterfaceLayer(const fem::ExplicitElastodynamics &fem,
-                                 const std::vector<Site> &          sites)
-    : sites(sites)
+                                 const std::vector<Site> &          sites,
+                                 const StressSource                 source,
+                                 const bool                         axisymmetric)
+    : axisymmetric(axisymmetric)
+    , sites(sites)
   {
     points.reserve(sites.size());
     for (const auto &s : sites)
@@ -26,9 +33,18 @@ namespace sphfem::coupling
         layer.smoothing_length[k] = sites[k].smoothing_length;
       }
     update(fem);
+    if (source == StressSource::own)
+      {
+        // The own stress starts from the FE's.
+        layer.own_stress = true;
+        own_pressure     = layer.pressure;
+        own_deviator     = layer.deviator;
+        own_pressure_rate.assign(sites.size(), 0.0);
+        own_deviator_rate.assign(sites.size(), materials::Deviator());
+      }
   }
 
-  void InterfaceLayer::update(const fem::ExplicitElastodynamics &fem)
+  void InterfaceLayer::update(const fem::ExplicitElastodynamics &fem, const double dt)
   {
     for (unsigned int k = 0; k < points.size(); ++k)
       {
@@ -50,11 +66,103 @@ namespace sphfem::coupling
         layer.deviator[k].yy      = sigma[1] + p;
         layer.deviator[k].zz      = sigma[3] + p;
         layer.deviator[k].xy      = sigma[2];
+        if (layer.own_stress)
+          {
+            // The own stress predicted to t_{n+1} (the FE's only gives density, volume and
+            // sound speed then).
+            const auto &s0 = own_deviator[k];
+            const auto &r  = own_deviator_rate[k];
+            layer.pressure[k] = own_pressure[k] + dt * own_pressure_rate[k];
+            layer.deviator[k] = {s0.xx + dt * r.xx, s0.yy + dt * r.yy, s0.zz + dt * r.zz, s0.xy + dt * r.xy};
+          }
+      }
+  }
+
+  void InterfaceLayer::own_stress_rates(const fem::ExplicitElastodynamics &fem,
+                                        std::vector<double> &              pressure_rate,
+                                        std::vector<materials::Deviator> & deviator_rate) const
+  {
+    const bool strength = layer.velocity_gradient.size() == sites.size();
+    pressure_rate.assign(sites.size(), 0.0);
+    deviator_rate.assign(sites.size(), materials::Deviator());
+    if (layer.density_rate.size() != sites.size())
+      return; // no evaluation yet
+    for (unsigned int k = 0; k < sites.size(); ++k)
+      {
+        const auto &m = fem.material_of(points[k]);
+        // r-z: the hoop strain rate v_r / r (r kept off the axis as for a real particle).
+        const double hoop = axisymmetric ? layer.velocity[k][0] /
+                                             std::max(std::abs(layer.position[k][0]),
+                                                      0.25 * layer.smoothing_length[k]) :
+                                           0.0;
+        // The divergence from the kernel-corrected velocity gradient where there is one (the
+        // plain continuity sum misses part of the divergence in the rows whose support the
+        // layer's edge cuts: a plane wave then reflects 1.0 % instead of 0.5 %).
+        const double divergence =
+          (strength ? dealii::trace(layer.velocity_gradient[k]) : -layer.density_rate[k] / layer.density[k]) + hoop;
+        pressure_rate[k] = -m.elastic.bulk_modulus() * divergence;
+        if (strength)
+          {
+            const auto &l    = layer.velocity_gradient[k];
+            deviator_rate[k] = materials::jaumann_rate(layer.deviator[k], l[0][0], l[0][1], l[1][0],
+                                                       l[1][1], hoop, m.elastic.mu);
+          }
+      }
+  }
+
+  std::vector<double> InterfaceLayer::stress_state() const
+  {
+    std::vector<double> state;
+    if (!layer.own_stress)
+      return state;
+    for (unsigned int k = 0; k < sites.size(); ++k)
+      for (const auto &s : {own_deviator[k], own_deviator_rate[k]})
+        state.insert(state.end(), {s.xx, s.yy, s.zz, s.xy});
+    state.insert(state.end(), own_pressure.begin(), own_pressure.end());
+    state.insert(state.end(), own_pressure_rate.begin(), own_pressure_rate.end());
+    return state;
+  }
+
+  void InterfaceLayer::restore_stress_state(const std::vector<double> &state)
+  {
+    const std::size_t n = sites.size();
+    if (!layer.own_stress)
+      return;
+    if (state.size() != 10 * n)
+      throw std::runtime_error("the interface stress state holds " + std::to_string(state.size()) +
+                               " values, the layer needs " + std::to_string(10 * n));
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        const double *s      = state.data() + 8 * k;
+        own_deviator[k]      = {s[0], s[1], s[2], s[3]};
+        own_deviator_rate[k] = {s[4], s[5], s[6], s[7]};
+        own_pressure[k]      = state[8 * n + k];
+        own_pressure_rate[k] = state[9 * n + k];
       }
   }
 
   void InterfaceLayer::apply_forces(fem::ExplicitElastodynamics &fem, const double dt)
   {
+    if (layer.own_stress)
+      {
+        // S_{n+1} = S_n + dt (dS/dt_n + dS/dt_{n+1}) / 2, the rates of t_{n+1} from this
+        // evaluation (at the predicted stress), as a real particle's final kick.
+        std::vector<double>              pressure_rate;
+        std::vector<materials::Deviator> deviator_rate;
+        own_stress_rates(fem, pressure_rate, deviator_rate);
+        for (unsigned int k = 0; k < sites.size(); ++k)
+          {
+            own_pressure[k] += 0.5 * dt * (own_pressure_rate[k] + pressure_rate[k]);
+            auto &      s = own_deviator[k];
+            const auto &a = own_deviator_rate[k], &b = deviator_rate[k];
+            s.xx += 0.5 * dt * (a.xx + b.xx);
+            s.yy += 0.5 * dt * (a.yy + b.yy);
+            s.zz += 0.5 * dt * (a.zz + b.zz);
+            s.xy += 0.5 * dt * (a.xy + b.xy);
+          }
+        own_pressure_rate = pressure_rate;
+        own_deviator_rate = deviator_rate;
+      }
     fem.clear_point_forces();
     double rate = 0.0;
     for (unsigned int k = 0; k < points.size(); ++k)
@@ -97,6 +205,40 @@ namespace sphfem::coupling
       {
         w[k] = 1.0 - deeper / total - 0.5 * phi[k] / total;
         deeper += phi[k];
+      }
+    return w;
+  }
+
+  std::vector<double> InterfaceLayer::own_stress_weights(const double eta, const unsigned int n_rows)
+  {
+    // F_k: the normal force of a uniform stress on particle row k of the layer (its centre at
+    // depth k + 1/2) that the missing rows m >= n_rows beyond the layer's edge would balance,
+    // summed over lateral offsets; unit spacing, h = eta.
+    const double        h = eta, reach = sph::CubicSpline<2>::support * h;
+    const int           span = static_cast<int>(reach) + 1;
+    std::vector<double> f(n_rows, 0.0);
+    for (unsigned int k = 0; k < n_rows; ++k)
+      for (int m = n_rows; m <= static_cast<int>(k) + span; ++m)
+        for (int l = -span; l <= span; ++l)
+          {
+            const double dn = m - static_cast<double>(k);
+            const double r  = std::hypot(dn, double(l));
+            if (r < reach)
+              f[k] += -sph::CubicSpline<2>::derivative(r, h) * dn / r;
+          }
+    double total = 0.0;
+    for (const double x : f)
+      total += x;
+    AssertThrow(total > 0.0, dealii::ExcMessage("the interface layer is thinner than one particle row"));
+    // Node row k (depth k) between element rows k - 1 and k, with half of particle rows k - 1
+    // and k (Q1, particles at the element centres): w_k - w_{k-1} = (F_{k-1} + F_k) / 2.
+    std::vector<double> w(n_rows);
+    double              previous_w = 0.0, previous_f = 0.0;
+    for (unsigned int k = 0; k < n_rows; ++k)
+      {
+        w[k]       = previous_w + 0.5 * (previous_f + f[k]) / total;
+        previous_w = w[k];
+        previous_f = f[k];
       }
     return w;
   }

@@ -45,6 +45,40 @@
  * from the FE strain. It stays first order: the pairs that cross a plane inside the layer have
  * their midpoints on the SPH side of it, so the layer sees the stress a fraction of h late;
  * the same pulse reflects 5.9 % (29 per width) and 2.5 % (58).
+ *
+ * Where the interface particles' stress comes from (`Hybrid/Interface stress`, layer only):
+ *  - fe (default): the FE stress at X_p, as above. The coupling is then not energy-consistent
+ *    beyond a single passing wave: the FE's stress acts on the real particles through the
+ *    element's shape-function gradients (sigma_p = C eps(X_p)), the real particles' stress on
+ *    the FE through the shape functions, and the stiffness of the coupled system is not
+ *    symmetric. Where the two discretizations' motions drift out of phase (Riemann dissipation
+ *    in the SPH, none in the FE) the interface pairs do net work every cycle. Measured on the
+ *    hybrid oscillating plate (cases/oscillating_plate/hybrid.prm): the real-interface pairs do
+ *    +4e-5 J over two periods against 5e-5 J of motion (the real-real pairs dissipate 1.4e-5 J),
+ *    concentrated in the rows next to the plate's surfaces, and the motion grows 5 % every half
+ *    period (with a thicker layer it decays 22 %, without corrected forces 65 %).
+ *  - sph: each interface particle keeps a stress of its own, advanced like a real particle's
+ *    (Jaumann rate of the kernel-corrected velocity gradient of its pairs; pressure rate -K div v
+ *    from the continuity sum; K, G the FE material's), and the pairs of two interface particles
+ *    carry force too (sph/interface_particles.h). The particles of the SPH zone and of the layer
+ *    form one SPH body whose layer part moves with the FE (x_p, v_p as above), and the FE takes
+ *    the forces on the layer's particles back through N_a(X_p): the transpose of the gather of
+ *    a potential system, so the coupling is conservative as SPH itself is (the interface
+ *    particles' internal energy, `interface_energy`, holds their elastic energy and share of
+ *    the dissipation). The SPH body now ends at the layer's outer edge, where its pairs pull on
+ *    the rows near the edge as on a free surface: the elements keep the fractions
+ *
+ *      w_k = w_{k-1} + (F_{k-1} + F_k) / (2 sum_l F_l),   w_{-1} = F_{-1} = 0,
+ *
+ *    F_k the lattice sum of the missing pairs' normal force on particle row k (zero where the
+ *    row's support lies inside the layer): node row k then balances (patch test, tests/coupling/).
+ *    Elastic only (the FE region is). The pressure rate uses the trace of the corrected velocity
+ *    gradient where the material has strength (the plain continuity sum misses part of the
+ *    divergence in the rows cut by the layer's edge), the continuity sum otherwise. The
+ *    interface particles' kernel correction of the pair forces is the identity. Measured: the
+ *    hybrid plate keeps its motion (12 rows: tip peak 97 % of the first after two periods, the
+ *    SPH's own Riemann dissipation; energy error 2e-6), a plane pulse in steel reflects 0.48 %
+ *    (58 per width; 'fe' with layer: -2.5 %), steel into aluminium R = -0.4626, T = 0.5265.
  */
 #include <fem/elastodynamics.h>
 #include <sph/interface_particles.h>
@@ -70,8 +104,17 @@ namespace sphfem::coupling
       dealii::Point<2> force_point;
     };
 
-    /// Locates every site in the mesh (std::runtime_error naming a site outside it).
-    InterfaceLayer(const fem::ExplicitElastodynamics &fem, const std::vector<Site> &sites);
+    /// Where the interface particles' stress comes from (see above).
+    enum class StressSource
+    {
+      finite_element, ///< sigma_p = C eps(X_p)
+      own             ///< a stress state of their own, advanced with the SPH rates
+    };
+
+    /// Locates every site in the mesh (std::runtime_error naming a site outside it). In r-z
+    /// (`axisymmetric`) x[0] is the radius (the hoop strain rate of an own stress).
+    InterfaceLayer(const fem::ExplicitElastodynamics &fem, const std::vector<Site> &sites,
+                   StressSource source = StressSource::finite_element, bool axisymmetric = false);
 
     /// The particles the SPH package sees (hand them to sph::RiemannHydro::set_interface()).
     sph::InterfaceParticles<2> &particles()
@@ -84,14 +127,16 @@ namespace sphfem::coupling
     }
 
     /// Gather: the interface particles' state from the FE solution at t_{n+1} (call after the
-    /// FE step, before the SPH step).
-    void update(const fem::ExplicitElastodynamics &fem);
+    /// FE step, before the SPH step). An own stress is predicted to t_{n+1} with the rates of
+    /// t_n, `dt` the step (as the SPH integrator predicts a real particle's for the evaluation).
+    void update(const fem::ExplicitElastodynamics &fem, double dt = 0.0);
 
     /**
      * Scatter: the forces the last SPH evaluation left on the interface particles become the
      * FE's point forces for its next step (replacing the previous ones). `dt` is the step that
-     * led to this evaluation (0 for the initial one): the interface heat is integrated with the
-     * trapezoidal rule, as the kick-drift-kick integrator applies the rates.
+     * led to this evaluation (0 for the initial one): the interface heat (and an own stress)
+     * is integrated with the trapezoidal rule, as the kick-drift-kick integrator applies the
+     * rates.
      */
     void apply_forces(fem::ExplicitElastodynamics &fem, double dt);
 
@@ -101,6 +146,17 @@ namespace sphfem::coupling
      * rows beyond the last one returned keep their full stiffness.
      */
     static std::vector<double> stiffness_weights(double eta);
+    /// The same for interface particles with their own stress, `n_rows` particle rows in the
+    /// layer (see above).
+    static std::vector<double> own_stress_weights(double eta, unsigned int n_rows);
+
+    StressSource stress_source() const
+    {
+      return layer.own_stress ? StressSource::own : StressSource::finite_element;
+    }
+    /// An own stress and its rates, flat (for checkpoints; empty for the FE stress).
+    std::vector<double> stress_state() const;
+    void                restore_stress_state(const std::vector<double> &state);
 
     /// The energy booked at the interface so far (J, or J/rad in r-z): the interface
     /// particles' share of their pairs' work (elastic energy of the layer and dissipation).
@@ -124,6 +180,15 @@ namespace sphfem::coupling
     double max_displacement() const;
 
   private:
+    /// The rates of an own stress from the last evaluation's velocity gradients and
+    /// continuity rates, at the stress the evaluation saw.
+    void own_stress_rates(const fem::ExplicitElastodynamics &fem, std::vector<double> &pressure_rate,
+                          std::vector<materials::Deviator> &deviator_rate) const;
+
+    /// An own stress at t_n and its rates there.
+    std::vector<double>                                       own_pressure, own_pressure_rate;
+    std::vector<materials::Deviator>                          own_deviator, own_deviator_rate;
+    bool                                                      axisymmetric = false;
     std::vector<Site>                                         sites;
     std::vector<fem::ExplicitElastodynamics::PointInterpolation> points, force_points;
     sph::InterfaceParticles<2>                                layer;

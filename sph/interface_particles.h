@@ -12,6 +12,14 @@
  * The SPH package knows nothing about where the state comes from; `set_interface()` of
  * sph::RiemannHydro takes a pointer to this struct, which the adapter fills before each rate
  * evaluation.
+ *
+ * With `own_stress` the owner keeps the particles' stress as a state of their own, advanced
+ * with the velocity gradient and continuity rate the evaluation returns (as a real particle's
+ * stress is): the layer is then an SPH body whose motion the other solver prescribes. The pairs
+ * of two interface particles carry force as well, every pair's contact power is taken at v*
+ * as between real particles (the owner books the interface particles' share as their internal
+ * energy), and their kernel correction of the pair forces is the identity (their support is cut
+ * by the layer's edge, not by a free surface: the other solver carries the stress beyond it).
  */
 #include <materials/strength.h>
 #include <sph/particles.h>
@@ -44,6 +52,11 @@ namespace sphfem::sph
     std::vector<Vector<dim>> force; ///< sum over its pairs of the force on it (N, or N/rad in r-z)
     std::vector<double>      work;  ///< sum over its pairs of (force on it) . v* (the contact power)
     std::size_t              n_pairs = 0; ///< real-interface pairs of the last evaluation
+
+    /// The owner keeps the stress (see above); then the evaluation also returns:
+    bool                     own_stress = false;
+    std::vector<Matrix<dim>> velocity_gradient; ///< L = grad v (kernel-corrected), if any strength
+    std::vector<double>      density_rate;      ///< d rho / dt of the pairs (continuity)
 
     unsigned int size() const
     {

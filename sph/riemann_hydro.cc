@@ -177,7 +177,10 @@ namespace sphfem::sph
       {
         if (parameters.reconstruction != Reconstruction::second_order)
           compute_moments(particles);
-        base::parallel_for(particles.n_real, [&](const unsigned int i) {
+        const bool own_stress = interface && interface->own_stress;
+        base::parallel_for(particles.size(), [&](const unsigned int i) {
+            if (i >= particles.n_real && (!own_stress || i < interface_begin))
+              return; // ghosts, and interface particles without a stress of their own
             Matrix<dim> inv;
             if (invert_moment(i, inv))
               rates.velocity_gradient[i] = rates.velocity_gradient[i] * inv;
@@ -213,6 +216,17 @@ namespace sphfem::sph
           {
             interface->force[k] = rates.force[interface_begin + k];
             interface->work[k]  = rates.work[interface_begin + k];
+          }
+        if (interface->own_stress)
+          {
+            interface->density_rate.assign(rates.density_rate.begin() + interface_begin,
+                                           rates.density_rate.begin() + interface_begin + interface->size());
+            if (any_strength)
+              interface->velocity_gradient.assign(rates.velocity_gradient.begin() + interface_begin,
+                                                  rates.velocity_gradient.begin() + interface_begin +
+                                                    interface->size());
+            else
+              interface->velocity_gradient.clear();
           }
         std::size_t n = 0;
         for (const auto &pair : pairs)
@@ -262,12 +276,15 @@ namespace sphfem::sph
   void RiemannHydro<dim>::compute_moments(const ParticleData<dim> &particles)
   {
     moment.resize(particles.size());
+    const bool own_stress = interface && interface->own_stress;
     base::parallel_for(particles.size(), [&](const unsigned int s) {
         Matrix<dim> m;
         for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
           {
             const std::size_t  k     = incidence[a] >> 1;
             const unsigned int other = (incidence[a] & 1) ? pairs[k].i : pairs[k].j;
+            if (own_stress && s >= interface_begin && other >= particles.n_real && other < interface_begin)
+              continue; // as compute_gradients()
             const Matrix<dim>  ee =
               dealii::outer_product(geometry[k].e, geometry[k].e) * (geometry[k].d * geometry[k].g);
             m += particles.volume[other] * ee;
@@ -304,14 +321,24 @@ namespace sphfem::sph
     // kernel-gradient moment M in the same pass.
     const auto &v = particles.velocity;
     const auto &p = particles.pressure;
+    // Interface particles with their own stress leave out their pairs with ghosts (which
+    // carry no force): their sums see the layer's particles and the real ones only.
+    const bool own_stress = interface && interface->own_stress;
     base::parallel_for(n, [&](const unsigned int s) {
         Vector<dim>      gp;
         Matrix<dim>      gv, m;
         DeviatorGradient gs;
+        const bool       skip_ghosts = own_stress && s >= interface_begin;
         for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
           {
             const std::size_t  k = incidence[a] >> 1;
             const unsigned int i = pairs[k].i, j = pairs[k].j;
+            if (skip_ghosts)
+              {
+                const unsigned int other = (incidence[a] & 1) ? i : j;
+                if (other >= particles.n_real && other < interface_begin)
+                  continue;
+              }
             const double       vo = particles.volume[(incidence[a] & 1) ? i : j];
             const Vector<dim>  gw = geometry[k].g * geometry[k].e; // grad_i W_ij = -grad_j W_ij
             // The moment M (as compute_moments() sums it).
@@ -341,6 +368,8 @@ namespace sphfem::sph
     // / 4: a particle with a half-empty support, on a plane free surface, has det M ~ 1/2 of
     // that), the identity elsewhere (failed particles, spray, corners of a few neighbours).
     const bool corrected = parameters.corrected_forces;
+    // Interface particles with a stress of their own keep B = I (sph/interface_particles.h).
+    const unsigned int corrected_end = interface && interface->own_stress ? interface_begin : n;
     if (corrected)
       correction.assign(n, Matrix<dim>(dealii::unit_symmetric_tensor<dim>()));
     else
@@ -350,7 +379,7 @@ namespace sphfem::sph
           return; // wall ghosts: mirrored below
         Matrix<dim> inv;
         const double trace = dealii::trace(moment[i]);
-        if (corrected && !particles.failed[i] && trace > 0.0 &&
+        if (corrected && i < corrected_end && !particles.failed[i] && trace > 0.0 &&
             dealii::determinant(moment[i]) > 0.25 * std::pow(trace / dim, dim))
           correction[i] = dealii::invert(moment[i]);
         if (invert_moment(i, inv))
@@ -410,6 +439,8 @@ namespace sphfem::sph
     const unsigned int n_real    = particles.n_real;
     const unsigned int interface_begin = this->interface_begin;
     const auto &       images          = ghosts.images();
+    // Pairs of two interface particles carry force when these keep a stress of their own.
+    const bool own_stress = interface && interface->own_stress;
 
     pair_force.resize(pairs.size());
     pair_power.resize(pairs.size());
@@ -418,9 +449,10 @@ namespace sphfem::sph
       pair_velocity.resize(pairs.size());
     base::parallel_for(pairs.size(), [&](const std::size_t k) {
         const unsigned int i = pairs[k].i, j = pairs[k].j;
-        // Only pairs with a real particle carry force (ghost-ghost, interface-interface and
-        // ghost-interface pairs do not).
-        if (i >= n_real && j >= n_real)
+        // Only pairs with a real particle carry force (ghost-ghost, ghost-interface and,
+        // unless the interface particles keep their own stress, interface-interface pairs do
+        // not).
+        if (i >= n_real && j >= n_real && !(own_stress && i >= interface_begin && j >= interface_begin))
           {
             pair_force[k]           = Vector<dim>();
             pair_power[k]           = 0.0;
@@ -596,12 +628,14 @@ namespace sphfem::sph
         // solver takes the force back: that solver receives exactly this power
         // (coupling/interface_layer.h), so the coupling does no work of its own, and the real
         // particle keeps the pair's whole dissipation (the interface particle has no internal
-        // energy to hold its half). With the image across a clamped face it is taken at the
-        // clamp's velocity, zero: a rigid clamp does no work.
+        // energy to hold its half) - unless the interface particles keep a stress (and an
+        // internal energy) of their own: then at v*, as between real particles. With the image
+        // across a clamped face it is taken at the clamp's velocity, zero: a rigid clamp does no
+        // work.
         const unsigned int other = std::max(i, j);
         pair_force[k]            = f;
         if (other >= interface_begin)
-          pair_power[k] = f * interface->work_velocity[other - interface_begin];
+          pair_power[k] = own_stress ? f * v_star : f * interface->work_velocity[other - interface_begin];
         else if (other >= n_real && images[other - n_real].clamped)
           pair_power[k] = 0.0;
         else
@@ -619,6 +653,7 @@ namespace sphfem::sph
     const auto &       rho    = particles.density;
     const auto &       vol    = particles.volume;
     const unsigned int n_real = particles.n_real;
+    const bool         own_stress = interface && interface->own_stress;
     // Every particle sums its pairs' fluxes in pair order (see build_incidence()): f on the
     // i side, -f on the j side, and for the real particles the continuity equation and
     // L_i = 2 sum_j V_j (v*_ij - v_i) (x) e g (its trace is the continuity equation's
@@ -627,7 +662,9 @@ namespace sphfem::sph
         Vector<dim> force;
         double      work = 0.0, density_rate = 0.0;
         Matrix<dim> l;
-        const bool  real = s < n_real;
+        // Real particles, and interface particles that keep their own stress, take the
+        // continuity and velocity-gradient sums.
+        const bool  real = s < n_real || (own_stress && s >= interface_begin);
         for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
           {
             const std::size_t k      = incidence[a] >> 1;
@@ -645,6 +682,14 @@ namespace sphfem::sph
             if (!real)
               continue;
             const unsigned int i = pairs[k].i, j = pairs[k].j;
+            if (s >= interface_begin)
+              {
+                // An interface particle with its own stress: not its pairs with ghosts (see
+                // compute_gradients()).
+                const unsigned int other = i_side ? j : i;
+                if (other >= n_real && other < interface_begin)
+                  continue;
+              }
             const Vector<dim> &e = geometry[k].e;
             const double       g = geometry[k].g;
             if (i_side)

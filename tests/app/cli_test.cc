@@ -248,6 +248,21 @@ TEST(CommandLine, BadFemInputIsOneLineWithExitStatus2)
                      "sph_axisymmetric", "Geometry", "axisymmetric geometry needs Dimension = 2");
 }
 
+// The hybrid's interface entries, on the oscillating plate's hybrid scene.
+TEST(CommandLine, BadHybridInputIsOneLineWithExitStatus2)
+{
+  std::ifstream     in(std::string(SPHFEM_SOURCE_DIR) + "/cases/oscillating_plate/hybrid.prm");
+  const std::string base((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(base.empty());
+  expect_input_error("set Force return          = layer", "set Force return          = face",
+                     "own_stress_at_face", "Hybrid/Interface stress",
+                     "sph needs 'Force return = layer' .*", base);
+  expect_input_error("set Interface stress      = sph", "set Interface stress      = spf",
+                     "interface_stress_typo", "Hybrid/Interface stress", "'spf' is not .*", base);
+  expect_input_error("set Interface layer       = 1", "set Interface layer       = 0.5",
+                     "thin_layer", "Hybrid/Interface layer", "must be >= 1 kernel support .*", base);
+}
+
 // The solid and r-z entries, on the paper's penetration scene.
 TEST(CommandLine, BadSolidInputIsOneLineWithExitStatus2)
 {

@@ -106,6 +106,14 @@ TEST(HybridRestart, FromAMidRunCheckpointEndsBitForBitIdentical)
                             "fem.pvd", "mesh.pvd"});
 }
 
+// The interface particles' own stress (and its rates) travels with the checkpoint: without it
+// the continued run would start the layer from the FE stress and end elsewhere.
+TEST(HybridRestart, WithOwnInterfaceStressEndsBitForBitIdentical)
+{
+  expect_restart_identical(hybrid_scene + " --set 'Hybrid/Force return=layer' --set 'Hybrid/Interface stress=sph'",
+                           "hybrid_own", {"gauges.csv", "history.csv"});
+}
+
 TEST(FemRestart, AnotherScenesCheckpointIsRefused)
 {
   const fs::path ref = fresh("refused_reference");

@@ -48,6 +48,24 @@ TEST(HybridPlaneWave, SteelIntoAluminium)
   EXPECT_LT(s.number("energy_error"), 1e-3);
 }
 
+// The same two passes with the interface particles keeping their own stress (forces returned
+// in the layer): the same targets.
+TEST(HybridPlaneWave, OwnInterfaceStress)
+{
+  const std::vector<std::string> own = {"Hybrid/Force return=layer", "Hybrid/Interface stress=sph"};
+  const auto s = run_case("plane_wave/hybrid.prm", own, "plane_wave_own");
+  EXPECT_LE(std::abs(s.number("reflection")), 0.01);
+  EXPECT_GE(std::abs(s.number("transmission")), 0.98);
+  EXPECT_LE(std::abs(s.number("transmission")), 1.01);
+  EXPECT_LT(s.number("momentum_error"), 1e-9);
+  EXPECT_LT(s.number("energy_error"), 1e-3);
+  const auto t = run_case("plane_wave/steel_aluminium.prm", own, "steel_aluminium_own");
+  EXPECT_NEAR(t.number("reflection"), -0.466, 0.02 * 0.466);
+  EXPECT_NEAR(t.number("transmission"), 0.534, 0.02 * 0.534);
+  EXPECT_LT(t.number("momentum_error"), 1e-9);
+  EXPECT_LT(t.number("energy_error"), 1e-3);
+}
+
 // The aluminium strip (not welded) driven at 500 m/s against the steel FE region (about
 // 6.1 GPa at the contact): no particle passes the interface particles' first row, the run stays
 // stable and conserves momentum.

@@ -32,7 +32,10 @@ namespace
     std::vector<double>                          weights;
     double                                       sigma_xx = 0.0;
 
-    explicit Strip(const double strain, const bool weighted = true)
+    /// `own_stress`: the interface particles keep their own stress; `own_weights`: the layer's
+    /// elements take InterfaceLayer::own_stress_weights() instead of stiffness_weights().
+    explicit Strip(const double strain, const bool weighted = true, const bool own_stress = false,
+                   const bool own_weights = false)
     {
       const double  face = 20 * spacing, height = 8 * spacing;
       fem::BodyMesh mesh;
@@ -42,7 +45,8 @@ namespace
       mesh.lower_faces  = {{fem::FaceType::free, fem::FaceType::fixed_y}};
       mesh.upper_faces  = {{fem::FaceType::free, fem::FaceType::fixed_y}};
       fem::SolverParameters parameters;
-      weights = coupling::InterfaceLayer::stiffness_weights(eta);
+      weights = own_weights ? coupling::InterfaceLayer::own_stress_weights(eta, 3) :
+                             coupling::InterfaceLayer::stiffness_weights(eta);
       if (weighted)
         parameters.stiffness_weight = [this, face](const Point<2> &x, unsigned int) {
           const unsigned int k = static_cast<unsigned int>(std::floor((face - x[0]) / spacing));
@@ -61,7 +65,10 @@ namespace
           sites.push_back({Point<2>(face - (row + 0.5) * spacing, (k + 0.5) * spacing),
                            spacing * spacing, eta * spacing, 0, 0,
                            Point<2>(face - (row + 0.5) * spacing, (k + 0.5) * spacing)});
-      layer = std::make_unique<coupling::InterfaceLayer>(*fem, sites);
+      layer = std::make_unique<coupling::InterfaceLayer>(
+        *fem, sites,
+        own_stress ? coupling::InterfaceLayer::StressSource::own :
+                     coupling::InterfaceLayer::StressSource::finite_element);
 
       // The SPH part in the same state: p = -K eps, S from the uniaxial strain.
       const double bulk = elastic.bulk_modulus(), mu = elastic.mu;
@@ -170,6 +177,62 @@ TEST(InterfaceLayer, UniformStrainIsAnEquilibrium)
           EXPECT_LT(worst_fe / unit, 0.02);
           EXPECT_LT(worst_sph / unit, 0.02);
         }
+      else
+        EXPECT_GT(worst_fe / unit, 0.1);
+    }
+}
+
+TEST(InterfaceLayer, OwnStressWeightsBalanceTheLayerEdge)
+{
+  // With their own stress the interface rows are part of the SPH body, which ends at the
+  // layer's edge: the weights rise from w_0 (what the missing pairs leave the first element row)
+  // to 1 beyond the layer, in steps of half the edge forces of the rows on either side.
+  for (const double e : {1.2, 1.5})
+    {
+      const unsigned int n_rows = static_cast<unsigned int>(std::floor(2.0 * e + 0.5));
+      const auto         w      = coupling::InterfaceLayer::own_stress_weights(e, n_rows);
+      ASSERT_EQ(w.size(), n_rows);
+      for (unsigned int k = 0; k < n_rows; ++k)
+        {
+          EXPECT_GE(w[k], 0.0) << e;
+          EXPECT_LT(w[k], 1.0) << e;
+          if (k > 0)
+            {
+              EXPECT_GT(w[k], w[k - 1]) << e;
+            }
+        }
+      // The last step to 1 is half the last row's edge force; the steps sum to 1.
+      EXPECT_GT(w.back(), 0.5) << e;
+    }
+  // eta = 1.5: the first row's support (3 spacings) ends inside the layer (3 rows): w_0 = 0.
+  EXPECT_NEAR(coupling::InterfaceLayer::own_stress_weights(1.5, 3)[0], 0.0, 1e-12);
+}
+
+TEST(InterfaceLayer, UniformStrainIsAnEquilibriumWithOwnStress)
+{
+  // The patch test with the interface particles' own stress (starting from the FE's) and the
+  // pairs between them carrying force: the FE nodes (with the weights of the SPH body's edge)
+  // and the SPH particles next to the interface balance to a small fraction of sigma_xx x
+  // spacing; with the fe weights instead the layer's stress is counted twice.
+  for (const bool own_weights : {true, false})
+    {
+      Strip        strip(1e-4, true, true, own_weights);
+      const double unit  = std::abs(strip.sigma_xx) * spacing;
+      const auto   nodes = strip.fem->internal_force();
+      const auto  &f     = strip.fem->point_forces();
+      double       worst_fe = 0.0, worst_sph = 0.0;
+      for (unsigned int r = 0; r < nodes.size(); ++r)
+        if (nodes[r].component == 0 && nodes[r].x[0] > 1.5 * spacing)
+          worst_fe = std::max(worst_fe, std::abs(f[r] - nodes[r].value));
+      for (unsigned int i = 0; i < strip.particles.n_real; ++i)
+        if (strip.particles.position[i][0] < 35e-3)
+          worst_sph = std::max(worst_sph, std::abs(strip.rates.force[i][0]));
+      std::cout << (own_weights ? "own-stress weights" : "fe weights") << ": FE residual "
+                << worst_fe / unit << ", SPH residual " << worst_sph / unit
+                << " of sigma_xx x spacing" << std::endl;
+      EXPECT_LT(worst_sph / unit, 0.02);
+      if (own_weights)
+        EXPECT_LT(worst_fe / unit, 0.02);
       else
         EXPECT_GT(worst_fe / unit, 0.1);
     }
