@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 using namespace sphfem;
@@ -104,6 +105,23 @@ namespace
       hydro->compute_rates(particles, rates);
       layer->apply_forces(*fem, 0.0);
     }
+
+    /// The largest x residuals of the patch test: of the FE nodes (internal force against the
+    /// returned point forces, away from the strip's far end) and of the SPH particles (away
+    /// from the SPH block's free end).
+    std::array<double, 2> residuals()
+    {
+      const auto   nodes    = fem->internal_force();
+      const auto  &f        = fem->point_forces();
+      double       worst_fe = 0.0, worst_sph = 0.0;
+      for (unsigned int r = 0; r < nodes.size(); ++r)
+        if (nodes[r].component == 0 && nodes[r].x[0] > 1.5 * spacing)
+          worst_fe = std::max(worst_fe, std::abs(f[r] - nodes[r].value));
+      for (unsigned int i = 0; i < particles.n_real; ++i)
+        if (particles.position[i][0] < 35e-3)
+          worst_sph = std::max(worst_sph, std::abs(rates.force[i][0]));
+      return {{worst_fe, worst_sph}};
+    }
   };
 } // namespace
 
@@ -159,17 +177,9 @@ TEST(InterfaceLayer, UniformStrainIsAnEquilibrium)
   // them the FE face unloads (the residual is of the order of the stress force itself).
   for (const bool weighted : {true, false})
     {
-      Strip        strip(1e-4, weighted);
-      const double unit  = std::abs(strip.sigma_xx) * spacing;
-      const auto   nodes = strip.fem->internal_force();
-      const auto  &f     = strip.fem->point_forces();
-      double       worst_fe = 0.0, worst_sph = 0.0;
-      for (unsigned int r = 0; r < nodes.size(); ++r)
-        if (nodes[r].component == 0 && nodes[r].x[0] > 1.5 * spacing)
-          worst_fe = std::max(worst_fe, std::abs(f[r] - nodes[r].value));
-      for (unsigned int i = 0; i < strip.particles.n_real; ++i)
-        if (strip.particles.position[i][0] < 35e-3) // away from the SPH block's free end
-          worst_sph = std::max(worst_sph, std::abs(strip.rates.force[i][0]));
+      Strip strip(1e-4, weighted);
+      const auto [worst_fe, worst_sph] = strip.residuals();
+      const double unit                = std::abs(strip.sigma_xx) * spacing;
       std::cout << (weighted ? "weighted" : "unweighted") << ": FE residual " << worst_fe / unit
                 << ", SPH residual " << worst_sph / unit << " of sigma_xx x spacing" << std::endl;
       if (weighted)
@@ -216,17 +226,9 @@ TEST(InterfaceLayer, UniformStrainIsAnEquilibriumWithOwnStress)
   // spacing; with the fe weights instead the layer's stress is counted twice.
   for (const bool own_weights : {true, false})
     {
-      Strip        strip(1e-4, true, true, own_weights);
-      const double unit  = std::abs(strip.sigma_xx) * spacing;
-      const auto   nodes = strip.fem->internal_force();
-      const auto  &f     = strip.fem->point_forces();
-      double       worst_fe = 0.0, worst_sph = 0.0;
-      for (unsigned int r = 0; r < nodes.size(); ++r)
-        if (nodes[r].component == 0 && nodes[r].x[0] > 1.5 * spacing)
-          worst_fe = std::max(worst_fe, std::abs(f[r] - nodes[r].value));
-      for (unsigned int i = 0; i < strip.particles.n_real; ++i)
-        if (strip.particles.position[i][0] < 35e-3)
-          worst_sph = std::max(worst_sph, std::abs(strip.rates.force[i][0]));
+      Strip strip(1e-4, true, true, own_weights);
+      const auto [worst_fe, worst_sph] = strip.residuals();
+      const double unit                = std::abs(strip.sigma_xx) * spacing;
       std::cout << (own_weights ? "own-stress weights" : "fe weights") << ": FE residual "
                 << worst_fe / unit << ", SPH residual " << worst_sph / unit
                 << " of sigma_xx x spacing" << std::endl;
