@@ -1,5 +1,5 @@
 /**
- * sphfem: Riemann-SPH (and, later, deal.II FEM and the hybrid) for high-velocity impact.
+ * sphfem: Riemann-SPH, deal.II FEM and their hybrid for high-velocity impact.
  *
  *   sphfem SCENE.prm [--output DIR] [--set "Subsection/entry=value"]... [--restart FILE]
  *                    [--threads N] [--help]
@@ -9,8 +9,7 @@
  * went unstable (diagnosis on stderr; the snapshots and checkpoints written so far are kept, no
  * summary.json), 130 / 143 stopped by SIGINT / SIGTERM after writing a checkpoint.
  */
-#include <app/scene_parameters.h>
-#include <app/sph_simulation.h>
+#include <app/run_scene.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
@@ -140,12 +139,6 @@ int main(int argc, char **argv)
         mpi.emplace(argc, argv, n_threads);
       if (!root)
         options.quiet = true;
-      if (!options.quiet)
-        std::cout << "sphfem: scene " << scene_file << " (" << scene.dimension << "D, "
-                  << scene.mode << ", "
-                  << (scene.mode == "fem" ? "Q" + std::to_string(scene.fem.degree) + " " + scene.geometry :
-                                            scene.scheme.describe())
-                  << ")" << std::endl;
       const base::Summary summary = app::run_scene(scene, options);
       if (!options.quiet)
         std::cout << summary.to_json();
@@ -156,12 +149,12 @@ int main(int argc, char **argv)
       std::cerr << e.what() << std::endl;
       return 2;
     }
-  catch (const app::InstabilityError &e)
+  catch (const run::InstabilityError &e)
     {
       std::cerr << "sphfem: " << e.what() << std::endl;
       return 3;
     }
-  catch (const app::InterruptedError &e)
+  catch (const run::InterruptedError &e)
     {
       std::cerr << "sphfem: " << e.what() << std::endl;
       return 128 + e.signal;

@@ -161,6 +161,12 @@ namespace sphfem::base
       }
   }
 
+  void SnapshotSeries::register_state(StateRegistry &registry, const std::string &name)
+  {
+    registry.add<std::vector<double>>(
+      name, [this]() { return times(); }, [this](const std::vector<double> &t) { resume(t); });
+  }
+
   std::string SnapshotSeries::write(const double t, const std::string &vtu_text)
   {
     std::ostringstream file;
@@ -168,14 +174,23 @@ namespace sphfem::base
     write_file_atomically(directory + "/" + file.str(), vtu_text);
     entries.emplace_back(t, file.str());
 
+    std::vector<CollectionEntry> collection;
+    for (const auto &[time, name] : entries)
+      collection.push_back({time, 0, name});
+    write_collection(directory + "/" + base_name + ".pvd", collection);
+    return file.str();
+  }
+
+  void write_collection(const std::string &path, const std::vector<CollectionEntry> &entries)
+  {
     std::ostringstream pvd;
     pvd << std::setprecision(12) << "<?xml version=\"1.0\"?>\n"
         << "<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
-    for (const auto &[time, name] : entries)
-      pvd << "  <DataSet timestep=\"" << time << "\" part=\"0\" file=\"" << name << "\"/>\n";
+    for (const auto &e : entries)
+      pvd << "  <DataSet timestep=\"" << e.time << "\" part=\"" << e.part << "\" file=\"" << e.file
+          << "\"/>\n";
     pvd << "</Collection>\n</VTKFile>\n";
-    write_file_atomically(directory + "/" + base_name + ".pvd", pvd.str());
-    return file.str();
+    write_file_atomically(path, pvd.str());
   }
 
   std::string git_revision()

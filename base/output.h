@@ -5,6 +5,8 @@
  * snapshots (`.vtu` files indexed by a `.pvd`), and helpers that write a file under a temporary
  * name and rename it, so that a crash never leaves a half-written result under the real name.
  */
+#include <base/state_registry.h>
+
 #include <map>
 #include <string>
 #include <utility>
@@ -43,6 +45,17 @@ namespace sphfem::base
   /// Writes a VTK unstructured grid of vertices (ASCII, ParaView-readable).
   std::string vtu_points(const std::vector<double> &xyz, const std::vector<PointField> &fields);
 
+  /// One data set of a ParaView collection: a file, its time and its part (several parts of one
+  /// time form one data set, e.g. the hybrid's particles and elements).
+  struct CollectionEntry
+  {
+    double       time;
+    unsigned int part;
+    std::string  file;
+  };
+  /// Writes the collection (.pvd) of `entries` to `path`, atomically.
+  void write_collection(const std::string &path, const std::vector<CollectionEntry> &entries);
+
   /// A time series of snapshots: each write_* appends a file and rewrites the `.pvd` index.
   class SnapshotSeries
   {
@@ -58,6 +71,8 @@ namespace sphfem::base
     std::vector<double> times() const;
     /// Continues a series whose files for `times` exist already (after a restart).
     void resume(const std::vector<double> &times);
+    /// Adds the series to a checkpoint as `name`: its times, resumed when read back.
+    void register_state(StateRegistry &registry, const std::string &name);
 
   private:
     std::string                                 directory, base_name;

@@ -11,10 +11,10 @@
 
 namespace sphfem::coupling
 {
-  InterfaceLayer::InterfaceLayer(const fem::ExplicitElastodynamics &fem,
-                                 const std::vector<Site> &          sites,
-                                 const StressSource                 source,
-                                 const bool                         axisymmetric)
+  InterfaceLayer::InterfaceLayer(const fem::PointCoupling &fem,
+                                 const std::vector<Site> & sites,
+                                 const StressSource        source,
+                                 const bool                axisymmetric)
     : axisymmetric(axisymmetric)
     , sites(sites)
   {
@@ -44,7 +44,7 @@ namespace sphfem::coupling
       }
   }
 
-  void InterfaceLayer::update(const fem::ExplicitElastodynamics &fem, const double dt)
+  void InterfaceLayer::update(const fem::PointCoupling &fem, const double dt)
   {
     for (unsigned int k = 0; k < points.size(); ++k)
       {
@@ -78,9 +78,9 @@ namespace sphfem::coupling
       }
   }
 
-  void InterfaceLayer::own_stress_rates(const fem::ExplicitElastodynamics &fem,
-                                        std::vector<double> &              pressure_rate,
-                                        std::vector<materials::Deviator> & deviator_rate) const
+  void InterfaceLayer::own_stress_rates(const fem::PointCoupling &        fem,
+                                        std::vector<double> &             pressure_rate,
+                                        std::vector<materials::Deviator> &deviator_rate) const
   {
     const bool strength = layer.velocity_gradient.size() == sites.size();
     pressure_rate.assign(sites.size(), 0.0);
@@ -141,7 +141,7 @@ namespace sphfem::coupling
       }
   }
 
-  void InterfaceLayer::apply_forces(fem::ExplicitElastodynamics &fem, const double dt)
+  void InterfaceLayer::apply_forces(fem::PointCoupling &fem, const double dt)
   {
     if (layer.own_stress)
       {

@@ -80,7 +80,7 @@
  *    SPH's own Riemann dissipation; energy error 2e-6), a plane pulse in steel reflects 0.48 %
  *    (58 per width; 'fe' with layer: -2.5 %), steel into aluminium R = -0.4626, T = 0.5265.
  */
-#include <fem/elastodynamics.h>
+#include <fem/point_coupling.h>
 #include <sph/interface_particles.h>
 
 #include <array>
@@ -113,7 +113,7 @@ namespace sphfem::coupling
 
     /// Locates every site in the mesh (std::runtime_error naming a site outside it). In r-z
     /// (`axisymmetric`) x[0] is the radius (the hoop strain rate of an own stress).
-    InterfaceLayer(const fem::ExplicitElastodynamics &fem, const std::vector<Site> &sites,
+    InterfaceLayer(const fem::PointCoupling &fem, const std::vector<Site> &sites,
                    StressSource source = StressSource::finite_element, bool axisymmetric = false);
 
     /// The particles the SPH package sees (hand them to sph::RiemannHydro::set_interface()).
@@ -129,7 +129,7 @@ namespace sphfem::coupling
     /// Gather: the interface particles' state from the FE solution at t_{n+1} (call after the
     /// FE step, before the SPH step). An own stress is predicted to t_{n+1} with the rates of
     /// t_n, `dt` the step (as the SPH integrator predicts a real particle's for the evaluation).
-    void update(const fem::ExplicitElastodynamics &fem, double dt = 0.0);
+    void update(const fem::PointCoupling &fem, double dt = 0.0);
 
     /**
      * Scatter: the forces the last SPH evaluation left on the interface particles become the
@@ -138,7 +138,7 @@ namespace sphfem::coupling
      * is integrated with the trapezoidal rule, as the kick-drift-kick integrator applies the
      * rates.
      */
-    void apply_forces(fem::ExplicitElastodynamics &fem, double dt);
+    void apply_forces(fem::PointCoupling &fem, double dt);
 
     /**
      * The stiffness fractions w_k of the FE element rows k = 0, 1, ... (by depth below the SPH
@@ -182,7 +182,7 @@ namespace sphfem::coupling
   private:
     /// The rates of an own stress from the last evaluation's velocity gradients and
     /// continuity rates, at the stress the evaluation saw.
-    void own_stress_rates(const fem::ExplicitElastodynamics &fem, std::vector<double> &pressure_rate,
+    void own_stress_rates(const fem::PointCoupling &fem, std::vector<double> &pressure_rate,
                           std::vector<materials::Deviator> &deviator_rate) const;
 
     /// An own stress at t_n and its rates there.
@@ -190,7 +190,7 @@ namespace sphfem::coupling
     std::vector<materials::Deviator>                          own_deviator, own_deviator_rate;
     bool                                                      axisymmetric = false;
     std::vector<Site>                                         sites;
-    std::vector<fem::ExplicitElastodynamics::PointInterpolation> points, force_points;
+    std::vector<fem::PointInterpolation> points, force_points;
     sph::InterfaceParticles<2>                                layer;
     double                                                    heat = 0.0, previous_heat_rate = 0.0;
   };

@@ -161,8 +161,7 @@ namespace sphfem::fem
       setup_boundaries();
       MultithreadInfo::set_thread_limit(threads);
     }
-    local_sums.assign(5 + n_bodies + 10, 0.0);
-    global_sums = local_sums;
+    layout_sums();
   }
 
   ExplicitElastodynamics::~ExplicitElastodynamics()
@@ -549,14 +548,28 @@ namespace sphfem::fem
     });
   }
 
-  void ExplicitElastodynamics::step(const double dt)
+  void ExplicitElastodynamics::layout_sums()
   {
-    const bool   first = step_count == 0;
-    const double t     = current_time;
-    double *     u     = displacement.begin();
-    double *     v     = velocity.begin();
+    sums.clear();
+    slots.kinetic        = sums.add("kinetic energy at t_n (x 2)");
+    slots.strain         = sums.add("strain energy u.Ku (x 2)");
+    slots.external_power = sums.add("power of the tractions");
+    slots.damping_power  = sums.add("power of the mass damping");
+    slots.contact_loss   = sums.add("work of the rigid walls in this step");
+    slots.wall_force     = sums.add("rigid-wall force per body", n_bodies);
+    slots.probes         = sums.add("probe u_x, u_y, v_x, v_y", 4 * probes.size());
+    slots.momentum       = sums.add("momentum at t_n", 2);
+    slots.momentum_scale = sums.add("sum of m |v| per component");
+    slots.external_force = sums.add("traction force", 2);
+    slots.reaction       = sums.add("force of the constraints and walls", 2);
+    slots.coupling_power = sums.add("power of the point forces");
+    slots.coupling_force = sums.add("point force", 2);
+  }
 
+  void ExplicitElastodynamics::compute_forces(const double t)
+  {
     // Internal force K u^n (the external force cleared in the same pass over the rows).
+    const double *u = displacement.begin();
     displacement.update_ghost_values();
     base::for_each_block(n_owned, 2048, [&](const std::size_t begin, const std::size_t end) {
       multiply_rows(row_start.data(), column.data(), value.data(), begin, end, u,
@@ -575,25 +588,30 @@ namespace sphfem::fem
             external_force[traction_rows[k]] +=
               p.weight * traction_shape[k] * traction_value[traction_component[k]];
         }
+  }
 
-    // v^{n+1/2} = v^{n-1/2} + h a^n with h = (dt_{n-1} + dt_n) / 2, the kick of the leapfrog
-    // with variable steps (the first step is a half step from v^0: dt_{-1} = 0).
+  void ExplicitElastodynamics::kick(const double h)
+  {
+    // v^{n+1/2} = v^{n-1/2} + h a^n, with damping; the coupling forces (a point-force scatter,
+    // e.g. SPH on interface particles) act with the tractions.
     const double alpha = parameters.mass_damping;
-    const double h     = 0.5 * (last_dt + dt);
     const double keep = (1.0 - 0.5 * alpha * h) / (1.0 + 0.5 * alpha * h), gain = h / (1.0 + 0.5 * alpha * h);
-    // The coupling forces (a point-force scatter, e.g. SPH on interface particles) act with
-    // the tractions.
+    double *     v    = velocity.begin();
     base::parallel_for(n_owned, [&](const unsigned int r) {
         external_force[r] += point_force[r];
         previous_velocity[r] = v[r];
         v[r] = keep * v[r] + gain * (external_force[r] - stiffness_times_u[r]) * inverse_mass[r];
       }, 4096);
-    std::fill(local_sums.begin(), local_sums.end(), 0.0);
-    const unsigned int extra = 5 + n_bodies + 4 * probes.size();
+  }
+
+  void ExplicitElastodynamics::enforce_constraints(const double dt, const double h, const bool first)
+  {
+    const double *u = displacement.begin();
+    double *      v = velocity.begin();
     // Constraint reactions: the impulse that keeps constrained components at rest.
     for (const unsigned int r : constrained)
       {
-        local_sums[extra + 5 + component[r]] -= mass[r] * v[r] / h;
+        sums.local(slots.reaction, component[r]) -= mass[r] * v[r] / h;
         v[r] = previous_velocity[r] = 0.0;
       }
 
@@ -610,25 +628,29 @@ namespace sphfem::fem
             const double impulse = m * (v_stop - v[w.local]);
             const double vn      = first ? previous_velocity[w.local] :
                                            0.5 * (previous_velocity[w.local] + v_stop);
-            local_sums[4] -= impulse * vn;
-            local_sums[5 + w.body] += -w.side * impulse / dt;
-            local_sums[extra + 5 + component[w.local]] += impulse / h;
+            sums.local(slots.contact_loss) -= impulse * vn;
+            sums.local(slots.wall_force, w.body) += -w.side * impulse / dt;
+            sums.local(slots.reaction, component[w.local]) += impulse / h;
             v[w.local] = v_stop;
           }
       }
+  }
 
+  void ExplicitElastodynamics::drift_and_sum(const double dt, const double h)
+  {
+    double *     u = displacement.begin();
+    const double *v = velocity.begin();
     // Energies and momentum at t_n with v^n = v^{n-1/2} + (dt_{n-1} / 2) a^n (v^0 on the first
     // step; the mean of the two half-step velocities for constant steps).
     const double weight = last_dt / (2.0 * h);
     // The gauges (probes) at t_n, before u moves on.
-    const unsigned int base = 5 + n_bodies;
     for (unsigned int k = 0; k < probes.size(); ++k)
       if (probes[k].owned)
         for (unsigned int d = 0; d < 2; ++d)
           {
             const unsigned int r = probes[k].local[d];
-            local_sums[base + 4 * k + d] = u[r];
-            local_sums[base + 4 * k + 2 + d] =
+            sums.local(slots.probes, 4 * k + d) = u[r];
+            sums.local(slots.probes, 4 * k + 2 + d) =
               previous_velocity[r] + weight * (v[r] - previous_velocity[r]);
           }
     // The sums as a blocked reduction (the same for any number of threads), and in the same
@@ -638,7 +660,7 @@ namespace sphfem::fem
       double kinetic = 0, strain = 0, power = 0, coupling_power = 0, momentum_scale = 0;
       double momentum[2]{}, external[2]{}, coupling[2]{};
     };
-    const Sums sums = base::blocked_reduce(
+    const Sums s = base::blocked_reduce(
       n_owned, 4096, Sums(),
       [&](const std::size_t begin, const std::size_t end, Sums &b) {
         for (std::size_t r = begin; r < end; ++r)
@@ -670,54 +692,72 @@ namespace sphfem::fem
       });
     for (unsigned int d = 0; d < 2; ++d)
       {
-        local_sums[extra + d] += sums.momentum[d];
-        local_sums[extra + 3 + d] += sums.external[d];
-        local_sums[extra + 8 + d] += sums.coupling[d];
+        sums.local(slots.momentum, d) += s.momentum[d];
+        sums.local(slots.external_force, d) += s.external[d];
+        sums.local(slots.coupling_force, d) += s.coupling[d];
       }
-    local_sums[extra + 2] += sums.momentum_scale;
-    local_sums[extra + 7] += sums.coupling_power;
-    local_sums[0] = 0.5 * sums.kinetic;
-    local_sums[1] = 0.5 * sums.strain;
-    local_sums[2] = sums.power;
-    local_sums[3] = alpha * sums.kinetic;
-    MPI_Allreduce(local_sums.data(), global_sums.data(), local_sums.size(), MPI_DOUBLE, MPI_SUM,
-                  communicator);
-    {
-      // Impulses up to t_n, trapezoidal over [t_{n-1}, t_n] as the leapfrog applies them.
-      const Vector2 f_ext({global_sums[extra + 3], global_sums[extra + 4]});
-      const Vector2 f_reaction({global_sums[extra + 5], global_sums[extra + 6]});
-      momenta.momentum = Vector2({global_sums[extra], global_sums[extra + 1]});
-      momenta.scale    = global_sums[extra + 2];
-      if (first)
-        momenta.initial = momenta.momentum;
-      momenta.external += 0.5 * last_dt * (previous_external_force + f_ext);
-      momenta.reactions += 0.5 * last_dt * (previous_reaction + f_reaction);
-      const Vector2 f_coupling({global_sums[extra + 8], global_sums[extra + 9]});
-      momenta.coupling += 0.5 * last_dt * (previous_coupling_force + f_coupling);
-      previous_coupling_force = f_coupling;
-      previous_external_force = f_ext;
-      previous_reaction       = f_reaction;
-    }
-    last_kick = h;
+    sums.local(slots.momentum_scale) += s.momentum_scale;
+    sums.local(slots.coupling_power) += s.coupling_power;
+    sums.local(slots.kinetic)        = 0.5 * s.kinetic;
+    sums.local(slots.strain)         = 0.5 * s.strain;
+    sums.local(slots.external_power) = s.power;
+    sums.local(slots.damping_power)  = parameters.mass_damping * s.kinetic;
+    sums.sum(communicator);
+  }
 
+  void ExplicitElastodynamics::update_accounts(const bool first)
+  {
+    auto vector = [&](const base::SumReduction::Slot &slot) {
+      return Vector2({sums.global(slot, 0), sums.global(slot, 1)});
+    };
+    // Impulses up to t_n, trapezoidal over [t_{n-1}, t_n] as the leapfrog applies them.
+    const Vector2 f_ext = vector(slots.external_force), f_reaction = vector(slots.reaction);
+    const Vector2 f_coupling = vector(slots.coupling_force);
+    momenta.momentum = vector(slots.momentum);
+    momenta.scale    = sums.global(slots.momentum_scale);
+    if (first)
+      momenta.initial = momenta.momentum;
+    momenta.external += 0.5 * last_dt * (previous_external_force + f_ext);
+    momenta.reactions += 0.5 * last_dt * (previous_reaction + f_reaction);
+    momenta.coupling += 0.5 * last_dt * (previous_coupling_force + f_coupling);
+    previous_coupling_force = f_coupling;
+    previous_external_force = f_ext;
+    previous_reaction       = f_reaction;
 
-    energies.kinetic = global_sums[0];
-    energies.strain  = global_sums[1];
+    const double external_power = sums.global(slots.external_power);
+    const double damping_power  = sums.global(slots.damping_power);
+    const double coupling_power = sums.global(slots.coupling_power);
+    energies.kinetic = sums.global(slots.kinetic);
+    energies.strain  = sums.global(slots.strain);
     if (first)
       energies.initial_total = energies.kinetic + energies.strain;
     else
       {
         // Trapezoidal sums of the external and damping power over [t_{n-1}, t_n].
-        energies.external_work += 0.5 * last_dt * (previous_external_power + global_sums[2]);
-        energies.damping_loss += 0.5 * last_dt * (previous_damping_power + global_sums[3]);
-        energies.coupling_work +=
-          0.5 * last_dt * (previous_coupling_power + global_sums[5 + n_bodies + 4 * probes.size() + 7]);
+        energies.external_work += 0.5 * last_dt * (previous_external_power + external_power);
+        energies.damping_loss += 0.5 * last_dt * (previous_damping_power + damping_power);
+        energies.coupling_work += 0.5 * last_dt * (previous_coupling_power + coupling_power);
       }
-    energies.contact_loss += global_sums[4];
-    previous_external_power = global_sums[2];
-    previous_damping_power  = global_sums[3];
-    previous_coupling_power = global_sums[5 + n_bodies + 4 * probes.size() + 7];
-    last_dt                 = dt;
+    energies.contact_loss += sums.global(slots.contact_loss);
+    previous_external_power = external_power;
+    previous_damping_power  = damping_power;
+    previous_coupling_power = coupling_power;
+  }
+
+  void ExplicitElastodynamics::step(const double dt)
+  {
+    const bool first = step_count == 0;
+    // The kick of the leapfrog with variable steps, h = (dt_{n-1} + dt_n) / 2 (the first step
+    // is a half step from v^0: dt_{-1} = 0).
+    const double h = 0.5 * (last_dt + dt);
+    compute_forces(current_time);
+    kick(h);
+    sums.zero();
+    enforce_constraints(dt, h, first);
+    drift_and_sum(dt, h);
+    update_accounts(first);
+    last_kick = h;
+    last_dt   = dt;
     current_time += dt;
     ++step_count;
   }
@@ -845,26 +885,23 @@ namespace sphfem::fem
     MPI_Allreduce(MPI_IN_PLACE, xy, 2, MPI_DOUBLE, MPI_SUM, communicator);
     p.x = Point<2>(xy[0], xy[1]);
     probes.push_back(p);
-    local_sums.resize(5 + n_bodies + 4 * probes.size() + 10, 0.0);
-    global_sums.resize(local_sums.size(), 0.0);
+    layout_sums();
     return probes.size() - 1;
   }
 
   ExplicitElastodynamics::Vector2 ExplicitElastodynamics::probe_displacement(const unsigned int k) const
   {
-    const unsigned int base = 5 + n_bodies + 4 * k;
-    Vector2            u;
-    u[0] = global_sums[base];
-    u[1] = global_sums[base + 1];
+    Vector2 u;
+    u[0] = sums.global(slots.probes, 4 * k);
+    u[1] = sums.global(slots.probes, 4 * k + 1);
     return u;
   }
 
   ExplicitElastodynamics::Vector2 ExplicitElastodynamics::probe_velocity(const unsigned int k) const
   {
-    const unsigned int base = 5 + n_bodies + 4 * k;
-    Vector2            v;
-    v[0] = global_sums[base + 2];
-    v[1] = global_sums[base + 3];
+    Vector2 v;
+    v[0] = sums.global(slots.probes, 4 * k + 2);
+    v[1] = sums.global(slots.probes, 4 * k + 3);
     return v;
   }
 
@@ -875,7 +912,8 @@ namespace sphfem::fem
 
   double ExplicitElastodynamics::wall_force(const unsigned int body) const
   {
-    return global_sums.at(5 + body);
+    AssertThrow(body < n_bodies, ExcIndexRange(body, 0, n_bodies));
+    return sums.global(slots.wall_force, body);
   }
 
   types::global_dof_index ExplicitElastodynamics::n_dofs() const

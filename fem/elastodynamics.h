@@ -24,7 +24,10 @@
  *   integrated on its faces every step.
  * - Optional mass-proportional damping alpha (dynamic relaxation to a static state).
  */
+#include <base/sum_reduction.h>
+#include <base/time_step.h>
 #include <fem/mesh.h>
+#include <fem/point_coupling.h>
 #include <materials/elastic.h>
 
 #include <deal.II/base/function.h>
@@ -49,12 +52,6 @@ namespace sphfem::fem
     axisymmetric
   };
 
-  struct Material
-  {
-    double                   density = 1.0;
-    materials::LinearElastic elastic;
-  };
-
   struct SolverParameters
   {
     Geometry     geometry     = Geometry::plane_strain;
@@ -66,11 +63,7 @@ namespace sphfem::fem
     std::function<double(const dealii::Point<2> &, unsigned int)> stiffness_weight;
   };
 
-  struct TimeStep
-  {
-    double      dt;
-    std::string reason;
-  };
+  using TimeStep = base::TimeStep;
 
   /// Running energy account (J, or J per radian in r-z), summed over all ranks.
   struct EnergyAccount
@@ -90,7 +83,7 @@ namespace sphfem::fem
     }
   };
 
-  class ExplicitElastodynamics
+  class ExplicitElastodynamics : public PointCoupling
   {
   public:
     using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
@@ -102,7 +95,7 @@ namespace sphfem::fem
                            const std::vector<BodyMesh> &bodies,
                            const std::vector<Material> &materials,
                            const SolverParameters &     parameters);
-    ~ExplicitElastodynamics();
+    ~ExplicitElastodynamics() override;
 
     /// The traction (a 2-component function of x, y and time t, in Pa) on body b's faces of
     /// type traction.
@@ -130,39 +123,19 @@ namespace sphfem::fem
     /// r-z; per metre of thickness in plane strain), positive when the wall pushes.
     double wall_force(unsigned int body) const;
 
-    /**
-     * Point interpolation for couplings and gauges: the local DoFs whose shape functions are
-     * nonzero at a reference point X (one cell that contains it), their components, values
-     * N_a(X) and gradients. Gathers (displacement, velocity, strain at X) and the scatter of a
-     * point force (F_a = N_a(X) f) use the same entries, so the scatter is the exact transpose
-     * of the gather. Serial meshes only (one MPI rank holds every cell).
-     */
-    struct PointInterpolation
-    {
-      dealii::Point<2>           x;
-      unsigned int               body = 0;
-      std::vector<unsigned int>  dofs; ///< local (owned) indices
-      std::vector<unsigned char> components;
-      std::vector<double>        values;
-      std::vector<Vector2>       gradients;
-    };
-    /// The interpolation at X; throws std::runtime_error if no cell of this rank holds X.
-    PointInterpolation interpolation_at(const dealii::Point<2> &x) const;
-    /// u(X) at the present time t_{n+1} (after the last step).
-    Vector2 displacement_at(const PointInterpolation &point) const;
-    /// v(X) predicted to t_{n+1}: v^{n+1/2} + (dt_n / 2) a^n with a^n from the last kick (what
-    /// the SPH integrator predicts for its own particles).
-    Vector2 predicted_velocity_at(const PointInterpolation &point) const;
-    /// Strain (xx, yy, gamma_xy, zz) at X from u^{n+1}.
-    materials::PlaneComponents strain_at(const PointInterpolation &point) const;
-    const Material &material_of(const PointInterpolation &point) const
+    /// The coupling's view of the solution (fem/point_coupling.h); serial meshes only (one
+    /// MPI rank holds every cell).
+    using PointInterpolation = fem::PointInterpolation;
+    PointInterpolation interpolation_at(const dealii::Point<2> &x) const override;
+    Vector2            displacement_at(const PointInterpolation &point) const override;
+    Vector2            predicted_velocity_at(const PointInterpolation &point) const override;
+    materials::PlaneComponents strain_at(const PointInterpolation &point) const override;
+    const Material &           material_of(const PointInterpolation &point) const override
     {
       return materials[point.body];
     }
-    /// Adds f to the coupling force F_a += N_a(X) f, applied with the next step (with f_ext).
-    void add_point_force(const PointInterpolation &point, const Vector2 &f);
-    /// Zeroes the coupling force.
-    void clear_point_forces();
+    void add_point_force(const PointInterpolation &point, const Vector2 &f) override;
+    void clear_point_forces() override;
     /// The coupling force at this rank's DoFs (the order of internal_force()).
     const std::vector<double> &point_forces() const
     {
@@ -273,6 +246,16 @@ namespace sphfem::fem
     void assemble();
     void setup_boundaries();
     void apply_stiffness(const double *u_local, double *result) const;
+    /// The slots of the per-step sums (again when a probe is added).
+    void layout_sums();
+    // The parts of step(): K u^n and f_ext(t_n); the kick to v^{n+1/2} (h the kick's length);
+    // the constraints' and rigid walls' impulses; the sums at t_n with the drift to u^{n+1};
+    // the energy and momentum accounts from the summed values.
+    void compute_forces(double t);
+    void kick(double h);
+    void enforce_constraints(double dt, double h, bool first);
+    void drift_and_sum(double dt, double h);
+    void update_accounts(bool first);
 
     MPI_Comm                                  communicator;
     SolverParameters                          parameters;
@@ -333,9 +316,14 @@ namespace sphfem::fem
     MomentumAccount     momenta;
     Vector2             previous_external_force, previous_reaction, previous_coupling_force;
 
-    // Per-step diagnostics, reduced in one MPI call: kinetic, strain, external power, damping
-    // power, contact loss, wall force per body, probe u and v.
-    std::vector<double> local_sums, global_sums;
+    // Per-step diagnostics, summed over the ranks in one MPI call (layout_sums()).
+    base::SumReduction sums;
+    struct Slots
+    {
+      base::SumReduction::Slot kinetic, strain, external_power, damping_power, contact_loss,
+        wall_force, probes, momentum, momentum_scale, external_force, reaction, coupling_power,
+        coupling_force;
+    } slots;
     EnergyAccount       energies;
     double              previous_external_power = 0.0, previous_damping_power = 0.0;
     double              previous_coupling_power = 0.0;

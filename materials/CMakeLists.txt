@@ -1,2 +1,2 @@
-add_library(sphfem_materials eos.cc)
-target_link_libraries(sphfem_materials PUBLIC sphfem_dealii)
+add_library(sphfem_materials eos.cc parameters.cc)
+target_link_libraries(sphfem_materials PUBLIC sphfem_base)

@@ -50,6 +50,7 @@
  * with sigma_1 the largest principal stress, so that particles under tension repel at short
  * range instead of clumping.
  */
+#include <base/time_step.h>
 #include <materials/eos.h>
 #include <sph/boundaries.h>
 #include <sph/interface_particles.h>
@@ -118,12 +119,7 @@ namespace sphfem::sph
     Vector<dim> axis_force;
   };
 
-  /// A proposed time step and the reason that set it (for the log).
-  struct TimeStep
-  {
-    double      dt;
-    std::string reason;
-  };
+  using TimeStep = base::TimeStep;
 
   template <int dim>
   class RiemannHydro

@@ -2,7 +2,7 @@
 // Test helper: runs a shipped scene (cases/SCENE) in-process, with `overrides` and without
 // snapshots, into TempDir()/PREFIX TAG, and returns its summary.
 #include <app/scene_parameters.h>
-#include <app/sph_simulation.h>
+#include <app/run_scene.h>
 
 #include <gtest/gtest.h>
 

@@ -23,11 +23,9 @@ namespace sphfem::testing_support
     std::string output; ///< stdout and stderr
   };
 
-  /// `environment` goes before the command (e.g. "VAR=1").
-  inline Result run_sphfem(const std::string &arguments, const std::string &environment = "")
+  /// Runs a shell command line; returns its exit status and what it printed on stdout.
+  inline Result run_command(const std::string &command)
   {
-    const std::string command =
-      environment + " " + std::string(SPHFEM_BINARY) + " " + arguments + " 2>&1";
     Result r{-1, ""};
     FILE * pipe = popen(command.c_str(), "r");
     char   buffer[4096];
@@ -36,6 +34,12 @@ namespace sphfem::testing_support
     const int raw = pipe ? pclose(pipe) : -1;
     r.status      = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
     return r;
+  }
+
+  /// `environment` goes before the command (e.g. "VAR=1").
+  inline Result run_sphfem(const std::string &arguments, const std::string &environment = "")
+  {
+    return run_command(environment + " " + std::string(SPHFEM_BINARY) + " " + arguments + " 2>&1");
   }
 
   /// Runs the binary with `arguments`, output to `log`, and sends it SIGTERM after `seconds`;

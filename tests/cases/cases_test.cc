@@ -1,7 +1,7 @@
 // Regression runs of the shipped verification scenes (label: regression).
 #include <tests/run_case.h>
 #include <app/scene_parameters.h>
-#include <app/sph_simulation.h>
+#include <app/run_scene.h>
 
 #include <gtest/gtest.h>
 

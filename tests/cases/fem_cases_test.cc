@@ -2,7 +2,7 @@
 // analytic references of DESIGN.md section 8, with the tolerances of issue 4.
 #include <tests/run_case.h>
 #include <app/scene_parameters.h>
-#include <app/sph_simulation.h>
+#include <app/run_scene.h>
 
 #include <gtest/gtest.h>
 

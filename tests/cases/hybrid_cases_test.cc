@@ -4,7 +4,7 @@
 // conservation, and particles driven hard against the interface (label: regression).
 #include <tests/run_case.h>
 #include <app/scene_parameters.h>
-#include <app/sph_simulation.h>
+#include <app/run_scene.h>
 
 #include <gtest/gtest.h>
 

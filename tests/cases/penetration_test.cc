@@ -5,7 +5,7 @@
 // the hard cases), no particle at r < 0, a mushroomed head and a raised lip without strength,
 // perforation at 720 m/s, none at 300 m/s with strength, and the pictures written.
 #include <app/scene_parameters.h>
-#include <app/sph_simulation.h>
+#include <app/run_scene.h>
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,6 @@
 // the gather reproduces a linear FE field at the interface particles, the scatter is its
 // transpose (momentum and power), and the coupled system passes the patch test: a uniform strain
 // across the interface is an equilibrium of both the SPH particles and the FE nodes.
-#include <app/scene_parameters.h>
 #include <coupling/interface_layer.h>
 #include <fem/elastodynamics.h>
 #include <materials/eos.h>

@@ -1,0 +1,150 @@
+#include <base/patterns.h>
+#include <fem/parameters.h>
+
+#include <fstream>
+
+namespace sphfem::fem
+{
+  using namespace base::patterns;
+
+  void FemEntries::declare(base::ParameterRegistry &r)
+  {
+    r.add("Degree", degree, "Polynomial degree of the vector Lagrange elements: 1 (Q1) or 2 (Q2).",
+          Integer(1, 2));
+    r.add("CFL number", cfl,
+          "C in dt = C min(h_cell / degree) / c_L, c_L = sqrt((lambda + 2G) / rho) (-), in (0, 1].",
+          any_double);
+    r.add("Mass damping", mass_damping,
+          "alpha (1/s) of a damping force -alpha m v on every node, >= 0: 0 for dynamics; about "
+          "twice the lowest angular frequency relaxes to the static state (dynamic relaxation).",
+          non_negative);
+  }
+
+  void Parameters::declare(base::ParameterRegistry &r, const scene::Scene &scene)
+  {
+    r.enter_subsection("FEM");
+    fem.declare(r);
+    r.leave_subsection();
+    bodies.assign(scene.bodies.size(), BodyMeshEntries());
+  }
+
+  void Parameters::declare_body(base::ParameterRegistry &r, const unsigned int body)
+  {
+    auto &b = bodies[body];
+    r.add("Mesh file", b.mesh_file,
+          "mesh: Gmsh .msh file (relative to the scene file's folder); physical surfaces become "
+          "the body, physical lines boundary tags.",
+          any_text);
+    r.add("Mesh boundaries", b.mesh_boundaries,
+          "mesh: conditions of the Gmsh boundary tags, 'TAG: CONDITION, ...' with CONDITION "
+          "free|fixed|fixed-x|fixed-y|traction; tags not named are free.",
+          any_text);
+    r.add("Grading", b.grading,
+          "FEM box: ratio of neighbouring element sizes per direction (-), >= 1: 1 is uniform; "
+          "above 1 the elements grow from 'Spacing' at the 'Fine end'.",
+          coordinates);
+    r.add("Fine end", b.fine_end,
+          "FEM box: per direction, the face where the graded elements are finest: lower|upper.",
+          List(Selection("lower|upper"), 1, 3, ","));
+  }
+
+  void Parameters::complete(const scene::Scene &scene, const base::SceneFile &file)
+  {
+    for (unsigned int k = 0; k < bodies.size(); ++k)
+      {
+        auto fill = [&](const std::string &entry, auto &v) {
+          if (!file.is_set(scene.bodies[k].path(entry)) && v.size() == 1)
+            v.resize(scene.dimension, v[0]);
+        };
+        fill("Grading", bodies[k].grading);
+        fill("Fine end", bodies[k].fine_end);
+      }
+  }
+
+  void Parameters::check_settings(const scene::Scene &scene, const base::SceneFile &file) const
+  {
+    if (scene.mode == "sph")
+      return;
+    if (scene.dimension != 2)
+      file.fail("Dimension", "Mode = " + scene.mode + " is two-dimensional (plane strain or axisymmetric)");
+    if (!(fem.cfl > 0.0))
+      file.fail("FEM/CFL number", "must be > 0 (got " + std::to_string(fem.cfl) + ")");
+    if (fem.cfl > 1.0)
+      file.fail("FEM/CFL number", "must be <= 1 (got " + std::to_string(fem.cfl) + ")");
+    if (scene.mode == "fem")
+      for (const auto &m : scene.materials)
+        if (m.strength != "none")
+          file.fail("Materials/" + m.name + "/Strength",
+                    "FEM materials are linear-elastic; strength is for SPH");
+  }
+
+  void Parameters::check_bodies(const scene::Scene &scene, const base::SceneFile &file) const
+  {
+    if (scene.mode != "fem")
+      return;
+    for (unsigned int k = 0; k < scene.bodies.size(); ++k)
+      {
+        const auto &b    = scene.bodies[k];
+        const auto &mesh = bodies[k];
+        const auto &m    = scene.material_of(b);
+        if (b.fixed)
+          file.fail(b.path("Fixed"), "FEM bodies are clamped with fixed faces, not 'Fixed'");
+        if (m.equation_of_state != "linear-elastic")
+          file.fail(b.path("Material"), "Mode = fem needs a linear-elastic material ('" + m.name +
+                                          "' is " + m.equation_of_state + ")");
+        if (b.shape == "ball")
+          file.fail(b.path("Shape"), "Mode = fem meshes box or mesh bodies, not balls");
+        if (b.shape == "mesh")
+          {
+            if (mesh.mesh_file.empty())
+              file.fail(b.path("Mesh file"), "a mesh body needs a Gmsh file");
+            const std::string path = mesh.mesh_file[0] == '/' ?
+                                       mesh.mesh_file :
+                                       scene.scene_directory() + "/" + mesh.mesh_file;
+            if (!std::ifstream(path))
+              file.fail(b.path("Mesh file"), "cannot open '" + path + "'");
+            try
+              {
+                mesh_boundary_conditions(mesh);
+              }
+            catch (const std::exception &e)
+              {
+                file.fail(b.path("Mesh boundaries"), e.what());
+              }
+          }
+        if (mesh.fine_end.size() != scene.dimension)
+          file.fail(b.path("Fine end"), "expected one value per direction");
+        if (mesh.grading.size() != scene.dimension)
+          file.fail(b.path("Grading"), "expected one ratio per direction");
+        for (const double g : mesh.grading)
+          if (!(g >= 1.0))
+            file.fail(b.path("Grading"), "ratios must be >= 1 (got " + std::to_string(g) + ")");
+        if (scene.axisymmetric() && b.shape == "box" && b.lower_corner[0] < 0.0)
+          file.fail(b.path("Lower corner"), "axisymmetric bodies lie at r = x >= 0");
+      }
+  }
+
+  std::map<unsigned int, std::string> mesh_boundary_conditions(const BodyMeshEntries &b)
+  {
+    std::map<unsigned int, std::string> out;
+    for (const auto &item : scene::split(b.mesh_boundaries, ','))
+      {
+        const auto colon = item.find(':');
+        if (colon == std::string::npos)
+          throw std::invalid_argument("expected 'TAG: CONDITION', got '" + item + "'");
+        const int   tag       = std::stoi(item.substr(0, colon));
+        std::string condition = item.substr(colon + 1);
+        condition.erase(0, condition.find_first_not_of(" \t"));
+        condition.erase(condition.find_last_not_of(" \t") + 1);
+        if (condition != "free" && condition != "fixed" && condition != "fixed-x" &&
+            condition != "fixed-y" && condition != "traction")
+          throw std::invalid_argument("unknown condition '" + condition +
+                                      "' (free|fixed|fixed-x|fixed-y|traction)");
+        if (tag < 0)
+          throw std::invalid_argument("negative tag " + std::to_string(tag));
+        out[tag] = condition;
+      }
+    return out;
+  }
+
+} // namespace sphfem::fem

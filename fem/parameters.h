@@ -1,0 +1,49 @@
+#pragma once
+/**
+ * @file fem/parameters.h
+ * The finite elements' entries: subsection FEM (element degree, time-step factor, mass
+ * damping), the meshing entries of each body (a Gmsh file or a graded box), and the rules a
+ * scene must obey to be meshed (Mode = fem; the FE region of Mode = hybrid shares the FEM
+ * subsection's rules).
+ */
+#include <scene/scene.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace sphfem::fem
+{
+  struct FemEntries
+  {
+    unsigned int degree       = 1;
+    double       cfl          = 0.8;
+    double       mass_damping = 0.0;
+
+    void declare(base::ParameterRegistry &registry);
+  };
+
+  /// How a body is meshed.
+  struct BodyMeshEntries
+  {
+    std::string              mesh_file;
+    std::string              mesh_boundaries;
+    std::vector<double>      grading{1.0};
+    std::vector<std::string> fine_end{"lower"};
+  };
+
+  struct Parameters : scene::Entries
+  {
+    FemEntries                   fem;
+    std::vector<BodyMeshEntries> bodies;
+
+    void declare(base::ParameterRegistry &registry, const scene::Scene &scene) override;
+    void declare_body(base::ParameterRegistry &registry, unsigned int body) override;
+    void complete(const scene::Scene &scene, const base::SceneFile &file) override;
+    void check_settings(const scene::Scene &scene, const base::SceneFile &file) const override;
+    void check_bodies(const scene::Scene &scene, const base::SceneFile &file) const override;
+  };
+
+  /// A mesh body's 'Mesh boundaries' as tag -> condition; throws std::invalid_argument.
+  std::map<unsigned int, std::string> mesh_boundary_conditions(const BodyMeshEntries &body);
+} // namespace sphfem::fem

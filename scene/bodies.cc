@@ -1,0 +1,192 @@
+#include <base/patterns.h>
+#include <scene/bodies.h>
+#include <scene/scene.h>
+
+#include <cmath>
+
+namespace sphfem::scene
+{
+  using namespace base::patterns;
+
+  void BodyParameters::declare(base::ParameterRegistry &r)
+  {
+    r.add("Material", material, "Name of a subsection of 'Materials' (mandatory).", any_text,
+          true);
+    r.add("Shape", shape,
+          "Region of the body: box (Lower corner, Upper corner), ball (Center, Radius; SPH "
+          "only) or mesh (a Gmsh file, 'Mesh file'; FEM only).",
+          Selection("box|ball|mesh"));
+    r.add("Lower corner", lower_corner, "box: lowest corner, one coordinate per dimension (m).",
+          coordinates);
+    r.add("Upper corner", upper_corner, "box: highest corner, one coordinate per dimension (m).",
+          coordinates);
+    r.add("Center", center, "ball: centre, one coordinate per dimension (m).", coordinates);
+    r.add("Radius", radius, "ball: radius (m), > 0.", non_negative);
+    r.add("Carve out", carve_out,
+          "Comma-separated names of other bodies whose regions are removed from this one "
+          "(for a body with an inclusion). Empty: none.",
+          List(Anything(), 0, 100, ","));
+    r.add("Welded to", welded_to,
+          "Comma-separated names of other bodies this one is welded to: their particles' pairs "
+          "carry tension and shear like those inside one body (a bonded material interface). "
+          "Empty: the bodies only touch (compression, no friction).",
+          List(Anything(), 0, 100, ","));
+    r.add("Fixed", fixed,
+          "SPH: the body's particles are held at rest (weld it to the body it holds; their "
+          "stresses still answer their neighbours' motion, so the block yields like a soft "
+          "support: a rigid built-in end is a 'clamped' domain face instead). "
+          "FEM bodies are clamped with 'Lower faces' / 'Upper faces' = fixed instead.",
+          Bool());
+    r.add("Spacing", spacing,
+          "Particle spacing of the cubic lattice (m), > 0 (mandatory). Particle mass = density * "
+          "spacing^dim. In FEM mode the (finest) element edge of a box body.",
+          non_negative, true);
+    r.add("Lattice origin", lattice_origin,
+          "A lattice node is at origin + (k + 1/2) spacing in every direction (m).", coordinates);
+    r.add("Density", density, "Initial density (kg/m^3), > 0 (mandatory).", any_double, true);
+    r.add("Pressure", pressure,
+          "Initial pressure (Pa); the internal energy follows from the EOS.", any_double);
+    r.add("Velocity", velocity, "Initial velocity, one component per dimension (m/s).",
+          coordinates);
+    r.add("Velocity function", velocity_function,
+          "2D: initial velocity as expressions of x and y separated by ';' (m/s), e.g. "
+          "'0; 0.01*sin(pi*x)'; empty: the constant 'Velocity'.",
+          any_text);
+    r.add("Lower faces", lower_faces,
+          "FEM box: condition of the lower face of each direction: free, fixed (u = 0), roller "
+          "(normal u = 0), fixed-x, fixed-y, wall (rigid frictionless wall at the face, "
+          "unilateral) or traction ('Traction').",
+          List(Selection("free|fixed|roller|fixed-x|fixed-y|wall|traction"), 1, 3, ","));
+    r.add("Upper faces", upper_faces, "FEM box: as 'Lower faces', for the upper faces.",
+          List(Selection("free|fixed|roller|fixed-x|fixed-y|wall|traction"), 1, 3, ","));
+    r.add("Traction", traction,
+          "FEM: traction vector on the faces of type traction, expressions of x, y and time t "
+          "separated by ';' (Pa), e.g. '-1e6*(t<1e-6); 0'. In r-z (x = r, y = z).",
+          any_text);
+  }
+
+  void BodyParameters::complete(const base::SceneFile &file, const unsigned int dimension)
+  {
+    auto fill = [&](const std::string &entry, auto &v) {
+      if (!file.is_set(path(entry)) && v.size() == 1)
+        v.resize(dimension, v[0]);
+    };
+    fill("Lower corner", lower_corner);
+    fill("Upper corner", upper_corner);
+    fill("Center", center);
+    fill("Lattice origin", lattice_origin);
+    fill("Velocity", velocity);
+    fill("Lower faces", lower_faces);
+    fill("Upper faces", upper_faces);
+  }
+
+  void BodyParameters::check(const Scene &scene, const base::SceneFile &file) const
+  {
+    const unsigned int d = scene.dimension;
+    auto check_dim = [&](const std::string &entry, const std::vector<double> &v) {
+      if (v.size() != d)
+        file.fail(path(entry), "expected " + std::to_string(d) + " comma-separated values for " +
+                                 std::to_string(d) + "D, got " + std::to_string(v.size()));
+    };
+    auto positive = [&](const std::string &entry, const double v) {
+      if (!(v > 0.0))
+        file.fail(path(entry), "must be > 0 (got " + std::to_string(v) + ")");
+    };
+    if (scene.material_index(material) == static_cast<unsigned int>(-1))
+      file.fail(path("Material"), "unknown material '" + material + "'");
+    positive("Spacing", spacing);
+    positive("Density", density);
+    check_dim("Velocity", velocity);
+    check_dim("Lattice origin", lattice_origin);
+    if (shape == "box" || shape == "mesh")
+      {
+        check_dim("Lower corner", lower_corner);
+        check_dim("Upper corner", upper_corner);
+        for (unsigned int k = 0; k < d; ++k)
+          if (!(upper_corner[k] > lower_corner[k]))
+            file.fail(path("Upper corner"), "must be above 'Lower corner' in every direction");
+      }
+    else
+      {
+        check_dim("Center", center);
+        positive("Radius", radius);
+      }
+    for (const auto &[entry, others] : {std::pair<std::string, const std::vector<std::string> *>{
+                                          "Carve out", &carve_out},
+                                        {"Welded to", &welded_to}})
+      for (const auto &c : *others)
+        if (scene.body_index(c) == static_cast<unsigned int>(-1) || c == name)
+          file.fail(path(entry), "'" + c + "' is not another body of the scene");
+    for (const auto &[entry, faces] :
+         {std::pair<std::string, const std::vector<std::string> *>{"Lower faces", &lower_faces},
+          {"Upper faces", &upper_faces}})
+      if (faces->size() != d)
+        file.fail(path(entry), "expected one value per direction");
+    for (const auto &[entry, text, time_dependent] :
+         {std::tuple<std::string, const std::string *, bool>{"Traction", &traction, true},
+          {"Velocity function", &velocity_function, false}})
+      if (!text->empty())
+        try
+          {
+            parse_vector_function(*text, time_dependent);
+          }
+        catch (const std::exception &e)
+          {
+            file.fail(path(entry), e.what());
+          }
+  }
+
+  bool inside_shape(const BodyParameters &body, const Point3 &x, const unsigned int dim)
+  {
+    if (body.shape == "box")
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          if (!(x[d] > body.lower_corner[d] && x[d] < body.upper_corner[d]))
+            return false;
+        return true;
+      }
+    double r2 = 0.0;
+    for (unsigned int d = 0; d < dim; ++d)
+      r2 += (x[d] - body.center[d]) * (x[d] - body.center[d]);
+    return r2 < body.radius * body.radius;
+  }
+
+  bool inside_body(const Scene &scene, const unsigned int b, const Point3 &x)
+  {
+    const BodyParameters &body = scene.bodies[b];
+    if (!inside_shape(body, x, scene.dimension))
+      return false;
+    for (const auto &name : body.carve_out)
+      if (inside_shape(scene.bodies[scene.body_index(name)], x, scene.dimension))
+        return false;
+    return true;
+  }
+
+  std::vector<Point3> fill_body(const Scene &scene, const unsigned int b)
+  {
+    const BodyParameters &body = scene.bodies[b];
+    const unsigned int    dim  = scene.dimension;
+    const double          s    = body.spacing;
+    std::array<long, 3>   first{0, 0, 0}, last{0, 0, 0};
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        const double lo = body.shape == "box" ? body.lower_corner[d] : body.center[d] - body.radius;
+        const double hi = body.shape == "box" ? body.upper_corner[d] : body.center[d] + body.radius;
+        first[d]        = static_cast<long>(std::floor((lo - body.lattice_origin[d]) / s - 0.5)) - 1;
+        last[d]         = static_cast<long>(std::ceil((hi - body.lattice_origin[d]) / s - 0.5)) + 1;
+      }
+    std::vector<Point3> points;
+    for (long k2 = first[2]; k2 <= last[2]; ++k2)
+      for (long k1 = first[1]; k1 <= last[1]; ++k1)
+        for (long k0 = first[0]; k0 <= last[0]; ++k0)
+          {
+            const std::array<long, 3> k{k0, k1, k2};
+            Point3                    x{0.0, 0.0, 0.0};
+            for (unsigned int d = 0; d < dim; ++d)
+              x[d] = body.lattice_origin[d] + (k[d] + 0.5) * s;
+            if (inside_body(scene, b, x))
+              points.push_back(x);
+          }
+    return points;
+  }
+} // namespace sphfem::scene

@@ -1,0 +1,167 @@
+#include <base/patterns.h>
+#include <sph/parameters.h>
+
+namespace sphfem::sph
+{
+  using namespace base::patterns;
+
+  void SchemeEntries::declare(base::ParameterRegistry &r)
+  {
+    r.add("Reconstruction", reconstruction,
+          "first-order: particle values meet at the contact; second-order: p and U are "
+          "reconstructed linearly to the contact point with a limiter.",
+          Selection("first-order|second-order"));
+    r.add("Limiter", limiter, "Slope limiter of the second-order reconstruction.",
+          Selection("minmod|van-leer"));
+    r.add("Dissipation", dissipation,
+          "full: the Riemann solution's dissipation; low: the low-dissipation limiter of Zhang, "
+          "Hu & Adams (2017), dissipation only in compression.",
+          Selection("full|low"));
+    r.add("Impedance", impedance,
+          "acoustic: Z = rho c; shock: Z = rho W(du) from each EOS's shock speed (two-shock "
+          "approximation).",
+          Selection("acoustic|shock"));
+    r.add("Shock impedance passes", shock_passes,
+          "Fixed-point passes of the shock impedance (-), >= 1.", Integer(1, 20));
+    r.add("Shock switch", shock_switch,
+          "Pairs approaching faster than this many sound speeds use first order (-), >= 0; "
+          "0 switches it off.",
+          non_negative);
+    r.add("Smoothing factor", smoothing_factor,
+          "eta in h = eta (m/rho)^(1/dim) (-), > 0. 1.2 gives about 20 neighbours in 2D.",
+          any_double);
+    r.add("CFL number", cfl, "C in dt = C min h / (c + |v|) (-), in (0, 1].", any_double);
+    r.add("Density change", density_change,
+          "Largest relative density change allowed in one step (-), in (0, 0.5].", any_double);
+    r.add("Artificial stress", artificial_stress,
+          "Tensile-instability remedy (Monaghan 2000): eps of the artificial pressure "
+          "(R_i + R_j) f^n added to the contact pressure, R = eps max(sigma_1, 0) (-), >= 0; "
+          "0 switches it off, 0.3 is the usual value.",
+          non_negative);
+    r.add("Artificial stress exponent", artificial_stress_exponent,
+          "n of the artificial stress, f = W(d, h) / W(h / eta, h) (-), > 0.", non_negative);
+    r.add("Corrected forces", corrected_forces,
+          "Second order, solids: the pair forces with the kernel correction (the pair stress on "
+          "(B_i + B_j) e / 2, B = M^-1 the inverse kernel moment), so the particles next to a "
+          "free surface transmit their full stress: a plate of 8 rows bends 5 % too softly "
+          "without it, an axial wave runs 5 % slow (cases/oscillating_plate/sph.prm). Momentum "
+          "stays conserved pair by pair; default false (the published cases were run without).",
+          Bool());
+  }
+
+  sph::SchemeParameters SchemeEntries::to_scheme() const
+  {
+    sph::SchemeParameters s;
+    s.reconstruction   = reconstruction == "first-order" ? sph::Reconstruction::first_order :
+                                                           sph::Reconstruction::second_order;
+    s.limiter          = limiter == "minmod" ? sph::Limiter::minmod : sph::Limiter::van_leer;
+    s.dissipation      = dissipation == "low" ? sph::Dissipation::low : sph::Dissipation::full;
+    s.impedance        = impedance == "shock" ? sph::Impedance::shock : sph::Impedance::acoustic;
+    s.shock_passes     = shock_passes;
+    s.shock_switch     = shock_switch;
+    s.smoothing_factor = smoothing_factor;
+    s.cfl              = cfl;
+    s.density_change   = density_change;
+    s.artificial_stress          = artificial_stress;
+    s.artificial_stress_exponent = artificial_stress_exponent;
+    s.corrected_forces           = corrected_forces;
+    return s;
+  }
+
+  std::string SchemeEntries::describe() const
+  {
+    std::string d = reconstruction;
+    if (reconstruction == "second-order")
+      d += "/" + limiter;
+    d += "/" + dissipation + "-dissipation/" + impedance + "-impedance";
+    if (artificial_stress > 0.0)
+      d += "/artificial-stress";
+    if (corrected_forces)
+      d += "/corrected-forces";
+    return d;
+  }
+
+  void Parameters::declare(base::ParameterRegistry &r, const scene::Scene &scene)
+  {
+    r.enter_subsection("SPH");
+    scheme.declare(r);
+    r.leave_subsection();
+    position_noise.assign(scene.bodies.size(), 0.0);
+  }
+
+  void Parameters::declare_body(base::ParameterRegistry &r, const unsigned int body)
+  {
+    r.add("Position noise", position_noise[body],
+          "SPH: each particle is moved off its lattice node by a uniform random amount of up to "
+          "this fraction of the spacing in every direction (-), in [0, 0.25) (a fixed seed: the "
+          "same scene gives the same particles). 0: the perfect lattice.",
+          non_negative);
+  }
+
+  void Parameters::check_settings(const scene::Scene &scene, const base::SceneFile &file) const
+  {
+    if (scene.mode == "fem")
+      return;
+    const auto &domain = scene.domain;
+    if (scene.axisymmetric() && scene.dimension == 2)
+      {
+        if (domain.lower_boundary[0] != "axis")
+          file.fail("Domain/Lower boundary", "axisymmetric SPH needs 'axis' on the lower x face");
+        if (domain.lower_corner[0] != 0.0)
+          file.fail("Domain/Lower corner", "the axis of axisymmetric SPH is at x = 0");
+      }
+    for (unsigned int k = 0; k < scene.dimension; ++k)
+      if ((domain.lower_boundary[k] == "axis" && (k != 0 || !scene.axisymmetric())) ||
+          domain.upper_boundary[k] == "axis")
+        file.fail("Domain/Lower boundary",
+                  "'axis' is the lower x face of an axisymmetric scene only");
+    auto positive = [&](const std::string &path, const double v) {
+      if (!(v > 0.0))
+        file.fail(path, "must be > 0 (got " + std::to_string(v) + ")");
+    };
+    positive("SPH/Smoothing factor", scheme.smoothing_factor);
+    positive("SPH/CFL number", scheme.cfl);
+    if (scheme.cfl > 1.0)
+      file.fail("SPH/CFL number", "must be <= 1 (got " + std::to_string(scheme.cfl) + ")");
+    positive("SPH/Density change", scheme.density_change);
+    if (scheme.density_change > 0.5)
+      file.fail("SPH/Density change", "must be <= 0.5");
+    if (scheme.corrected_forces && scheme.reconstruction != "second-order")
+      file.fail("SPH/Corrected forces", "needs 'Reconstruction = second-order'");
+  }
+
+  void Parameters::check_bodies(const scene::Scene &scene, const base::SceneFile &file) const
+  {
+    if (scene.mode == "fem")
+      return;
+    for (unsigned int k = 0; k < scene.bodies.size(); ++k)
+      {
+        const auto &b = scene.bodies[k];
+        const auto &m = scene.material_of(b);
+        if (position_noise[k] >= 0.25)
+          file.fail(b.path("Position noise"),
+                    "must be below 0.25 (got " + std::to_string(position_noise[k]) + ")");
+        if (m.equation_of_state == "ideal-gas" && !(b.pressure > 0.0))
+          file.fail(b.path("Pressure"), "an ideal gas needs a pressure > 0");
+        if (b.shape == "mesh")
+          file.fail(b.path("Shape"), "mesh bodies are for Mode = fem (SPH fills box or ball)");
+        if (m.equation_of_state == "linear-elastic" && scene.dimension == 3)
+          file.fail(b.path("Material"), "linear-elastic SPH (elastic strength) is 1D and 2D");
+        // Mode = hybrid: coupling/ checks the points of its SPH zone.
+        if (scene.mode == "sph")
+          check_inside_domain(scene, file, k, scene::fill_body(scene, k));
+      }
+  }
+
+  void check_inside_domain(const scene::Scene &scene, const base::SceneFile &file,
+                           const unsigned int body, const std::vector<scene::Point3> &points)
+  {
+    const auto &domain = scene.domain;
+    for (const auto &x : points)
+      for (unsigned int k = 0; k < scene.dimension; ++k)
+        if ((domain.lower_boundary[k] != "free" && x[k] < domain.lower_corner[k]) ||
+            (domain.upper_boundary[k] != "free" && x[k] > domain.upper_corner[k]))
+          file.fail(scene.bodies[body].path("Shape"),
+                    "the body does not fit inside the domain's walls / periodic faces");
+  }
+} // namespace sphfem::sph

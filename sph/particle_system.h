@@ -1,0 +1,119 @@
+#pragma once
+/**
+ * @file sph/particle_system.h
+ * The particles of a scene with their physics and integrator: the Riemann-SPH package
+ * (sph/riemann_hydro.h) with the scene's equations of state, strength models, domain and
+ * welds, and the kick-drift-kick integrator (sph/time_integrator.h). What every particle
+ * solver needs besides the run's records: the pure-SPH solver (sph/solver.h) and the hybrid's
+ * SPH zone (coupling/hybrid_solver.h) are built on it.
+ *
+ * The particles are the bodies' lattice points (scene::fill_body), optionally moved by the
+ * body's 'Position noise' (a fixed seed per body), with the body's density, pressure (the
+ * internal energy from the EOS) and velocity (or 'Velocity function' in 2D); masses are per
+ * unit length / area (plane) or per radian (r-z: rho r spacing^2).
+ */
+#include <analysis/record.h>
+#include <base/checksum.h>
+#include <base/output.h>
+#include <base/state_registry.h>
+#include <scene/scene.h>
+#include <sph/parameters.h>
+#include <sph/riemann_hydro.h>
+#include <sph/time_integrator.h>
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace sphfem::sph
+{
+  /// Totals whose conservation the summary reports.
+  template <int dim>
+  struct Totals
+  {
+    double      mass = 0, energy = 0, momentum_scale = 0;
+    Vector<dim> momentum;
+  };
+
+  template <int dim>
+  class ParticleSystem
+  {
+  public:
+    /// The particles of the lattice points x for which `keep(x)` holds (empty: all).
+    ParticleSystem(const scene::Scene &scene, const Parameters &parameters,
+                   const std::function<bool(const scene::Point3 &)> &keep = {});
+
+    /// Particles prescribed by another solver (the hybrid's interface layer); before start().
+    void set_interface(InterfaceParticles<dim> *layer)
+    {
+      hydro.set_interface(layer);
+    }
+
+    /// The rates of the initial state (a new run; a restart reads them from the checkpoint).
+    void start()
+    {
+      integrator.initialize(particles);
+    }
+    TimeStep stable_time_step() const
+    {
+      return integrator.stable_time_step(particles);
+    }
+    void step(const double dt)
+    {
+      integrator.step(particles, dt);
+    }
+
+    /// The guard: "" if every particle is physical, else the first bad one, where it is and
+    /// what is wrong (a non-finite value, density <= 0, negative gas energy, far outside).
+    std::string check_state() const;
+    /// The guard's test: a NaN density in the middle particle.
+    void inject_nan();
+
+    Totals<dim> totals() const;
+    /// The particles as a VTU snapshot (density, pressure, velocity, deviator, ...).
+    std::string snapshot_text() const;
+    /// The x profile the case analyses read.
+    analysis::Profile profile() const;
+
+    /// The particles and the integrator's state into a checkpoint (groups particles/ and
+    /// rates/); a checkpoint with another number of particles is refused.
+    void register_state(base::StateRegistry &registry);
+    /// The particle state in id order (positions, velocities, density, energy, stress and
+    /// history variables): equal states, equal checksums.
+    void add_to_checksum(base::Checksum &hash) const;
+
+    const ParticleData<dim> &data() const
+    {
+      return particles;
+    }
+    const KickDriftKick<dim> &time_integrator() const
+    {
+      return integrator;
+    }
+    const RiemannHydro<dim> &physics() const
+    {
+      return hydro;
+    }
+
+  private:
+    const scene::Scene &                    scene;
+    std::vector<materials::EquationOfState> equations_of_state;
+    std::vector<materials::StrengthModel>   strength;
+    Domain<dim>                             domain;
+    RiemannHydro<dim>                       hydro;
+    KickDriftKick<dim>                      integrator;
+    ParticleData<dim>                       particles;
+    unsigned int                            n_of_scene; ///< the particles the scene makes
+    typename KickDriftKick<dim>::State      saved;      ///< the integrator's, for checkpoints
+  };
+
+  /// The real particles as the penetration analysis reads them (2D r-z).
+  analysis::ParticleSample penetration_sample(const ParticleData<2> &particles);
+
+  /**
+   * The Shepard (kernel-weighted) average of the particles around x: velocity and the stress
+   * components (xx, yy, xy) = -p + S. Zero where no particle is within reach.
+   */
+  std::array<double, 5> shepard_sample(const ParticleData<2> &particles, const Vector<2> &x);
+} // namespace sphfem::sph

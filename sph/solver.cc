@@ -1,0 +1,236 @@
+#include <base/parallel.h>
+#include <sph/solver.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace sphfem::sph
+{
+  template <int dim>
+  Solver<dim>::Solver(const scene::Scene &scene, const Parameters &parameters,
+                      const run::RecordSettings &records)
+    : scene(scene)
+    , parameters(parameters)
+    , records(records)
+    , system(scene, parameters)
+    , snapshots(records.directory, "particles")
+    , n_history_columns(6 + dim * scene.bodies.size())
+  {
+    if (dim == 2 && !records.gauge_points.empty())
+      gauges.samples.resize(records.gauge_points.size());
+  }
+
+  template <int dim>
+  std::string Solver<dim>::scheme() const
+  {
+    return parameters.scheme.describe();
+  }
+
+  template <int dim>
+  void Solver<dim>::start()
+  {
+    system.start();
+    initial = system.totals();
+    add_history_row(0.0, 0);
+    sample_gauges(0.0);
+  }
+
+  template <int dim>
+  base::TimeStep Solver<dim>::stable_time_step()
+  {
+    return system.stable_time_step();
+  }
+
+  template <int dim>
+  void Solver<dim>::advance(const run::Step &step)
+  {
+    system.step(step.dt);
+    if (step.number % records.history_every == 0 || step.last)
+      add_history_row(step.time, step.number);
+    sample_gauges(step.time);
+  }
+
+  template <int dim>
+  std::string Solver<dim>::check_state() const
+  {
+    return system.check_state();
+  }
+
+  template <int dim>
+  void Solver<dim>::inject_nan()
+  {
+    system.inject_nan();
+  }
+
+  template <int dim>
+  double Solver<dim>::energy_error() const
+  {
+    return std::abs(system.totals().energy - initial.energy) / std::abs(initial.energy);
+  }
+
+  template <int dim>
+  void Solver<dim>::add_history_row(const double t, const unsigned int step)
+  {
+    const auto &                  p = system.data();
+    const unsigned int            n_bodies = scene.bodies.size();
+    double                        kinetic = 0, internal = 0;
+    std::vector<double>           mass(n_bodies, 0.0);
+    std::vector<Vector<dim>>      momentum(n_bodies);
+    for (unsigned int i = 0; i < p.n_real; ++i)
+      {
+        kinetic += 0.5 * p.mass[i] * p.velocity[i].norm_square();
+        internal += p.mass[i] * p.internal_energy[i];
+        mass[p.body[i]] += p.mass[i];
+        momentum[p.body[i]] += p.mass[i] * p.velocity[i];
+      }
+    history.insert(history.end(),
+                   {t, static_cast<double>(step), kinetic, internal, kinetic + internal,
+                    std::abs(kinetic + internal - initial.energy) / std::abs(initial.energy)});
+    for (unsigned int b = 0; b < n_bodies; ++b)
+      for (unsigned int d = 0; d < dim; ++d)
+        history.push_back(mass[b] > 0.0 ? momentum[b][d] / mass[b] : 0.0);
+  }
+
+  template <int dim>
+  void Solver<dim>::sample_gauges(const double t)
+  {
+    if constexpr (dim == 2)
+      {
+        if (gauges.samples.empty())
+          return;
+        gauges.time.push_back(t);
+        for (unsigned int g = 0; g < gauges.samples.size(); ++g)
+          {
+            const auto &x = records.gauge_points[g];
+            const auto  a = shepard_sample(system.data(), Vector<2>({x[0], x[1]}));
+            gauges.samples[g].insert(gauges.samples[g].end(), a.begin(), a.end());
+          }
+      }
+    else
+      (void)t;
+  }
+
+  template <int dim>
+  void Solver<dim>::write_snapshot(const double t, const bool)
+  {
+    snapshots.write(t, system.snapshot_text());
+  }
+
+  template <int dim>
+  void Solver<dim>::write_records() const
+  {
+    std::ostringstream csv;
+    csv << "time,step,kinetic_energy,internal_energy,total_energy,energy_error";
+    for (const auto &b : scene.bodies)
+      for (unsigned int d = 0; d < dim; ++d)
+        csv << ",velocity_" << b.name << "_" << "xyz"[d];
+    csv << "\n" << std::setprecision(12);
+    for (std::size_t k = 0; k < history.size(); k += n_history_columns)
+      {
+        for (unsigned int c = 0; c < n_history_columns; ++c)
+          csv << (c ? "," : "") << history[k + c];
+        csv << "\n";
+      }
+    base::write_file_atomically(records.directory + "/history.csv", csv.str());
+    if (!gauges.time.empty())
+      analysis::write_gauges(records.directory, gauges);
+  }
+
+  template <int dim>
+  std::vector<std::string> Solver<dim>::write_failed_state() const
+  {
+    base::write_file_atomically(records.directory + "/unstable_state.vtu", system.snapshot_text());
+    return {"unstable_state.vtu"};
+  }
+
+  template <int dim>
+  std::string Solver<dim>::checkpoint_format() const
+  {
+    return "sphfem SPH checkpoint 1";
+  }
+
+  template <int dim>
+  void Solver<dim>::register_state(base::StateRegistry &registry)
+  {
+    system.register_state(registry);
+    registry.add("initial_mass", initial.mass);
+    registry.add("initial_energy", initial.energy);
+    registry.add("initial_momentum_scale", initial.momentum_scale);
+    registry.add<std::vector<double>>(
+      "initial_momentum",
+      [this]() { return std::vector<double>(initial.momentum.begin_raw(), initial.momentum.end_raw()); },
+      [this](const std::vector<double> &v) {
+        for (unsigned int d = 0; d < dim && d < v.size(); ++d)
+          initial.momentum[d] = v[d];
+      });
+    snapshots.register_state(registry, "snapshot_times");
+    registry.add("history", history);
+    registry.add("gauges/time", gauges.time);
+    for (unsigned int g = 0; g < gauges.samples.size(); ++g)
+      registry.add("gauges/samples_" + std::to_string(g), gauges.samples[g]);
+  }
+
+  template <int dim>
+  void Solver<dim>::add_to_checksum(base::Checksum &hash) const
+  {
+    system.add_to_checksum(hash);
+  }
+
+  template <int dim>
+  void Solver<dim>::add_figures(base::Summary &summary, const run::Timings &timings) const
+  {
+    const auto &      p     = system.data();
+    const auto &      hydro = system.physics();
+    const Totals<dim> final = system.totals();
+    const double      steps = double(p.n_real) * timings.n_steps;
+    summary.set("n_particles", p.n_real);
+    summary.set("n_pairs", static_cast<double>(hydro.n_pairs()));
+    const double d_min = hydro.min_pair_distance(p.n_real);
+    summary.set("min_pair_distance", std::isfinite(d_min) ? d_min : 0.0);
+    summary.set("min_pair_distance_per_spacing",
+                std::isfinite(d_min) ? d_min / scene.min_spacing() : 0.0);
+    summary.set("n_threads", base::n_threads());
+    summary.set("particle_steps_per_s", steps / timings.wall);
+    summary.set("particle_steps_per_s_per_core", steps / timings.wall / base::n_threads());
+    summary.set("mass_error", std::abs(final.mass - initial.mass) / initial.mass);
+    // In r-z only the axial momentum is conserved; the axis images' axial impulse counts as
+    // error (it is the flux the discretisation lets through r = 0).
+    Vector<dim> change = final.momentum - initial.momentum - system.time_integrator().wall_impulse();
+    if (dim == 2 && scene.axisymmetric())
+      change[0] = 0.0;
+    summary.set("momentum_error", change.norm() / std::max({initial.momentum_scale,
+                                                             final.momentum_scale, 1e-300}));
+    summary.set("energy_error", std::abs(final.energy - initial.energy) / std::abs(initial.energy));
+    if (hydro.has_strength())
+      {
+        double n_failed = 0, max_plastic_strain = 0, max_temperature = 0;
+        for (unsigned int i = 0; i < p.n_real; ++i)
+          {
+            n_failed += p.failed[i];
+            max_plastic_strain = std::max(max_plastic_strain, p.plastic_strain[i]);
+            max_temperature    = std::max(max_temperature, p.temperature[i]);
+          }
+        summary.set("n_failed", n_failed);
+        summary.set("max_plastic_strain", max_plastic_strain);
+        summary.set("max_temperature", max_temperature);
+      }
+  }
+
+  template <int dim>
+  analysis::Record Solver<dim>::record() const
+  {
+    analysis::Record record;
+    record.profile = system.profile();
+    if constexpr (dim == 2)
+      record.particles = penetration_sample(system.data());
+    if (!gauges.samples.empty())
+      record.gauges = gauges;
+    return record;
+  }
+
+  template class Solver<1>;
+  template class Solver<2>;
+  template class Solver<3>;
+} // namespace sphfem::sph
