@@ -36,24 +36,43 @@ namespace sphfem::coupling
                  const fem::Parameters &fem_parameters, const HybridParameters &parameters,
                  const run::RecordSettings &records);
 
-    std::string    scheme() const override;
-    std::string    describe() const override;
-    void           start() override;
+    /// The SPH scheme's variant + the FE scheme.
+    std::string scheme() const override;
+    /// Particles, interface particles, cells, DoFs and the FE time step.
+    std::string describe() const override;
+    /// The particles' initial rates and the interface forces they put on the FE.
+    void start() override;
+    /// The smaller of the particles' and the FE's stable steps.
     base::TimeStep stable_time_step() override;
-    void           advance(const run::Step &step) override;
-    std::string    check_state() const override;
-    void           inject_nan() override;
-    double         energy_error() const override;
+    /// FE step, gather, SPH step, scatter; the accounts at t_n, the particles in the FE
+    /// region, the gauges.
+    void advance(const run::Step &step) override;
+    /// The particle guard, then the FE guard.
+    std::string check_state() const override;
+    /// A NaN density in the middle particle.
+    void inject_nan() override;
+    /// |E - E_0| of both parts at t_n, relative to the largest energy so far.
+    double energy_error() const override;
 
-    void                     write_snapshot(double t, bool for_picture) override;
-    void                     write_records() const override;
+    /// Both parts (particles.pvd, fem.pvd, mesh.pvd) and hybrid.pvd with them as one data set.
+    void write_snapshot(double t, bool for_picture) override;
+    /// gauges.csv, gauge_velocity.csv and history.csv.
+    void write_records() const override;
+    /// unstable_state.vtu (the particles) and unstable_mesh.vtu (the cells).
     std::vector<std::string> write_failed_state() const override;
 
+    /// "sphfem hybrid checkpoint 1".
     std::string checkpoint_format() const override;
-    void        register_state(base::StateRegistry &registry) override;
-    void        add_to_checksum(base::Checksum &hash) const override;
+    /// The particles, the FE engine, the interface's heat and stress, the accounts, records
+    /// and snapshot indices.
+    void register_state(base::StateRegistry &registry) override;
+    /// The particles in id order, then the FE state.
+    void add_to_checksum(base::Checksum &hash) const override;
 
-    void             add_figures(base::Summary &summary, const run::Timings &timings) const override;
+    /// Sizes, rates, the FE step, the errors of energy and momentum, the interface's energy,
+    /// the particles that reached the FE region.
+    void add_figures(base::Summary &summary, const run::Timings &timings) const override;
+    /// The gauges and the particles' r-z sample.
     analysis::Record record() const override;
 
   private:

@@ -24,24 +24,41 @@ namespace sphfem::fem
     Solver(const scene::Scene &scene, const Parameters &parameters,
            const run::RecordSettings &records);
 
-    std::string    scheme() const override;
-    std::string    describe() const override;
-    void           start() override;
+    /// "Q1/lumped-mass/central-difference" (or Q2).
+    std::string scheme() const override;
+    /// Cells, DoFs, degree, geometry, ranks and the time step.
+    std::string describe() const override;
+    /// Nothing to do: the engine starts from its initial velocity.
+    void start() override;
+    /// The engine's CFL step from the smallest cell (fixed: a linear material on a fixed mesh).
     base::TimeStep stable_time_step() override;
-    void           advance(const run::Step &step) override;
-    std::string    check_state() const override;
-    void           inject_nan() override;
-    double         energy_error() const override;
+    /// One central-difference step; the gauges' u and v and the walls' forces at t_n, the
+    /// energy account's largest terms.
+    void advance(const run::Step &step) override;
+    /// The FE guard: a non-finite value, an inverted cell, a non-finite energy.
+    std::string check_state() const override;
+    /// A NaN in the displacement of the middle DoF.
+    void inject_nan() override;
+    /// |energy balance| / the largest energy so far.
+    double energy_error() const override;
 
-    void                     write_snapshot(double t, bool for_picture) override;
-    void                     write_records() const override;
+    /// fem_NNNNN.pvtu and fem.pvd; for the pictures the deformed cells, mesh_NNNNN.vtu.
+    void write_snapshot(double t, bool for_picture) override;
+    /// gauges.csv (rank 0).
+    void write_records() const override;
+    /// unstable_state.vtu: the deformed cells.
     std::vector<std::string> write_failed_state() const override;
 
+    /// "sphfem FEM checkpoint 1".
     std::string checkpoint_format() const override;
-    void        register_state(base::StateRegistry &registry) override;
-    void        add_to_checksum(base::Checksum &hash) const override;
+    /// The engine's state, the energy account's extremes, the gauges and the mesh series.
+    void register_state(base::StateRegistry &registry) override;
+    /// u and both half-step velocities in global DoF order.
+    void add_to_checksum(base::Checksum &hash) const override;
 
-    void             add_figures(base::Summary &summary, const run::Timings &timings) const override;
+    /// Cells, DoFs, ranks, DoF-steps per second, the time step, the energies and their error.
+    void add_figures(base::Summary &summary, const run::Timings &timings) const override;
+    /// The gauges' and walls' histories.
     analysis::Record record() const override;
 
   private:

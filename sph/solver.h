@@ -24,23 +24,39 @@ namespace sphfem::sph
     Solver(const scene::Scene &scene, const Parameters &parameters,
            const run::RecordSettings &records);
 
-    std::string    scheme() const override;
-    void           start() override;
+    /// The SPH scheme's variant ("second-order/van-leer/full-dissipation/...").
+    std::string scheme() const override;
+    /// The initial rates and totals, the first history row and gauge sample.
+    void start() override;
+    /// The CFL and density-change limits of the particles.
     base::TimeStep stable_time_step() override;
-    void           advance(const run::Step &step) override;
-    std::string    check_state() const override;
-    void           inject_nan() override;
-    double         energy_error() const override;
+    /// One kick-drift-kick step; a history row every 'History every' steps and at the end,
+    /// a gauge sample every step.
+    void advance(const run::Step &step) override;
+    /// The particle guard: a non-finite value, density <= 0, negative gas energy, escape.
+    std::string check_state() const override;
+    /// A NaN density in the middle particle.
+    void inject_nan() override;
+    /// |E - E_0| / |E_0| of the particles' total energy.
+    double energy_error() const override;
 
-    void                     write_snapshot(double t, bool for_picture) override;
-    void                     write_records() const override;
+    /// particles_NNNNN.vtu and particles.pvd.
+    void write_snapshot(double t, bool for_picture) override;
+    /// history.csv and (2D, with gauges) gauges.csv, gauge_velocity.csv.
+    void write_records() const override;
+    /// unstable_state.vtu: the particles.
     std::vector<std::string> write_failed_state() const override;
 
+    /// "sphfem SPH checkpoint 1".
     std::string checkpoint_format() const override;
-    void        register_state(base::StateRegistry &registry) override;
-    void        add_to_checksum(base::Checksum &hash) const override;
+    /// The particles, the integrator, the initial totals, the records and the snapshot index.
+    void register_state(base::StateRegistry &registry) override;
+    /// The particles in id order.
+    void add_to_checksum(base::Checksum &hash) const override;
 
-    void             add_figures(base::Summary &summary, const run::Timings &timings) const override;
+    /// Particles, pairs, closest pair, rates, the conservation errors, the strength figures.
+    void add_figures(base::Summary &summary, const run::Timings &timings) const override;
+    /// The x profile, the r-z sample (2D) and the gauges.
     analysis::Record record() const override;
 
   private:
