@@ -96,7 +96,7 @@ TEST(StateRegistry, HooksRunAroundTheEntriesInTheirOrder)
   sphfem::base::StateRegistry r;
   r.before_writing([&]() { calls.push_back("gather"); x = 2.0; });
   r.add("x", x);
-  r.after_reading([&]() { calls.push_back("restore " + std::to_string(x)); });
+  r.after_reading([&]() { calls.push_back(x == 2.0 ? "restore the gathered x" : "restore another x"); });
   r.after_reading([&]() { calls.push_back("check"); });
   r.prepare_writing();
   {
@@ -107,7 +107,7 @@ TEST(StateRegistry, HooksRunAroundTheEntriesInTheirOrder)
   const Hdf5File h5(file_name("hooks"), Hdf5File::Mode::read);
   r.read(h5);
   r.finish_reading();
-  EXPECT_EQ(calls, (std::vector<std::string>{"gather", "restore 2.000000", "check"}));
+  EXPECT_EQ(calls, (std::vector<std::string>{"gather", "restore the gathered x", "check"}));
 }
 
 /// What reading `wanted` from `file` throws, "" if nothing.
