@@ -197,6 +197,12 @@ namespace sphfem::base
     throw InputError(location(entry_path) + ": " + entry_path + ": " + reason);
   }
 
+  void SceneFile::require_positive(const std::string &entry_path, const double value) const
+  {
+    if (!(value > 0.0))
+      fail(entry_path, "must be > 0 (got " + std::to_string(value) + ")");
+  }
+
   bool SceneFile::is_set(const std::string &entry_path) const
   {
     return entry_line.count(entry_path) > 0 || override_origin.count(entry_path) > 0;

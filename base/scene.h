@@ -108,6 +108,8 @@ namespace sphfem::base
     std::string location(const std::string &entry_path) const;
     /// Throws InputError("FILE:LINE: entry_path: reason").
     [[noreturn]] void fail(const std::string &entry_path, const std::string &reason) const;
+    /// fail() with "must be > 0 (got VALUE)" unless value > 0.
+    void require_positive(const std::string &entry_path, double value) const;
     /// Whether the file (or an override) set this entry.
     bool is_set(const std::string &entry_path) const;
 

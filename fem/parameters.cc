@@ -67,8 +67,7 @@ namespace sphfem::fem
       return;
     if (scene.dimension != 2)
       file.fail("Dimension", "Mode = " + scene.mode + " is two-dimensional (plane strain or axisymmetric)");
-    if (!(fem.cfl > 0.0))
-      file.fail("FEM/CFL number", "must be > 0 (got " + std::to_string(fem.cfl) + ")");
+    file.require_positive("FEM/CFL number", fem.cfl);
     if (fem.cfl > 1.0)
       file.fail("FEM/CFL number", "must be <= 1 (got " + std::to_string(fem.cfl) + ")");
     if (scene.mode == "fem")

@@ -81,10 +81,7 @@ namespace sphfem::materials
   void MaterialParameters::check(const base::SceneFile &file, const unsigned int dimension) const
   {
     const std::string p = "Materials/" + name + "/";
-    auto positive = [&](const std::string &entry, const double v) {
-      if (!(v > 0.0))
-        file.fail(p + entry, "must be > 0 (got " + std::to_string(v) + ")");
-    };
+    auto positive = [&](const std::string &entry, const double v) { file.require_positive(p + entry, v); };
     if (equation_of_state == "ideal-gas" && !(gamma > 1.0))
       file.fail(p + "Gamma", "must be > 1");
     if (equation_of_state == "mie-gruneisen")

@@ -55,8 +55,7 @@ namespace sphfem::run
 
   void Parameters::check_settings(const scene::Scene &scene, const base::SceneFile &file) const
   {
-    if (!(time.end_time > 0.0))
-      file.fail("Time/End time", "must be > 0 (got " + std::to_string(time.end_time) + ")");
+    file.require_positive("Time/End time", time.end_time);
     for (const double t : output.picture_times)
       if (t > time.end_time)
         file.fail("Output/Picture times", "a picture time is after 'Time/End time'");

@@ -88,10 +88,7 @@ namespace sphfem::scene
         file.fail(path(entry), "expected " + std::to_string(d) + " comma-separated values for " +
                                  std::to_string(d) + "D, got " + std::to_string(v.size()));
     };
-    auto positive = [&](const std::string &entry, const double v) {
-      if (!(v > 0.0))
-        file.fail(path(entry), "must be > 0 (got " + std::to_string(v) + ")");
-    };
+    auto positive = [&](const std::string &entry, const double v) { file.require_positive(path(entry), v); };
     if (scene.material_index(material) == static_cast<unsigned int>(-1))
       file.fail(path("Material"), "unknown material '" + material + "'");
     positive("Spacing", spacing);

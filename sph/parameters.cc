@@ -115,15 +115,11 @@ namespace sphfem::sph
           domain.upper_boundary[k] == "axis")
         file.fail("Domain/Lower boundary",
                   "'axis' is the lower x face of an axisymmetric scene only");
-    auto positive = [&](const std::string &path, const double v) {
-      if (!(v > 0.0))
-        file.fail(path, "must be > 0 (got " + std::to_string(v) + ")");
-    };
-    positive("SPH/Smoothing factor", scheme.smoothing_factor);
-    positive("SPH/CFL number", scheme.cfl);
+    file.require_positive("SPH/Smoothing factor", scheme.smoothing_factor);
+    file.require_positive("SPH/CFL number", scheme.cfl);
     if (scheme.cfl > 1.0)
       file.fail("SPH/CFL number", "must be <= 1 (got " + std::to_string(scheme.cfl) + ")");
-    positive("SPH/Density change", scheme.density_change);
+    file.require_positive("SPH/Density change", scheme.density_change);
     if (scheme.density_change > 0.5)
       file.fail("SPH/Density change", "must be <= 0.5");
     if (scheme.corrected_forces && scheme.reconstruction != "second-order")
