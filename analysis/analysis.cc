@@ -223,16 +223,26 @@ namespace sphfem::analysis
     double       mass = 0.0, momentum = 0.0, head_radius = 0.0;
     double       tip = -direction * 1e300; // the projectile's furthest point along its motion
     std::vector<unsigned int> plate;
+    // Eroded FE cells of the projectile keep their mass and momentum (their nodes fly on) but
+    // no longer shape its head; eroded cells of the plate have left it.
+    double plate_mass = 0.0, eroded_plate_mass = 0.0;
     for (unsigned int i = 0; i < sample.r.size(); ++i)
-      if (sample.body[i] == projectile)
+      if (sample.body[i] == projectile || sample.body[i] == ParticleSample::eroded_body(projectile))
         {
           mass += sample.mass[i];
           momentum += sample.mass[i] * sample.v_z[i] * direction;
+          if (sample.body[i] != projectile)
+            continue;
           head_radius = std::max(head_radius, sample.r[i]);
           tip = direction < 0.0 ? std::min(tip, sample.z[i]) : std::max(tip, sample.z[i]);
         }
       else if (sample.body[i] == target)
-        plate.push_back(i);
+        {
+          plate.push_back(i);
+          plate_mass += sample.mass[i];
+        }
+      else if (sample.body[i] == ParticleSample::eroded_body(target))
+        eroded_plate_mass += sample.mass[i];
 
     // The plate that remains: the largest cluster of plate particles, two particles being
     // connected when closer than 1.5 spacings (an ejected plug, spall and spray are other
@@ -260,13 +270,14 @@ namespace sphfem::analysis
     for (unsigned int a = 0; a < n_plate; ++a)
       if (++cluster_size[root(a)] > cluster_size[largest])
         largest = root(a);
-    double       hole = 1e300, lip = 0.0;
+    double       hole = 1e300, lip = 0.0, remaining_mass = 0.0;
     unsigned int n_remaining = 0;
     for (unsigned int a = 0; a < n_plate; ++a)
       if (root(a) == largest)
         {
           const unsigned int i = plate[a];
           ++n_remaining;
+          remaining_mass += sample.mass[i];
           hole = std::min(hole, sample.r[i]);
           lip  = std::max(lip, (sample.z[i] - z_impact) * -direction); // above the impact face
         }
@@ -275,6 +286,10 @@ namespace sphfem::analysis
     const bool open       = n_plate > 0 && hole > spacing;
     const bool perforated = open && (tip - z_back) * direction > 0.0;
     summary.set("plate_particles_remaining", static_cast<double>(n_remaining));
+    // What left the plate: the plug, spall and spray (other clusters) and, in FE, eroded cells.
+    const double all_plate = plate_mass + eroded_plate_mass;
+    summary.set("plate_mass_ejected_fraction", all_plate > 0.0 ? (plate_mass - remaining_mass) / all_plate : 0.0);
+    summary.set("plate_mass_eroded_fraction", all_plate > 0.0 ? eroded_plate_mass / all_plate : 0.0);
     // The bodies never interpenetrate: the closest projectile-plate pair, in plate spacings.
     double closest2 = 1e300;
     for (unsigned int i = 0; i < sample.r.size(); ++i)
@@ -291,8 +306,9 @@ namespace sphfem::analysis
     summary.set("projectile_radius", pb.upper_corner[0]);
     summary.set("hole_radius", open ? hole : 0.0);
     double min_radius = 1e300;
-    for (const double r : sample.r)
-      min_radius = std::min(min_radius, r);
+    for (unsigned int i = 0; i < sample.r.size(); ++i)
+      if (sample.body[i] == projectile || sample.body[i] == target)
+        min_radius = std::min(min_radius, sample.r[i]);
     summary.set("min_radius", min_radius);
     summary.set("crater_lip_height", lip);
     summary.set("perforated", perforated ? 1.0 : 0.0);
@@ -537,8 +553,8 @@ namespace sphfem::analysis
       analyse_interface_wave(analysis, *record.gauges, summary);
     if (analysis.reference == "oscillating-plate" && record.gauges)
       analyse_plate_period(scene, analysis, *record.gauges, summary);
-    if (analysis.reference == "penetration" && record.particles)
-      analyse_penetration(scene, analysis, *record.particles, summary);
+    if (analysis.reference == "penetration" && (record.cells || record.particles))
+      analyse_penetration(scene, analysis, record.cells ? *record.cells : *record.particles, summary);
     if (record.fem && analysis.reference != "taylor-bar")
       analyse_fem(scene, analysis, *record.fem, summary);
   }

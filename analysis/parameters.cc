@@ -111,7 +111,8 @@ namespace sphfem::analysis
         }
     if (fem_reference && !fem_mode && !hybrid_mode)
       file.fail("Analysis/Reference", "'" + reference + "' is a reference for Mode = fem");
-    if (!fem_reference && fem_mode && reference != "none" && reference != "taylor-bar")
+    if (!fem_reference && fem_mode && reference != "none" && reference != "taylor-bar" &&
+        reference != "penetration")
       file.fail("Analysis/Reference", "'" + reference + "' is a reference for Mode = sph");
     if (!body.empty() && scene.body_index(body) == static_cast<unsigned int>(-1))
       file.fail("Analysis/Body", "unknown body '" + body + "'");

@@ -26,6 +26,11 @@ namespace sphfem::analysis
   {
     std::vector<double>       r, z, v_r, v_z, mass;
     std::vector<unsigned int> body;
+    /// The body index an eroded FE cell of body b carries (it belongs to no body's shape).
+    static unsigned int eroded_body(const unsigned int b)
+    {
+      return (1u << 30) + b;
+    }
   };
 
   /// Every gauge's v_x, v_y, sigma_xx, sigma_yy, sigma_xy at each recorded time.
@@ -58,6 +63,7 @@ namespace sphfem::analysis
     double                        time = 0.0; ///< the end time
     std::optional<Profile>        profile;
     std::optional<ParticleSample> particles;
+    std::optional<ParticleSample> cells; ///< FE cells (centroids), where the analysis prefers them
     std::optional<GaugeSeries>    gauges;
     std::optional<FemHistory>     fem;
   };

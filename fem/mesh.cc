@@ -60,7 +60,7 @@ namespace sphfem::fem
   }
 
   std::vector<FaceCondition>
-  build_mesh(const std::vector<BodyMesh> &bodies, Triangulation<2> &triangulation)
+  build_mesh(const std::vector<BodyMesh> &bodies, Triangulation<2> &triangulation, const bool weld)
   {
     std::vector<FaceCondition>                                 conditions;
     std::vector<std::unique_ptr<Triangulation<2>>>             blocks;
@@ -148,6 +148,26 @@ namespace sphfem::fem
 
     if (blocks.size() == 1)
       triangulation.copy_triangulation(*blocks[0]);
+    else if (!weld)
+      {
+        // Every block keeps its own vertices: bodies that touch stay apart (for contact).
+        std::vector<Point<2>>    vertices;
+        std::vector<CellData<2>> cells;
+        for (const auto &block : blocks)
+          {
+            const unsigned int offset = vertices.size();
+            vertices.insert(vertices.end(), block->get_vertices().begin(), block->get_vertices().end());
+            for (const auto &cell : block->active_cell_iterators())
+              {
+                CellData<2> data;
+                for (const auto v : cell->vertex_indices())
+                  data.vertices[v] = offset + cell->vertex_index(v);
+                data.material_id = cell->material_id();
+                cells.push_back(data);
+              }
+          }
+        triangulation.create_triangulation(vertices, cells, SubCellData());
+      }
     else
       {
         std::vector<const Triangulation<2> *> pointers;

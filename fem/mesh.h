@@ -97,9 +97,10 @@ namespace sphfem::fem
 
   /**
    * Builds the coarse mesh of all bodies into `triangulation` (which must be empty) and returns
-   * the condition of each boundary id. Throws std::runtime_error with a reason if a mesh file
-   * cannot be read or bodies overlap.
+   * the condition of each boundary id. Bodies whose vertices coincide are welded into one mesh
+   * when `weld` is set; otherwise every body keeps its own vertices (separate meshes that meet
+   * only through contact). Throws std::runtime_error with a reason if a mesh file cannot be read.
    */
-  std::vector<FaceCondition>
-  build_mesh(const std::vector<BodyMesh> &bodies, dealii::Triangulation<2> &triangulation);
+  std::vector<FaceCondition> build_mesh(const std::vector<BodyMesh> &bodies,
+                                        dealii::Triangulation<2> &triangulation, bool weld = true);
 } // namespace sphfem::fem

@@ -44,6 +44,36 @@ namespace sphfem::fem
     r.add("Quadratic viscosity", quadratic_viscosity,
           "large-deformation: Q2 of the bulk viscosity (-), >= 0; LS-DYNA's default 1.5.",
           non_negative);
+    r.add("Contact", contact,
+          "large-deformation: none (bodies whose vertices coincide are welded into one mesh; "
+          "bodies apart pass through each other) or penalty (every body is its own mesh; "
+          "symmetric node-to-segment penalty contact between all bodies and the surfaces "
+          "erosion exposes, fem/contact.h).",
+          Selection("none|penalty"));
+    r.add("Contact stiffness", contact_stiffness,
+          "Contact = penalty: f_s of the stiffness k = f_s m* / dt0^2 (m* the reduced mass of "
+          "the node and the segment point, dt0 the initial step) (-), in (0, 1]: a pressure p "
+          "penetrates about p / (f_s rho c^2) element lengths.",
+          any_double);
+    r.add("Friction coefficient", friction_coefficient,
+          "Contact = penalty: Coulomb's mu between the surfaces (-), >= 0; 0 is frictionless.",
+          non_negative);
+    r.add("Erosion", erosion,
+          "large-deformation: whether elements erode (leave the force computation, their mass "
+          "staying at their nodes and their internal energy booked as eroded) when a criterion "
+          "below holds or they invert; without it an inverted element stops the run.",
+          base::patterns::Bool());
+    r.add("Erosion on failure", erosion_on_failure,
+          "Erosion: an element whose point has failed (the material's Failure: Johnson-Cook "
+          "damage D >= 1) erodes.",
+          base::patterns::Bool());
+    r.add("Erosion plastic strain", erosion_plastic_strain,
+          "Erosion: the equivalent plastic strain at which an element erodes (-), >= 0; 0: none.",
+          non_negative);
+    r.add("Erosion time step", erosion_time_step,
+          "Erosion: an element whose stable step falls under this fraction of the initial "
+          "smallest one erodes (-), in [0, 1); 0: none.",
+          non_negative);
   }
 
   bool uses_solid(const scene::Scene &scene, const Parameters &parameters)
@@ -102,8 +132,45 @@ namespace sphfem::fem
       }
   }
 
+  void Parameters::check_contact_and_erosion(const scene::Scene &scene, const base::SceneFile &file) const
+  {
+    if (fem.contact == "none")
+      for (const char *entry : {"FEM/Contact stiffness", "FEM/Friction coefficient"})
+        if (file.is_set(entry))
+          file.fail(entry, "applies to FEM/Contact = penalty (it is none)");
+    if (fem.contact == "penalty" && !(fem.contact_stiffness > 0.0 && fem.contact_stiffness <= 1.0))
+      file.fail("FEM/Contact stiffness", "must be in (0, 1] (got " + std::to_string(fem.contact_stiffness) + ")");
+    if (!fem.erosion)
+      for (const char *entry : {"FEM/Erosion on failure", "FEM/Erosion plastic strain", "FEM/Erosion time step"})
+        if (file.is_set(entry))
+          file.fail(entry, "applies when FEM/Erosion = true (it is false)");
+    if (fem.erosion_time_step >= 1.0)
+      file.fail("FEM/Erosion time step", "must be < 1 (got " + std::to_string(fem.erosion_time_step) + ")");
+    if (fem.erosion && fem.erosion_on_failure && file.is_set("FEM/Erosion on failure"))
+      {
+        bool any = false;
+        for (const auto &m : scene.materials)
+          any = any || m.failure != "none";
+        if (!any)
+          file.fail("FEM/Erosion on failure", "no material has a Failure law (Materials/*/Failure)");
+      }
+    if (fem.contact == "penalty" && scene.bodies.size() < 2 && !fem.erosion)
+      file.fail("FEM/Contact", "one body without erosion has no surfaces to contact");
+  }
+
   void Parameters::check_settings(const scene::Scene &scene, const base::SceneFile &file) const
   {
+    // Contact and erosion belong to the large-deformation solid of Mode = fem.
+    const bool solid = uses_solid(scene, *this);
+    for (const char *entry : {"FEM/Contact", "FEM/Contact stiffness", "FEM/Friction coefficient",
+                              "FEM/Erosion", "FEM/Erosion on failure", "FEM/Erosion plastic strain",
+                              "FEM/Erosion time step"})
+      if (file.is_set(entry) && !solid)
+        file.fail(entry, scene.mode == "fem" ?
+                           "contact and erosion need the large-deformation solid (FEM/Solid)" :
+                           "contact and erosion are entries of Mode = fem (the large-deformation solid)");
+    if (solid)
+      check_contact_and_erosion(scene, file);
     if (scene.mode == "sph")
       return;
     if (scene.dimension != 2)

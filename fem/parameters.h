@@ -26,6 +26,14 @@ namespace sphfem::fem
     double      hourglass_coefficient = 0.1;
     double      linear_viscosity      = 0.06;
     double      quadratic_viscosity   = 1.5;
+    // Contact and erosion of the large-deformation solid
+    std::string contact                = "none";
+    double      contact_stiffness      = 0.5;
+    double      friction_coefficient   = 0.0;
+    bool        erosion                = false;
+    bool        erosion_on_failure     = true;
+    double      erosion_plastic_strain = 0.0;
+    double      erosion_time_step      = 0.0;
 
     void declare(base::ParameterRegistry &registry);
   };
@@ -49,6 +57,9 @@ namespace sphfem::fem
     void complete(const scene::Scene &scene, const base::SceneFile &file) override;
     void check_settings(const scene::Scene &scene, const base::SceneFile &file) const override;
     void check_bodies(const scene::Scene &scene, const base::SceneFile &file) const override;
+
+  private:
+    void check_contact_and_erosion(const scene::Scene &scene, const base::SceneFile &file) const;
   };
 
   /// Whether Mode = fem runs the large-deformation solid (fem/solid.h): 'FEM/Solid' says so, or

@@ -6,6 +6,7 @@
 #include <deal.II/grid/tria.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -25,6 +26,25 @@ namespace sphfem::fem
 
     /// Hourglass base vector of the counter-clockwise nodes.
     constexpr std::array<double, 4> hourglass_base{{1.0, -1.0, 1.0, -1.0}};
+
+    /// Every rank's `mine`, concatenated in rank order, on every rank (plain MPI: deal.II's
+    /// all_gather serialises and compresses, which costs more than the contact itself).
+    std::vector<double> all_gather_doubles(const std::vector<double> &mine, MPI_Comm communicator)
+    {
+      int n_ranks = 1;
+      MPI_Comm_size(communicator, &n_ranks);
+      if (n_ranks == 1)
+        return mine;
+      const int        n = static_cast<int>(mine.size());
+      std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
+      MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, communicator);
+      for (int r = 1; r < n_ranks; ++r)
+        offsets[r] = offsets[r - 1] + counts[r - 1];
+      std::vector<double> all(offsets.back() + counts.back());
+      MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
+                     communicator);
+      return all;
+    }
 
     /// The sum of `n` over the ranks before this one.
     unsigned long offset_of(const unsigned long n, MPI_Comm communicator)
@@ -62,7 +82,7 @@ namespace sphfem::fem
   void ExplicitSolid::setup(const std::vector<BodyMesh> &bodies)
   {
     Triangulation<2> coarse;
-    conditions = build_mesh(bodies, coarse);
+    conditions = build_mesh(bodies, coarse, !parameters.contact.enabled);
     for (const auto &c : conditions)
       if (c.type == FaceType::traction)
         throw std::runtime_error("the large-deformation solid has no traction faces yet "
@@ -114,6 +134,8 @@ namespace sphfem::fem
               e.dofs[2 * k + c] = partitioner->global_to_local(dofs[fe.component_to_system_index(c, ccw[k])]);
           e.body  = cell->material_id();
           e.index = cell->id().get_coarse_cell_id();
+          for (unsigned int k = 0; k < 4; ++k)
+            e.vertex[k] = cell->vertex_index(ccw[k]);
           (cell->is_locally_owned() ? cells : ghost_cells).push_back(e);
         }
     n_owned_cells = cells.size();
@@ -138,6 +160,46 @@ namespace sphfem::fem
     }
     cell_force.assign(8 * cells.size(), 0.0);
     force.assign(n_owned, 0.0);
+
+    // Contact and erosion: the cell across each edge (edge k runs from corner k to k + 1), and
+    // each owned node's edges and cells. An owned node's cells are all here (owned or ghost),
+    // so its edges' partners are known here.
+    {
+      std::map<std::pair<unsigned int, unsigned int>, std::vector<unsigned int>> by_edge;
+      for (unsigned int c = 0; c < cells.size(); ++c)
+        for (unsigned int k = 0; k < 4; ++k)
+          {
+            const unsigned int a = cells[c].vertex[k], b = cells[c].vertex[(k + 1) % 4];
+            by_edge[{std::min(a, b), std::max(a, b)}].push_back(c);
+          }
+      edge_partner.assign(4 * cells.size(), -1);
+      for (unsigned int c = 0; c < cells.size(); ++c)
+        for (unsigned int k = 0; k < 4; ++k)
+          {
+            const unsigned int a = cells[c].vertex[k], b = cells[c].vertex[(k + 1) % 4];
+            for (const unsigned int other : by_edge[{std::min(a, b), std::max(a, b)}])
+              if (other != c)
+                edge_partner[4 * c + k] = other;
+          }
+      std::map<unsigned int, OwnedNode> nodes;
+      for (unsigned int c = 0; c < cells.size(); ++c)
+        for (unsigned int k = 0; k < 4; ++k)
+          if (cells[c].dofs[2 * k] < n_owned)
+            {
+              auto &n = nodes[cells[c].vertex[k]];
+              n.id    = cells[c].vertex[k];
+              n.x     = cells[c].dofs[2 * k];
+              n.y     = cells[c].dofs[2 * k + 1];
+              n.cells.push_back(c);
+              n.edges.emplace_back(c, k);
+              n.edges.emplace_back(c, (k + 3) % 4);
+            }
+      owned_nodes.clear();
+      for (auto &[id, n] : nodes)
+        owned_nodes.push_back(std::move(n));
+    }
+    eroded.assign(cells.size(), 0);
+    contact_force.assign(n_owned, 0.0);
 
     // Points: reference state, mass (per radian in r-z), lumped nodal mass.
     points.clear();
@@ -207,11 +269,145 @@ namespace sphfem::fem
     wall_impulse.assign(n_bodies, 0.0);
     in_contact.assign(wall_dofs.size(), false);
 
-    // The stable step of the initial state.
+    // The stable step of the initial state; the contact stiffness and the erosion's time-step
+    // criterion refer to it.
     position.update_ghost_values();
     velocity.update_ghost_values();
     element_loop(0.0);
+    initial_dt       = stable.dt;
+    initial_point_dt = stable.dt / parameters.cfl;
+    if (parameters.contact.enabled)
+      contact_forces(0.0);
     finish_step(0.0);
+  }
+
+  void ExplicitSolid::erode(const unsigned int c)
+  {
+    eroded[c] = 1;
+    if (c < n_owned_cells)
+      {
+        for (unsigned int q = 0; q < n_qp; ++q)
+          {
+            local_eroded += point_mass[c * n_qp + q] * points[c * n_qp + q].energy;
+            local_eroded_mass += point_mass[c * n_qp + q];
+          }
+        ++local_eroded_count;
+      }
+    for (unsigned int i = 0; i < 8; ++i)
+      cell_force[8 * c + i] = 0.0;
+  }
+
+  void ExplicitSolid::contact_forces(const double dt)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    // This rank's part of the surfaces: its owned surface and free nodes, its owned cells'
+    // surface edges.
+    auto surface_edge = [&](const unsigned int c, const unsigned int k) {
+      const int p = edge_partner[4 * c + k];
+      return !eroded[c] && (p < 0 || eroded[p]);
+    };
+    std::vector<double>       node_data, segment_data;
+    std::vector<unsigned int> mine; // owned_nodes index of each node sent
+    for (unsigned int i = 0; i < owned_nodes.size(); ++i)
+      {
+        const auto &n    = owned_nodes[i];
+        bool        free = true, on_surface = false;
+        for (const unsigned int c : n.cells)
+          free = free && eroded[c];
+        for (const auto &[c, k] : n.edges)
+          on_surface = on_surface || surface_edge(c, k);
+        if (!free && !on_surface)
+          continue;
+        mine.push_back(i);
+        node_data.insert(node_data.end(),
+                         {double(n.id), double(dof_body[n.x]), position.local_element(n.x),
+                          position.local_element(n.y), velocity.local_element(n.x),
+                          velocity.local_element(n.y), mass[n.x]});
+      }
+    for (unsigned int c = 0; c < n_owned_cells; ++c)
+      for (unsigned int k = 0; k < 4; ++k)
+        if (surface_edge(c, k))
+          {
+            const auto &          e = cells[c];
+            std::array<double, 4> x, y;
+            for (unsigned int j = 0; j < 4; ++j)
+              {
+                x[j] = position.local_element(e.dofs[2 * j]);
+                y[j] = position.local_element(e.dofs[2 * j + 1]);
+              }
+            const unsigned int b    = (k + 1) % 4;
+            const double       area = 0.5 * ((x[2] - x[0]) * (y[3] - y[1]) - (x[3] - x[1]) * (y[2] - y[0]));
+            const double       len  = std::hypot(x[b] - x[k], y[b] - y[k]);
+            segment_data.insert(segment_data.end(),
+                                {double(e.index), double(k), double(e.vertex[k]), double(e.vertex[b]),
+                                 double(e.vertex[(k + 2) % 4]), double(e.vertex[(k + 3) % 4]),
+                                 double(e.body), len > 0.0 ? std::min(std::abs(area) / len, std::sqrt(std::abs(area))) : 0.0});
+          }
+    // Everyone's, in the canonical order.
+    std::vector<contact::Node>    nodes;
+    std::vector<contact::Segment> segments;
+    {
+      const auto part = all_gather_doubles(node_data, communicator);
+      for (std::size_t j = 0; j + 7 <= part.size(); j += 7)
+        {
+          contact::Node n;
+          n.id   = static_cast<unsigned long>(part[j]);
+          n.body = static_cast<unsigned int>(part[j + 1]);
+          n.x    = {{part[j + 2], part[j + 3]}};
+          n.v    = {{part[j + 4], part[j + 5]}};
+          n.mass = part[j + 6];
+          nodes.push_back(n);
+        }
+    }
+    {
+      const auto part = all_gather_doubles(segment_data, communicator);
+      for (std::size_t j = 0; j + 8 <= part.size(); j += 8)
+        {
+          contact::Segment g;
+          g.cell      = static_cast<unsigned long>(part[j]);
+          g.edge      = static_cast<unsigned long>(part[j + 1]);
+          g.ends      = {{static_cast<unsigned long>(part[j + 2]), static_cast<unsigned long>(part[j + 3])}};
+          g.others    = {{static_cast<unsigned long>(part[j + 4]), static_cast<unsigned long>(part[j + 5])}};
+          g.body      = static_cast<unsigned int>(part[j + 6]);
+          g.thickness = part[j + 7];
+          segments.push_back(g);
+        }
+    }
+    std::sort(nodes.begin(), nodes.end(), [](const auto &a, const auto &b) { return a.id < b.id; });
+    std::sort(segments.begin(), segments.end(), [](const auto &a, const auto &b) {
+      return a.cell < b.cell || (a.cell == b.cell && a.edge < b.edge);
+    });
+    const contact::Parameters cp{parameters.contact.stiffness_factor, parameters.contact.friction, initial_dt};
+    std::vector<double> allowance(nodes.size(), -1.0);
+    for (unsigned int i = 0; i < nodes.size(); ++i)
+      if (const auto it = contact_allowance.find(nodes[i].id); it != contact_allowance.end())
+        allowance[i] = it->second;
+    const auto result = contact::node_to_segment(nodes, segments, cp, dt, allowance);
+    contact_allowance.clear();
+    for (unsigned int i = 0; i < nodes.size(); ++i)
+      if (result.allowance[i] >= 0.0)
+        contact_allowance.emplace_hint(contact_allowance.end(), nodes[i].id, result.allowance[i]);
+    last_contacts                    = result.n_contacts;
+    worst_penetration                = std::max(worst_penetration, result.max_penetration);
+
+    // The forces at the owned nodes; their work over the step (trapezoidal in the force).
+    std::vector<double> previous(contact_force);
+    std::fill(contact_force.begin(), contact_force.end(), 0.0);
+    for (const unsigned int i : mine)
+      {
+        const auto &n  = owned_nodes[i];
+        const auto  it = std::lower_bound(nodes.begin(), nodes.end(), n.id,
+                                          [](const contact::Node &a, const unsigned long id) { return a.id < id; });
+        const auto &f  = result.force[it - nodes.begin()];
+        contact_force[n.x] = f[0];
+        contact_force[n.y] = f[1];
+      }
+    for (unsigned int l = 0; l < n_owned; ++l)
+      {
+        force[l] += contact_force[l];
+        local_contact -= 0.5 * dt * (previous[l] + contact_force[l]) * velocity.local_element(l);
+      }
+    contact_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
   void ExplicitSolid::assemble_forces()
@@ -260,12 +456,15 @@ namespace sphfem::fem
     const bool   hg_stiff = parameters.hourglass == SolidParameters::Hourglass::stiffness;
     double       dt_min   = std::numeric_limits<double>::infinity();
     unsigned int dt_cell  = 0;
+    const auto   erosion  = parameters.erosion;
     local_internal = local_viscous = local_hourglass = 0.0;
     for (unsigned int c = 0; c < cells.size(); ++c)
       {
         const bool              owned = c < n_owned_cells;
         Cell &                  e = cells[c];
         const solid::Material & m = materials[e.body];
+        if (eroded[c])
+          continue; // its forces were zeroed when it eroded
         std::array<double, 4>   x, y, xm, ym, vx, vy;
         for (unsigned int k = 0; k < 4; ++k)
           {
@@ -276,9 +475,28 @@ namespace sphfem::fem
             xm[k] = x[k] - 0.5 * dt * vx[k];
             ym[k] = y[k] - 0.5 * dt * vy[k];
           }
+        if (erosion.enabled && dt > 0.0)
+          {
+            // An element that has inverted (a corner Jacobian <= 0, or one at mid-step) erodes
+            // with the state it had.
+            bool inverted = false;
+            for (unsigned int k = 0; k < 4 && !inverted; ++k)
+              {
+                const unsigned int a = (k + 1) % 4, b = (k + 3) % 4;
+                inverted = !((x[a] - x[k]) * (y[b] - y[k]) - (y[a] - y[k]) * (x[b] - x[k]) > 0.0) ||
+                           !((xm[a] - xm[k]) * (ym[b] - ym[k]) - (ym[a] - ym[k]) * (xm[b] - xm[k]) > 0.0);
+              }
+            if (inverted)
+              {
+                erode(c);
+                continue;
+              }
+          }
         e.length = solid::element_length(x, y);
         std::array<double, 4> fx{}, fy{};
         double                density_sum = 0.0, sound_sum = 0.0;
+        double                cell_internal = 0.0, cell_dt = std::numeric_limits<double>::infinity();
+        bool                  erodes = false;
         for (unsigned int q = 0; q < n_qp; ++q)
           {
             const double xi = n_qp == 1 ? 0.0 : gauss_xi[q], eta = n_qp == 1 ? 0.0 : gauss_eta[q];
@@ -313,15 +531,15 @@ namespace sphfem::fem
                   local_viscous += point_mass[i] * work.viscous;
               }
             point_volume[i] = volume;
-            if (owned)
-              local_internal += point_mass[i] * s.energy;
+            cell_internal += point_mass[i] * s.energy;
             const double dt_point =
               solid::stable_step(parameters.viscosity, e.length, s.sound_speed, rates.trace());
-            if (owned && dt_point < dt_min)
-              {
-                dt_min  = dt_point;
-                dt_cell = c;
-              }
+            cell_dt = std::min(cell_dt, dt_point);
+            if (erosion.enabled && dt > 0.0)
+              erodes = erodes || (erosion.on_failure && s.failed) ||
+                       (erosion.plastic_strain > 0.0 && s.plastic_strain >= erosion.plastic_strain) ||
+                       (erosion.dt_ratio > 0.0 && dt_point < erosion.dt_ratio * initial_point_dt) ||
+                       !std::isfinite(dt_point);
             // Forces -int sigma grad N (+ the hoop term in r-z).
             const double sp  = s.pressure + s.viscosity;
             const double sxx = s.stress.xx - sp, syy = s.stress.yy - sp, sxy = s.stress.xy;
@@ -338,6 +556,20 @@ namespace sphfem::fem
               }
             density_sum += s.density;
             sound_sum += s.sound_speed;
+          }
+        if (erodes)
+          {
+            erode(c);
+            continue;
+          }
+        if (owned)
+          {
+            local_internal += cell_internal;
+            if (cell_dt < dt_min)
+              {
+                dt_min  = cell_dt;
+                dt_cell = c;
+              }
           }
         if (hg)
           {
@@ -390,9 +622,20 @@ namespace sphfem::fem
                 fx[k] -= 4.0 * gx * gamma[k];
                 fy[k] -= 4.0 * gy * gamma[k];
               }
-            // Its power on the step's velocity, booked as hourglass work.
-            if (owned)
-              local_hourglass += 4.0 * dt * (gx * qx + gy * qy);
+            // Its work on the step's velocity, booked as hourglass work: the stiffness form's
+            // with its new force; the viscous form's with the mean of its forces at the step's
+            // ends (as the kicks apply them), which it keeps for the next step.
+            if (hg_stiff)
+              {
+                if (owned)
+                  local_hourglass += 4.0 * dt * (gx * qx + gy * qy);
+              }
+            else
+              {
+                if (owned)
+                  local_hourglass += 2.0 * dt * ((e.hourglass[0] + gx) * qx + (e.hourglass[1] + gy) * qy);
+                e.hourglass = {{gx, gy}};
+              }
           }
         for (unsigned int k = 0; k < 4; ++k)
           {
@@ -401,6 +644,8 @@ namespace sphfem::fem
           }
       }
     assemble_forces();
+    if (parameters.contact.enabled && initial_dt > 0.0)
+      contact_forces(dt);
     // The stable step over all ranks, with its cell.
     const double local_dt = parameters.cfl * dt_min;
     const double global   = Utilities::MPI::min(local_dt, communicator);
@@ -436,7 +681,20 @@ namespace sphfem::fem
     std::vector<double> sums{kinetic, local_internal, local_viscous, local_hourglass, 0.0,
                              local_wall_loss, local_impulse[0], local_impulse[1], mom[0], mom[1]};
     sums.insert(sums.end(), wall_impulse.begin(), wall_impulse.end());
+    sums.insert(sums.end(), {local_contact, local_eroded, local_eroded_mass, double(local_eroded_count)});
+    const std::size_t body_sums = sums.size();
+    sums.resize(body_sums + 2 * n_bodies, 0.0);
+    for (unsigned int l = 0; l < n_owned; ++l)
+      sums[body_sums + 2 * dof_body[l] + partitioner->local_to_global(l) % 2] += contact_force[l];
     Utilities::MPI::sum(sums, communicator, sums);
+    const unsigned int tail = 10 + n_bodies;
+    energies.contact += sums[tail];
+    energies.eroded += sums[tail + 1];
+    eroded_mass_total += sums[tail + 2];
+    eroded_count += static_cast<unsigned int>(sums[tail + 3] + 0.5);
+    body_contact.assign(sums.begin() + body_sums, sums.end());
+    local_contact = local_eroded = local_eroded_mass = 0.0;
+    local_eroded_count = 0;
     energies.kinetic  = sums[0];
     energies.internal = sums[1];
     energies.viscous += sums[2];
@@ -559,6 +817,8 @@ namespace sphfem::fem
     std::vector<CellPicture> out;
     for (unsigned int c = 0; c < n_owned_cells; ++c)
       {
+        if (eroded[c])
+          continue;
         const auto &e = cells[c];
         CellPicture p;
         Vector2     v;
@@ -588,11 +848,50 @@ namespace sphfem::fem
     return out;
   }
 
+  std::vector<ExplicitSolid::CellSample> ExplicitSolid::cell_samples() const
+  {
+    std::vector<double> mine;
+    for (unsigned int c = 0; c < n_owned_cells; ++c)
+      {
+        const auto &e = cells[c];
+        double      x = 0.0, y = 0.0, vx = 0.0, vy = 0.0, m = 0.0;
+        for (unsigned int k = 0; k < 4; ++k)
+          {
+            x += 0.25 * position.local_element(e.dofs[2 * k]);
+            y += 0.25 * position.local_element(e.dofs[2 * k + 1]);
+            vx += 0.25 * velocity.local_element(e.dofs[2 * k]);
+            vy += 0.25 * velocity.local_element(e.dofs[2 * k + 1]);
+          }
+        for (unsigned int q = 0; q < n_qp; ++q)
+          m += point_mass[c * n_qp + q];
+        mine.insert(mine.end(), {double(e.index), x, y, vx, vy, m, double(e.body), eroded[c] ? 1.0 : 0.0});
+      }
+    std::vector<std::pair<unsigned int, CellSample>> all;
+    for (const auto &part : Utilities::MPI::gather(communicator, mine, 0))
+      for (std::size_t k = 0; k + 8 <= part.size(); k += 8)
+        {
+          CellSample s;
+          s.centre   = Point<2>(part[k + 1], part[k + 2]);
+          s.velocity = Vector2({part[k + 3], part[k + 4]});
+          s.mass     = part[k + 5];
+          s.body     = static_cast<unsigned int>(part[k + 6]);
+          s.eroded   = part[k + 7] != 0.0;
+          all.emplace_back(static_cast<unsigned int>(part[k]), s);
+        }
+    // In the cells' global order (the same on any number of ranks).
+    std::sort(all.begin(), all.end(), [](const auto &a, const auto &b) { return a.first < b.first; });
+    std::vector<CellSample> out;
+    for (const auto &a : all)
+      out.push_back(a.second);
+    return out;
+  }
+
   double ExplicitSolid::max_plastic_strain() const
   {
     double m = 0.0;
     for (unsigned int i = 0; i < n_owned_cells * n_qp; ++i)
-      m = std::max(m, points[i].plastic_strain);
+      if (!eroded[i / n_qp])
+        m = std::max(m, points[i].plastic_strain);
     return Utilities::MPI::max(m, communicator);
   }
 
@@ -642,18 +941,28 @@ namespace sphfem::fem
     for (unsigned int c = 0; c < n_owned_cells; ++c)
       {
         for (unsigned int q = 0; q < n_qp; ++q)
-          pack(points[c * n_qp + q], p);
+          {
+            pack(points[c * n_qp + q], p);
+            p.back() = eroded[c] ? 1.0 : 0.0;
+          }
         p.insert(p.end(), {cells[c].hourglass[0], cells[c].hourglass[1], double(cells[c].index)});
       }
     s.position = concatenate(Utilities::MPI::gather(communicator, x, 0));
     s.velocity = concatenate(Utilities::MPI::gather(communicator, v, 0));
     s.force    = concatenate(Utilities::MPI::gather(communicator, f, 0));
+    s.contact  = concatenate(Utilities::MPI::gather(communicator, contact_force, 0));
+    // The allowances are the same on every rank.
+    for (const auto &[id, a] : contact_allowance)
+      s.allowance.insert(s.allowance.end(), {double(id), a});
     s.points   = concatenate(Utilities::MPI::gather(communicator, p, 0));
     s.accounts = {current_time, last_dt, energies.kinetic, energies.internal, energies.viscous,
                   energies.hourglass, energies.wall_loss, energies.initial_total, momenta.momentum[0], momenta.momentum[1],
                   momenta.initial[0], momenta.initial[1], momenta.impulse[0], momenta.impulse[1],
                   momenta.scale, stable.dt};
     s.accounts.insert(s.accounts.end(), wall_impulse.begin(), wall_impulse.end());
+    s.accounts.insert(s.accounts.end(), {energies.contact, energies.eroded, eroded_mass_total,
+                                         double(eroded_count), initial_dt, initial_point_dt,
+                                         worst_penetration});
     s.reason = {stable.reason};
     return s;
   }
@@ -668,14 +977,18 @@ namespace sphfem::fem
     const unsigned long n_dofs_total  = dof_handler.n_dofs();
     const unsigned long n_cells_total = triangulation.n_global_active_cells();
     if (s.position.size() != n_dofs_total || s.points.size() != n_cells_total * per_cell ||
-        s.accounts.size() != 16 + n_bodies || s.reason.size() != 1)
+        s.accounts.size() != 23 + n_bodies || s.contact.size() != n_dofs_total || s.reason.size() != 1)
       throw std::runtime_error("the solid's state does not fit this mesh");
     for (unsigned int l = 0; l < n_owned; ++l)
       {
         position.local_element(l) = s.position[owned_offset + l];
         velocity.local_element(l) = s.velocity[owned_offset + l];
         force[l]                  = s.force[owned_offset + l];
+        contact_force[l]          = s.contact[owned_offset + l];
       }
+    contact_allowance.clear();
+    for (std::size_t k = 0; k + 1 < s.allowance.size(); k += 2)
+      contact_allowance[static_cast<unsigned long>(s.allowance[k])] = s.allowance[k + 1];
     // Every cell here (owned and ghost) from the state's cell of the same global index.
     std::map<unsigned int, unsigned int> where;
     for (unsigned int c = 0; c < cells.size(); ++c)
@@ -689,6 +1002,7 @@ namespace sphfem::fem
         const unsigned int c = it->second;
         for (unsigned int q = 0; q < n_qp; ++q)
           unpack(d + q * n_point_fields, points[c * n_qp + q]);
+        eroded[c] = d[n_point_fields - 1] != 0.0 ? 1 : 0;
         cells[c].hourglass = {{d[n_qp * n_point_fields], d[n_qp * n_point_fields + 1]}};
       }
     position.update_ghost_values();
@@ -713,14 +1027,22 @@ namespace sphfem::fem
     const auto &a = s.accounts;
     current_time  = a[0];
     last_dt       = a[1];
-    energies      = {a[2], a[3], a[4], a[5], a[6], a[7]};
+    energies      = {a[2], a[3], a[4], a[5], a[6], 0.0, 0.0, a[7]};
     momenta.momentum = Vector2({a[8], a[9]});
     momenta.initial  = Vector2({a[10], a[11]});
     momenta.impulse  = Vector2({a[12], a[13]});
     momenta.scale    = a[14];
     stable           = {a[15], s.reason[0]};
     step_count       = s.n_steps;
-    wall_impulse.assign(a.begin() + 16, a.end());
+    wall_impulse.assign(a.begin() + 16, a.begin() + 16 + n_bodies);
+    const double *t   = a.data() + 16 + n_bodies;
+    energies.contact  = t[0];
+    energies.eroded   = t[1];
+    eroded_mass_total = t[2];
+    eroded_count      = static_cast<unsigned int>(t[3] + 0.5);
+    initial_dt        = t[4];
+    initial_point_dt  = t[5];
+    worst_penetration = t[6];
   }
 
   void ExplicitSolid::inject_nan()
@@ -738,6 +1060,8 @@ namespace sphfem::fem
         problem = {"has a non-finite position or velocity (NaN or Inf)", "node", reference[l], dof_body[l]};
     for (unsigned int c = 0; c < n_owned_cells && problem.quantity.empty(); ++c)
       {
+        if (eroded[c])
+          continue;
         const auto &          e = cells[c];
         std::array<double, 4> x, y;
         for (unsigned int k = 0; k < 4; ++k)

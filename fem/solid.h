@@ -28,6 +28,17 @@
  *   viscosities, and reports the cell that set it.
  * - Energy account: kinetic + internal (including the viscous heating) + hourglass work + wall
  *   loss = the initial total; the momentum changes only by the walls' and constraints' impulses.
+ * - Contact (optional, fem/contact.h): every body is its own mesh (never welded); node-to-segment
+ *   penalty contact between all surfaces, those that erosion exposes included, computed each
+ *   step from the surfaces gathered on every rank (the same bits everywhere); its work is
+ *   booked as contact energy (trapezoidal: -dt (f^n + f^{n+1}) / 2 . v^{n+1/2}).
+ * - Erosion (optional): an element whose point has failed (Johnson-Cook damage D >= 1), whose
+ *   equivalent plastic strain reaches a limit, whose stable step falls under a fraction of the
+ *   initial one, or that inverts, leaves the force computation, the time step and the energy
+ *   of the live elements. Its mass stays at its nodes (the lumped masses do not change, so mass
+ *   and momentum are exact); a node whose elements have all eroded flies on as a free mass
+ *   point and stays a contact node. Its internal energy at erosion is booked as eroded energy
+ *   (the nodes keep the kinetic energy), and its edges open to the contact surfaces.
  * - MPI: p4est partitions the cells; each rank computes its own and its ghost cells (the ghost
  *   cells to the same bits as their owners), sums at each of its nodes the forces of the node's
  *   cells in the order of their global index, and one ghost exchange a step brings the new
@@ -36,6 +47,7 @@
 #include <base/sum_reduction.h>
 #include <base/time_step.h>
 #include <fem/cell_picture.h>
+#include <fem/contact.h>
 #include <fem/elastodynamics.h>
 #include <fem/mesh.h>
 #include <fem/solid_element.h>
@@ -47,6 +59,7 @@
 
 #include <array>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -73,6 +86,19 @@ namespace sphfem::fem
     double            cfl                   = 0.8;
     solid::Viscosity  viscosity;
     std::vector<std::string> body_names; ///< for the time step's reason (empty: numbers)
+    struct Contact
+    {
+      bool   enabled          = false;
+      double stiffness_factor = 0.5; ///< f_s of fem/contact.h
+      double friction         = 0.0; ///< Coulomb's mu
+    } contact;
+    struct Erosion
+    {
+      bool   enabled        = false;
+      bool   on_failure     = true; ///< a failed point (damage D >= 1) erodes its element
+      double plastic_strain = 0.0;  ///< erode at this equivalent plastic strain (0: never)
+      double dt_ratio       = 0.0;  ///< erode when the element's step < ratio x the initial (0: never)
+    } erosion;
   };
 
   /// The solid's energy account (J, or J per radian in r-z), all ranks.
@@ -82,10 +108,12 @@ namespace sphfem::fem
     double viscous   = 0.0; ///< the bulk viscosity's work so far (part of `internal`)
     double hourglass = 0.0; ///< the work of the hourglass forces so far
     double wall_loss = 0.0; ///< kinetic energy taken by the rigid walls so far
+    double contact   = 0.0; ///< work done against the contact forces so far
+    double eroded    = 0.0; ///< internal energy of the eroded elements when they eroded
     double initial_total = 0.0;
     double total() const
     {
-      return kinetic + internal + hourglass + wall_loss;
+      return kinetic + internal + hourglass + wall_loss + contact + eroded;
     }
     double balance() const
     {
@@ -152,15 +180,55 @@ namespace sphfem::fem
     std::vector<dealii::Point<2>> node_positions(unsigned int body) const;
     /// Every locally owned cell, at the present time.
     std::vector<CellPicture> cell_pictures() const;
-    /// The largest equivalent plastic strain (all ranks).
+    /// The largest equivalent plastic strain of the live elements (all ranks).
     double max_plastic_strain() const;
+    /// Eroded elements so far and their mass (per radian in r-z), all ranks.
+    unsigned int n_eroded() const
+    {
+      return eroded_count;
+    }
+    double eroded_mass() const
+    {
+      return eroded_mass_total;
+    }
+    /// The last step's contact: node-segment pairs in contact, deepest penetration (m), and the
+    /// wall time the contact (search, forces, gather) took over the run (s, this rank).
+    unsigned int n_contacts() const
+    {
+      return last_contacts;
+    }
+    /// The total contact force on body b's nodes at the last evaluation (all ranks).
+    Vector2 contact_force_on(const unsigned int body) const
+    {
+      return Vector2({body_contact[2 * body], body_contact[2 * body + 1]});
+    }
+    double max_penetration() const
+    {
+      return worst_penetration;
+    }
+    double contact_seconds() const
+    {
+      return contact_wall;
+    }
+    /// Every cell (live or eroded) as a sample on rank 0 (other ranks: empty): centroid, the
+    /// mean of its nodes' velocities, its mass (per radian in r-z), body, eroded or not.
+    struct CellSample
+    {
+      dealii::Point<2> centre;
+      Vector2          velocity;
+      double           mass = 0.0;
+      unsigned int     body = 0;
+      bool             eroded = false;
+    };
+    std::vector<CellSample> cell_samples() const;
 
     /// Everything a step carries to the next (a checkpoint): node positions, velocities and
     /// forces (owned entries, rank order), the points' states, the accounts and the clock.
     struct State
     {
       unsigned int        n_ranks = 1, n_steps = 0;
-      std::vector<double>      position, velocity, force, points, accounts;
+      std::vector<double>      position, velocity, force, contact, points, accounts;
+      std::vector<double>      allowance; ///< contact: (node id, allowance) pairs
       std::vector<std::string> reason; ///< the stable step's
 
     };
@@ -188,6 +256,7 @@ namespace sphfem::fem
       std::array<unsigned int, 8> dofs; ///< local indices, x and y of the ccw corners
       unsigned int                body  = 0;
       unsigned int                index = 0; ///< global (coarse) cell index
+      std::array<unsigned int, 4> vertex{{0, 0, 0, 0}}; ///< the corners' coarse vertex ids
       std::array<double, 2>       hourglass{{0.0, 0.0}}; ///< stiffness form's force
       double                      length = 0.0;
     };
@@ -199,6 +268,11 @@ namespace sphfem::fem
     void   finish_step(double dt);
     /// force[l] = the sum of the cell forces at owned DoF l, in the cells' global order.
     void   assemble_forces();
+    /// Adds the contact forces of the present configuration to `force` and books their work
+    /// over the step dt (collective).
+    void   contact_forces(double dt);
+    /// Erodes cell c: books its internal energy (owned cells) and zeroes its forces.
+    void   erode(unsigned int c);
     bool   axisymmetric() const
     {
       return parameters.geometry == Geometry::axisymmetric;
@@ -231,6 +305,25 @@ namespace sphfem::fem
     std::vector<WallDof>             wall_dofs;
     std::vector<bool>                in_contact; ///< per wall DoF: stopped by the wall this step
     std::vector<Cell>                cells;
+    // Contact and erosion.
+    std::vector<int>                         edge_partner; ///< 4 a cell: the local cell across, or -1
+    std::vector<char>                        eroded;       ///< per cell
+    struct OwnedNode
+    {
+      unsigned int id, x, y; ///< vertex id, local DoFs
+      std::vector<std::pair<unsigned int, unsigned int>> edges; ///< (cell, edge) through it
+      std::vector<unsigned int>                          cells; ///< cells with it
+    };
+    std::vector<OwnedNode>           owned_nodes;
+    std::vector<double>              contact_force; ///< owned DoFs, the last evaluation's
+    std::vector<double>              body_contact;  ///< 2 a body: the last evaluation's total
+    std::map<unsigned long, double>  contact_allowance; ///< node id -> allowance (fem/contact.h)
+    double                           initial_dt = 0.0, initial_point_dt = 0.0;
+    double                           eroded_mass_total = 0.0, worst_penetration = 0.0;
+    double                           contact_wall = 0.0;
+    unsigned int                     eroded_count = 0, last_contacts = 0;
+    double                           local_contact = 0.0, local_eroded = 0.0, local_eroded_mass = 0.0;
+    unsigned int                     local_eroded_count = 0;
     std::vector<solid::PointState>   points;       ///< n_qp per cell
     std::vector<double>              point_mass;   ///< per point (per radian in r-z)
     std::vector<double>              point_volume; ///< current, per point

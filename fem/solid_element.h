@@ -15,7 +15,7 @@
  *   2 G D' dt (the Jaumann rate), the plastic correction, heating and damage of materials/
  *   (one implementation for SPH and FE), the bulk viscosity q (linear + quadratic, in
  *   compression only), the specific internal energy from the mid-step work
- *   e' = e + dt S_mid : D / rho_mid - ((p + p') / 2 + q) (v' - v), with the equation of
+ *   e' = e + dt S_mid : D / rho_mid - ((p + p') / 2 + (q + q') / 2) (v' - v), with the equation of
  *   state's p' = p(rho', e') solved exactly (p is linear in e for every equation of state
  *   here), the spall cutoff and the failed point's pressure floor.
  * - stable_step(): dt = l / (Q + sqrt(Q^2 + c^2)), Q = Q1 c + Q2 l |tr D| in compression, c the
@@ -204,13 +204,17 @@ namespace sphfem::fem::solid
       dt * 0.5 * (v_old + v_new) *
       ((old_stress.xx + s.stress.xx) * d_xx + (old_stress.yy + s.stress.yy) * d_yy +
        (old_stress.zz + s.stress.zz) * d_zz + 2.0 * (old_stress.xy + s.stress.xy) * d_xy) * 0.5;
-    // Viscosity of the step, at the old sound speed and the new density.
-    s.viscosity  = bulk_viscosity(viscosity, new_density, length, s.sound_speed, trace);
-    work.viscous = -s.viscosity * dv;
-    // e' = e + w - ((p + p') / 2 + q) dv with p' = p0 + p1 e'.
+    // Viscosity of the step, at the old sound speed and the new density; its work with the
+    // mean of the step's two values, as the pressure's (the forces at both ends of the step
+    // carry them: the energy booked is the work the kicks do).
+    const double q_old = s.viscosity;
+    s.viscosity        = bulk_viscosity(viscosity, new_density, length, s.sound_speed, trace);
+    const double q_mid = 0.5 * (q_old + s.viscosity);
+    work.viscous       = -q_mid * dv;
+    // e' = e + w - ((p + p') / 2 + (q + q') / 2) dv with p' = p0 + p1 e'.
     const double p0 = m.eos.pressure(new_density, 0.0);
     const double p1 = m.eos.pressure(new_density, 1.0) - p0;
-    const double rhs = s.energy + deviatoric_work - (0.5 * s.pressure + s.viscosity) * dv;
+    const double rhs = s.energy + deviatoric_work - (0.5 * s.pressure + q_mid) * dv;
     double       e   = (rhs - 0.5 * p0 * dv) / (1.0 + 0.5 * p1 * dv);
     double       p   = p0 + p1 * e;
     const double floor = s.failed ? std::max(0.0, m.strength.minimum_pressure) : m.strength.minimum_pressure;

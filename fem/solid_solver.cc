@@ -49,6 +49,13 @@ namespace sphfem::fem
     p.viscosity.quadratic    = parameters.fem.quadratic_viscosity;
     for (const auto &b : scene.bodies)
       p.body_names.push_back(b.name);
+    p.contact.enabled          = parameters.fem.contact == "penalty";
+    p.contact.stiffness_factor = parameters.fem.contact_stiffness;
+    p.contact.friction         = parameters.fem.friction_coefficient;
+    p.erosion.enabled          = parameters.fem.erosion;
+    p.erosion.on_failure       = parameters.fem.erosion_on_failure;
+    p.erosion.plastic_strain   = parameters.fem.erosion_plastic_strain;
+    p.erosion.dt_ratio         = parameters.fem.erosion_time_step;
     return p;
   }
 
@@ -84,9 +91,11 @@ namespace sphfem::fem
   std::string SolidSolver::scheme() const
   {
     const auto p = solid_parameters(scene, parameters);
+    const std::string extra = std::string(p.contact.enabled ? "/penalty-contact" : "") +
+                              (p.erosion.enabled ? "/erosion" : "");
     if (p.integration == SolidParameters::Integration::full)
-      return "Q1-2x2-Gauss/bulk-viscosity/velocity-Verlet";
-    return "Q1-one-point/" + parameters.fem.hourglass + "-hourglass/bulk-viscosity/velocity-Verlet";
+      return "Q1-2x2-Gauss/bulk-viscosity/velocity-Verlet" + extra;
+    return "Q1-one-point/" + parameters.fem.hourglass + "-hourglass/bulk-viscosity/velocity-Verlet" + extra;
   }
 
   std::string SolidSolver::describe() const
@@ -179,7 +188,7 @@ namespace sphfem::fem
 
   std::string SolidSolver::checkpoint_format() const
   {
-    return "sphfem FEM solid checkpoint 1";
+    return "sphfem FEM solid checkpoint 2";
   }
 
   void SolidSolver::register_state(base::StateRegistry &registry)
@@ -190,6 +199,8 @@ namespace sphfem::fem
     registry.add("solid/position", saved.position);
     registry.add("solid/velocity", saved.velocity);
     registry.add("solid/force", saved.force);
+    registry.add("solid/contact", saved.contact);
+    registry.add("solid/contact_allowance", saved.allowance);
     registry.add("solid/points", saved.points);
     registry.add("solid/accounts", saved.accounts);
     registry.add("solid/reason", saved.reason);
@@ -246,6 +257,17 @@ namespace sphfem::fem
     summary.set("wall_impulse_x", m.impulse[0]);
     summary.set("wall_impulse_y", m.impulse[1]);
     summary.set("max_plastic_strain", solid->max_plastic_strain());
+    summary.set("contact_energy", e.contact);
+    summary.set("eroded_energy", e.eroded);
+    summary.set("n_eroded_cells", solid->n_eroded());
+    summary.set("eroded_mass", solid->eroded_mass());
+    double total_mass = 0.0;
+    for (const auto &c : solid->cell_samples())
+      total_mass += c.mass;
+    total_mass = dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, total_mass, 0);
+    summary.set("eroded_mass_fraction", solid->eroded_mass() / std::max(total_mass, 1e-300));
+    summary.set("max_contact_penetration", solid->max_penetration());
+    summary.set("contact_wall_share", solid->contact_seconds() / std::max(timings.loop_wall, 1e-300));
   }
 
   analysis::Record SolidSolver::record() const
@@ -261,6 +283,20 @@ namespace sphfem::fem
           nodes.body.push_back(blocks[b].body);
         }
     record.particles = nodes;
+    // The cells as samples (the penetration analysis): an eroded cell of the target is no
+    // longer part of it (it joins no cluster); the projectile keeps its eroded mass.
+    analysis::ParticleSample cells;
+    for (const auto &c : solid->cell_samples())
+      {
+        const unsigned int body = blocks[c.body].body;
+        cells.r.push_back(c.centre[0]);
+        cells.z.push_back(c.centre[1]);
+        cells.v_r.push_back(c.velocity[0]);
+        cells.v_z.push_back(c.velocity[1]);
+        cells.mass.push_back(c.mass);
+        cells.body.push_back(c.eroded ? analysis::ParticleSample::eroded_body(body) : body);
+      }
+    record.cells = cells;
     return record;
   }
 } // namespace sphfem::fem

@@ -68,3 +68,4 @@ set_tests_properties(SpeedVsError.SmokeReportWritesTableAndPlot PROPERTIES LABEL
 
 sphfem_test(interface_layer_test coupling/interface_layer_test.cc MPI LIBRARIES sphfem_app)
 sphfem_test(hybrid_cases_test cases/hybrid_cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
+sphfem_test(contact_test fem/contact_test.cc MPI LIBRARIES sphfem_fem)

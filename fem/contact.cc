@@ -1,0 +1,165 @@
+#include <fem/contact.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
+
+namespace sphfem::fem::contact
+{
+  namespace
+  {
+    /// The node with id `id` in the sorted `nodes`.
+    unsigned int find(const std::vector<Node> &nodes, const unsigned long id)
+    {
+      const auto it = std::lower_bound(nodes.begin(), nodes.end(), id,
+                                       [](const Node &n, const unsigned long i) { return n.id < i; });
+      return static_cast<unsigned int>(it - nodes.begin());
+    }
+
+    /// How far past its ends (in segment lengths) a segment still takes a node.
+    constexpr double end_tolerance = 1e-6;
+
+    std::uint64_t key(const long ix, const long iy)
+    {
+      return (static_cast<std::uint64_t>(ix + (1L << 30)) << 32) ^ static_cast<std::uint64_t>(iy + (1L << 30));
+    }
+  } // namespace
+
+  Result node_to_segment(const std::vector<Node> &nodes, const std::vector<Segment> &segments,
+                         const Parameters &p, const double dt, const std::vector<double> &allowance)
+  {
+    Result result;
+    result.force.assign(nodes.size(), {{0.0, 0.0}});
+    result.allowance.assign(nodes.size(), -1.0);
+    if (segments.empty() || nodes.empty())
+      return result;
+
+    // The segments' ends and the cell's other nodes as indices into `nodes`.
+    struct Seg
+    {
+      unsigned int a, b, c, d;
+    };
+    std::vector<Seg> seg(segments.size());
+    double           h = 0.0;
+    for (unsigned int k = 0; k < segments.size(); ++k)
+      {
+        const auto &s = segments[k];
+        seg[k]        = {find(nodes, s.ends[0]), find(nodes, s.ends[1]), find(nodes, s.others[0]),
+                  find(nodes, s.others[1])};
+        const auto &xa = nodes[seg[k].a].x, &xb = nodes[seg[k].b].x;
+        h += std::hypot(xb[0] - xa[0], xb[1] - xa[1]);
+      }
+    h = 2.0 * h / segments.size();
+    if (!(h > 0.0))
+      return result;
+
+    // A bucket grid of cell size twice the mean segment length: each segment in the buckets
+    // its box (grown by half its thickness) touches, in segment order; a long segment spans
+    // several buckets (at most 64 a direction).
+    std::unordered_map<std::uint64_t, std::vector<unsigned int>> grid;
+    grid.reserve(4 * segments.size());
+    const double inv_h = 1.0 / h;
+    for (unsigned int k = 0; k < segments.size(); ++k)
+      {
+        const auto & xa = nodes[seg[k].a].x, &xb = nodes[seg[k].b].x;
+        const double grow = 0.5 * segments[k].thickness;
+        const long   x0   = std::floor((std::min(xa[0], xb[0]) - grow) * inv_h);
+        const long   x1   = std::floor((std::max(xa[0], xb[0]) + grow) * inv_h);
+        const long   y0   = std::floor((std::min(xa[1], xb[1]) - grow) * inv_h);
+        const long   y1   = std::floor((std::max(xa[1], xb[1]) + grow) * inv_h);
+        if (x1 - x0 > 64 || y1 - y0 > 64)
+          continue; // a segment hundreds of elements long is a wreck, not a surface
+        for (long ix = x0; ix <= x1; ++ix)
+          for (long iy = y0; iy <= y1; ++iy)
+            grid[key(ix, iy)].push_back(k);
+      }
+
+    const double k_factor = p.stiffness_factor / (p.initial_dt * p.initial_dt);
+    for (unsigned int s = 0; s < nodes.size(); ++s)
+      {
+        const auto &xs = nodes[s].x;
+        const auto  it = grid.find(key(std::floor(xs[0] * inv_h), std::floor(xs[1] * inv_h)));
+        if (it == grid.end())
+          continue;
+        // The nearest penetrated segment.
+        unsigned int best = std::numeric_limits<unsigned int>::max();
+        double       best_gap = 0.0, best_xi = 0.0;
+        for (const unsigned int k : it->second)
+          {
+            const Seg &q = seg[k];
+            if (s == q.a || s == q.b || s == q.c || s == q.d)
+              continue;
+            const auto & xa = nodes[q.a].x, &xb = nodes[q.b].x;
+            const double tx = xb[0] - xa[0], ty = xb[1] - xa[1];
+            const double len2 = tx * tx + ty * ty;
+            if (!(len2 > 0.0))
+              continue;
+            const double dx = xs[0] - xa[0], dy = xs[1] - xa[1];
+            // A node on a segment's end (a shared corner) belongs to both segments: a node
+            // between two must not fall through their ends by round-off.
+            const double xi = std::clamp((dx * tx + dy * ty) / len2, -end_tolerance, 1.0 + end_tolerance);
+            if (xi <= -end_tolerance || xi >= 1.0 + end_tolerance)
+              continue;
+            const double gap = (dx * ty - dy * tx) / std::sqrt(len2);
+            if (gap >= 0.0 || gap <= -0.5 * segments[k].thickness)
+              continue;
+            if (best == std::numeric_limits<unsigned int>::max() || -gap < -best_gap)
+              {
+                best     = k;
+                best_gap = gap;
+                best_xi  = xi;
+              }
+          }
+        if (best == std::numeric_limits<unsigned int>::max())
+          continue;
+        const Seg &  q  = seg[best];
+        const auto & na = nodes[q.a], &nb = nodes[q.b];
+        const double tx = nb.x[0] - na.x[0], ty = nb.x[1] - na.x[1];
+        const double len = std::sqrt(tx * tx + ty * ty);
+        const double nx = ty / len, ny = -tx / len;
+        const double wb = std::clamp(best_xi, 0.0, 1.0), wa = 1.0 - wb;
+        const double m_master = wa * na.mass + wb * nb.mass;
+        const double m_slave  = nodes[s].mass;
+        if (!(m_master > 0.0 && m_slave > 0.0))
+          continue;
+        const double m_reduced = m_slave * m_master / (m_slave + m_master);
+        // The allowance: what the approach of one step does not explain is ignored.
+        const double depth = -best_gap;
+        double       a     = s < allowance.size() ? allowance[s] : -1.0;
+        if (a < 0.0)
+          {
+            const double v_n = (nodes[s].v[0] - wa * na.v[0] - wb * nb.v[0]) * nx +
+                               (nodes[s].v[1] - wa * na.v[1] - wb * nb.v[1]) * ny;
+            a = std::max(0.0, depth - std::abs(v_n) * dt);
+          }
+        else
+          a = std::min(a, depth);
+        result.allowance[s] = a;
+        const double f_n    = k_factor * m_reduced * (depth - a);
+        if (!(f_n > 0.0))
+          continue;
+        double       fx = f_n * nx, fy = f_n * ny;
+        if (p.friction > 0.0 && dt > 0.0)
+          {
+            const double ux = tx / len, uy = ty / len;
+            const double v_t = (nodes[s].v[0] - wa * na.v[0] - wb * nb.v[0]) * ux +
+                               (nodes[s].v[1] - wa * na.v[1] - wb * nb.v[1]) * uy;
+            const double f_t = std::min(p.friction * f_n, m_reduced * std::abs(v_t) / dt);
+            const double sign = v_t > 0.0 ? -1.0 : 1.0;
+            fx += sign * f_t * ux;
+            fy += sign * f_t * uy;
+          }
+        result.force[s][0] += fx;
+        result.force[s][1] += fy;
+        result.force[q.a][0] -= wa * fx;
+        result.force[q.a][1] -= wa * fy;
+        result.force[q.b][0] -= wb * fx;
+        result.force[q.b][1] -= wb * fy;
+        ++result.n_contacts;
+        result.max_penetration = std::max(result.max_penetration, -best_gap);
+      }
+    return result;
+  }
+} // namespace sphfem::fem::contact
