@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
 
 namespace sphfem::fem::contact
 {
@@ -56,9 +55,9 @@ namespace sphfem::fem::contact
       return result;
 
     // A bucket grid of cell size twice the mean segment length: each segment in the buckets
-    // its box (grown by half its thickness) touches, in segment order; a long segment spans
-    // several buckets (at most 64 a direction).
-    std::unordered_map<std::uint64_t, std::vector<unsigned int>> grid;
+    // its box (grown by half its thickness) touches (a long one in several, at most 64 a
+    // direction), as a list sorted by bucket and segment.
+    std::vector<std::pair<std::uint64_t, unsigned int>> grid; // (bucket, segment), sorted
     grid.reserve(4 * segments.size());
     const double inv_h = 1.0 / h;
     for (unsigned int k = 0; k < segments.size(); ++k)
@@ -73,21 +72,22 @@ namespace sphfem::fem::contact
           continue; // a segment hundreds of elements long is a wreck, not a surface
         for (long ix = x0; ix <= x1; ++ix)
           for (long iy = y0; iy <= y1; ++iy)
-            grid[key(ix, iy)].push_back(k);
+            grid.emplace_back(key(ix, iy), k);
       }
+    std::sort(grid.begin(), grid.end());
 
     const double k_factor = p.stiffness_factor / (p.initial_dt * p.initial_dt);
     for (unsigned int s = 0; s < nodes.size(); ++s)
       {
-        const auto &xs = nodes[s].x;
-        const auto  it = grid.find(key(std::floor(xs[0] * inv_h), std::floor(xs[1] * inv_h)));
-        if (it == grid.end())
-          continue;
+        const auto &        xs     = nodes[s].x;
+        const std::uint64_t bucket = key(std::floor(xs[0] * inv_h), std::floor(xs[1] * inv_h));
+        const auto          first  = std::lower_bound(grid.begin(), grid.end(), std::make_pair(bucket, 0u));
         // The nearest penetrated segment.
         unsigned int best = std::numeric_limits<unsigned int>::max();
         double       best_gap = 0.0, best_xi = 0.0;
-        for (const unsigned int k : it->second)
+        for (auto it = first; it != grid.end() && it->first == bucket; ++it)
           {
+            const unsigned int k = it->second;
             const Seg &q = seg[k];
             if (s == q.a || s == q.b || s == q.c || s == q.d)
               continue;

@@ -1,6 +1,7 @@
 #include <base/patterns.h>
 #include <fem/parameters.h>
 
+#include <algorithm>
 #include <fstream>
 
 namespace sphfem::fem
@@ -132,17 +133,48 @@ namespace sphfem::fem
       }
   }
 
+  namespace
+  {
+    /// The contact and erosion entries that differ from their defaults (a scene that writes
+    /// every entry, as --print-parameters does, sets them all; only a value that asks for
+    /// something counts).
+    std::vector<std::string> active_contact_and_erosion(const FemEntries &e)
+    {
+      const FemEntries         d;
+      std::vector<std::string> out;
+      if (e.contact != d.contact)
+        out.emplace_back("FEM/Contact");
+      if (e.contact_stiffness != d.contact_stiffness)
+        out.emplace_back("FEM/Contact stiffness");
+      if (e.friction_coefficient != d.friction_coefficient)
+        out.emplace_back("FEM/Friction coefficient");
+      if (e.erosion != d.erosion)
+        out.emplace_back("FEM/Erosion");
+      if (e.erosion_on_failure != d.erosion_on_failure)
+        out.emplace_back("FEM/Erosion on failure");
+      if (e.erosion_plastic_strain != d.erosion_plastic_strain)
+        out.emplace_back("FEM/Erosion plastic strain");
+      if (e.erosion_time_step != d.erosion_time_step)
+        out.emplace_back("FEM/Erosion time step");
+      return out;
+    }
+  } // namespace
+
   void Parameters::check_contact_and_erosion(const scene::Scene &scene, const base::SceneFile &file) const
   {
+    const auto active = active_contact_and_erosion(fem);
+    auto       is_active = [&](const std::string &entry) {
+      return std::find(active.begin(), active.end(), entry) != active.end();
+    };
     if (fem.contact == "none")
       for (const char *entry : {"FEM/Contact stiffness", "FEM/Friction coefficient"})
-        if (file.is_set(entry))
+        if (is_active(entry))
           file.fail(entry, "applies to FEM/Contact = penalty (it is none)");
     if (fem.contact == "penalty" && !(fem.contact_stiffness > 0.0 && fem.contact_stiffness <= 1.0))
       file.fail("FEM/Contact stiffness", "must be in (0, 1] (got " + std::to_string(fem.contact_stiffness) + ")");
     if (!fem.erosion)
       for (const char *entry : {"FEM/Erosion on failure", "FEM/Erosion plastic strain", "FEM/Erosion time step"})
-        if (file.is_set(entry))
+        if (is_active(entry))
           file.fail(entry, "applies when FEM/Erosion = true (it is false)");
     if (fem.erosion_time_step >= 1.0)
       file.fail("FEM/Erosion time step", "must be < 1 (got " + std::to_string(fem.erosion_time_step) + ")");
@@ -162,10 +194,8 @@ namespace sphfem::fem
   {
     // Contact and erosion belong to the large-deformation solid of Mode = fem.
     const bool solid = uses_solid(scene, *this);
-    for (const char *entry : {"FEM/Contact", "FEM/Contact stiffness", "FEM/Friction coefficient",
-                              "FEM/Erosion", "FEM/Erosion on failure", "FEM/Erosion plastic strain",
-                              "FEM/Erosion time step"})
-      if (file.is_set(entry) && !solid)
+    if (!solid)
+      for (const auto &entry : active_contact_and_erosion(fem))
         file.fail(entry, scene.mode == "fem" ?
                            "contact and erosion need the large-deformation solid (FEM/Solid)" :
                            "contact and erosion are entries of Mode = fem (the large-deformation solid)");
@@ -189,8 +219,6 @@ namespace sphfem::fem
   {
     if (scene.mode != "fem")
       return;
-    if (uses_solid(scene, *this) && file.is_set("Analysis/Gauge points"))
-      file.fail("Analysis/Gauge points", "the large-deformation solid (FEM/Solid) records no gauges yet");
     for (unsigned int k = 0; k < scene.bodies.size(); ++k)
       {
         const auto &b    = scene.bodies[k];

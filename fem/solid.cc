@@ -798,6 +798,51 @@ namespace sphfem::fem
     return Utilities::MPI::n_mpi_processes(communicator);
   }
 
+  unsigned int ExplicitSolid::add_probe(const Point<2> &x)
+  {
+    double       best = std::numeric_limits<double>::infinity();
+    unsigned int best_id = std::numeric_limits<unsigned int>::max(), best_node = 0;
+    for (unsigned int i = 0; i < owned_nodes.size(); ++i)
+      {
+        const double d = reference[owned_nodes[i].x].distance(x);
+        if (d < best || (d == best && owned_nodes[i].id < best_id))
+          {
+            best      = d;
+            best_id   = owned_nodes[i].id;
+            best_node = i;
+          }
+      }
+    const double       global = Utilities::MPI::min(best, communicator);
+    const unsigned int id     = Utilities::MPI::min(best == global ? best_id : std::numeric_limits<unsigned int>::max(),
+                                                communicator);
+    Probe probe;
+    probe.node = best == global && best_id == id ? static_cast<int>(best_node) : -1;
+    std::vector<double> where{probe.node >= 0 ? reference[owned_nodes[best_node].x][0] : 0.0,
+                              probe.node >= 0 ? reference[owned_nodes[best_node].x][1] : 0.0};
+    Utilities::MPI::sum(where, communicator, where);
+    probe.reference = Point<2>(where[0], where[1]);
+    probes.push_back(probe);
+    return probes.size() - 1;
+  }
+
+  Point<2> ExplicitSolid::probe_position(const unsigned int k) const
+  {
+    return probes.at(k).reference;
+  }
+
+  std::array<double, 4> ExplicitSolid::probe(const unsigned int k) const
+  {
+    std::vector<double> value(4, 0.0);
+    if (probes.at(k).node >= 0)
+      {
+        const auto &n = owned_nodes[probes[k].node];
+        value = {position.local_element(n.x) - reference[n.x][0], position.local_element(n.y) - reference[n.x][1],
+                 velocity.local_element(n.x), velocity.local_element(n.y)};
+      }
+    Utilities::MPI::sum(value, communicator, value);
+    return {{value[0], value[1], value[2], value[3]}};
+  }
+
   std::vector<Point<2>> ExplicitSolid::node_positions(const unsigned int body) const
   {
     std::vector<double> mine;
@@ -814,6 +859,7 @@ namespace sphfem::fem
 
   std::vector<CellPicture> ExplicitSolid::cell_pictures() const
   {
+    velocity.update_ghost_values(); // as cell_samples()
     std::vector<CellPicture> out;
     for (unsigned int c = 0; c < n_owned_cells; ++c)
       {
@@ -850,6 +896,8 @@ namespace sphfem::fem
 
   std::vector<ExplicitSolid::CellSample> ExplicitSolid::cell_samples() const
   {
+    // The ghost velocities are those of the last half kick until the next step exchanges them.
+    velocity.update_ghost_values();
     std::vector<double> mine;
     for (unsigned int c = 0; c < n_owned_cells; ++c)
       {

@@ -176,9 +176,16 @@ namespace sphfem::fem
     {
       return n_qp;
     }
+    /// A probe at the node nearest to `x` (in the reference configuration; of the nearest the
+    /// lowest vertex id): its index. Collective.
+    unsigned int add_probe(const dealii::Point<2> &x);
+    /// The probe's node: reference position, and displacement and velocity now (u_x, u_y,
+    /// v_x, v_y), on every rank. Collective.
+    dealii::Point<2>      probe_position(unsigned int probe) const;
+    std::array<double, 4> probe(unsigned int probe) const;
     /// The current position of every node of body `body` on rank 0 (other ranks: empty).
     std::vector<dealii::Point<2>> node_positions(unsigned int body) const;
-    /// Every locally owned cell, at the present time.
+    /// Every locally owned cell, at the present time. Collective.
     std::vector<CellPicture> cell_pictures() const;
     /// The largest equivalent plastic strain of the live elements (all ranks).
     double max_plastic_strain() const;
@@ -315,6 +322,12 @@ namespace sphfem::fem
       std::vector<unsigned int>                          cells; ///< cells with it
     };
     std::vector<OwnedNode>           owned_nodes;
+    struct Probe
+    {
+      dealii::Point<2> reference;
+      int              node = -1; ///< owned_nodes index on the owner, -1 elsewhere
+    };
+    std::vector<Probe>               probes;
     std::vector<double>              contact_force; ///< owned DoFs, the last evaluation's
     std::vector<double>              body_contact;  ///< 2 a body: the last evaluation's total
     std::map<unsigned long, double>  contact_allowance; ///< node id -> allowance (fem/contact.h)

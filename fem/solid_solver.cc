@@ -84,6 +84,15 @@ namespace sphfem::fem
     solid->set_initial_velocity(initial_velocity(scene, blocks));
     history.n_bodies = scene.bodies.size();
     history.wall.resize(history.n_bodies);
+    // Gauges: the nodes nearest to the gauge points; their displacement and velocity every step.
+    for (const auto &g : records.gauge_points)
+      {
+        const unsigned int k = solid->add_probe(dealii::Point<2>(g[0], g[1]));
+        history.gauge_x.push_back(solid->probe_position(k)[0]);
+        history.gauge_y.push_back(solid->probe_position(k)[1]);
+        ++history.n_gauges;
+      }
+    history.gauge.resize(history.n_gauges);
     min_dt = solid->stable_time_step().dt;
     min_dt_reason = {solid->stable_time_step().reason};
   }
@@ -122,6 +131,11 @@ namespace sphfem::fem
     history.time.push_back(step.time);
     for (unsigned int b = 0; b < history.n_bodies; ++b)
       history.wall[b].push_back(solid->wall_force(b));
+    for (unsigned int g = 0; g < history.n_gauges; ++g)
+      {
+        const auto p = solid->probe(g);
+        history.gauge[g].insert(history.gauge[g].end(), p.begin(), p.end());
+      }
     const auto &e = solid->energy();
     worst_balance = std::max(worst_balance, std::abs(e.balance()) / std::max(e.initial_total, 1e-300));
     // Axial momentum in r-z (the hoop stresses act radially), both components in plane strain.
@@ -213,6 +227,8 @@ namespace sphfem::fem
     registry.add("history/time", history.time);
     for (unsigned int b = 0; b < history.n_bodies; ++b)
       registry.add("history/wall_" + std::to_string(b), history.wall[b]);
+    for (unsigned int g = 0; g < history.n_gauges; ++g)
+      registry.add("history/gauge_" + std::to_string(g), history.gauge[g]);
   }
 
   void SolidSolver::add_to_checksum(base::Checksum &hash) const

@@ -4,7 +4,8 @@
  * The FEM-only solver with the large-deformation solid (fem/solid.h) in the run loop
  * (run/solver.h): every body is meshed (fem/scene_engine.h's blocks) with its material's
  * equation of state, strength and failure (the laws the particles use), on all MPI ranks. It
- * records each body's rigid-wall force every step (gauges.csv), writes the deformed cells as
+ * records each body's rigid-wall force and the gauges' nodes (the nearest node to each gauge
+ * point: displacement, velocity) every step (gauges.csv), writes the deformed cells as
  * snapshots (solid.pvd: density, pressure, von Mises stress, speed, plastic strain), and hands
  * the analyses the final node positions (a Taylor bar's length and foot). Its energy error is
  * |kinetic + internal + hourglass work + wall loss - initial| relative to the initial total;

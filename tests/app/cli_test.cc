@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <sys/wait.h>
 
 namespace fs = std::filesystem;
@@ -228,18 +229,12 @@ TEST(CommandLine, BadFemInputIsOneLineWithExitStatus2)
                      "Materials/steel/Poisson ratio", "must be in \\[0, 0.5\\) .*", base);
   expect_input_error("set Lower faces  = fixed, roller", "set Lower faces  = fixd, roller",
                      "fem_face_typo", "Bodies/bar/Lower faces", "'fixd, roller' is not .*", base);
-  // FEM/Solid = linear takes linear-elastic materials alone; the large-deformation solid
-  // (chosen by 'auto' for a plastic material) has no gauges and no traction faces yet.
+  // FEM/Solid = linear takes linear-elastic materials alone.
   const std::string linear = std::string(base).replace(base.find("set Mode      = fem"), 19,
                                                        "set Mode      = fem\nsubsection FEM\n  set Solid = linear\nend");
   expect_input_error("set Equation of state = linear-elastic\n",
                      "set Equation of state = ideal-gas\n", "fem_gas",
                      "Bodies/bar/Material", "FEM/Solid = linear needs a linear-elastic material .*", linear);
-  expect_input_error("set Poisson ratio     = 0.3\n",
-                     "set Poisson ratio     = 0.3\n    set Strength = elastic-perfectly-plastic\n"
-                     "    set Yield stress = 1e9\n",
-                     "fem_solid_gauges", "Analysis/Gauge points",
-                     "the large-deformation solid \\(FEM/Solid\\) records no gauges yet", base);
   expect_input_error("set Lower corner = 0, 0", "set Shape = mesh\n    set Mesh file = missing.msh",
                      "fem_mesh_missing", "Bodies/bar/Mesh file", "cannot open '.*missing.msh'", base);
   expect_input_error("set Mode      = fem", "set Mode      = fem\nset Geometry  = axisymmetric",
@@ -298,4 +293,35 @@ TEST(CommandLine, BadSolidInputIsOneLineWithExitStatus2)
   expect_input_error("set Projectile = projectile", "set Projectile = projectil", "projectile_typo",
                      "Analysis/Projectile", "penetration needs the name of a box body, got 'projectil'",
                      base);
+}
+
+// Contact and erosion entries that cannot apply, on the paper's FEM scene (and one SPH scene).
+TEST(CommandLine, BadContactAndErosionInputIsOneLineWithExitStatus2)
+{
+  std::ifstream     in(std::string(SPHFEM_SOURCE_DIR) + "/cases/paper_penetration/fem.prm");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string base = text.str();
+  expect_input_error("set Contact stiffness     = 0.5", "set Contact stiffness     = 2", "contact_stiffness",
+                     "FEM/Contact stiffness", "must be in \\(0, 1\\] \\(got 2.*\\)", base);
+  expect_input_error("set Contact               = penalty    # node-to-segment, both bodies slave and master\n"
+                     "  set Contact stiffness     = 0.5",
+                     "set Contact               = none\n  set Contact stiffness     = 0.3",
+                     "contact_none", "FEM/Contact stiffness",
+                     "applies to FEM/Contact = penalty \\(it is none\\)", base);
+  expect_input_error("set Contact               = penalty", "set Contact               = glue",
+                     "contact_typo", "FEM/Contact", "'glue' is not .*", base);
+  expect_input_error("set Erosion               = true", "set Erosion               = false",
+                     "erosion_off", "FEM/Erosion time step",
+                     "applies when FEM/Erosion = true \\(it is false\\)", base);
+  expect_input_error("set Erosion time step     = 0.1", "set Erosion time step     = 1.5",
+                     "erosion_dt", "FEM/Erosion time step", "must be < 1 \\(got 1.5.*\\)", base);
+  expect_input_error("set Erosion plastic strain = 0", "set Erosion plastic strain = -1",
+                     "erosion_strain", "FEM/Erosion plastic strain", ".*", base);
+  expect_input_error("set Failure                = johnson-cook", "set Failure                = none",
+                     "erosion_no_failure", "FEM/Erosion on failure",
+                     "no material has a Failure law .*", base);
+  expect_input_error("set Dimension = 1", "set Dimension = 1\nsubsection FEM\n  set Contact = penalty\nend",
+                     "sph_contact", "FEM/Contact",
+                     "contact and erosion are entries of Mode = fem \\(the large-deformation solid\\)");
 }

@@ -19,10 +19,11 @@ namespace
 {
   constexpr double projectile_radius = 2e-4, plate_thickness = 1e-4;
 
-  base::Summary run_paper_case(const std::vector<std::string> &overrides, const std::string &tag)
+  base::Summary run_paper_case(const std::vector<std::string> &overrides, const std::string &tag,
+                               const std::string &scene = "sph.prm")
   {
     const auto params = app::SceneParameters::read(
-      std::string(SPHFEM_SOURCE_DIR) + "/cases/paper_penetration/sph.prm", overrides);
+      std::string(SPHFEM_SOURCE_DIR) + "/cases/paper_penetration/" + scene, overrides);
     app::RunOptions options;
     options.quiet            = true;
     options.output_directory = testing::TempDir() + "penetration_" + tag;
@@ -99,8 +100,14 @@ TEST(PaperPenetration, JohnsonCookSteelPerforatesWithoutMushrooming)
   EXPECT_LT(s.number("projectile_head_radius"), 1.5 * projectile_radius);
 }
 
-// Johnson-Cook fracture: particles fail in the plug's shear band and the plug comes out.
-TEST(PaperPenetration, JohnsonCookFracture)
+// Johnson-Cook fracture: particles fail in the plug's shear band and the plug comes out. The
+// FEM-only run of the same bodies and steel (fem.prm: separate meshes in penalty contact,
+// elements eroded at D >= 1) perforates too, with the residual velocity within 10 % and the
+// hole radius within 15 % of the particles' at the same spacing (the founding paper's
+// comparison), its energy balance (eroded and contact energy booked) within 1 %, and the
+// pictures at the Fig. 1 times. Measured (10 um): SPH 410.1 m/s and 0.268 mm, FEM 442.7 m/s
+// (+7.9 %) and 0.249 mm (-7.1 %).
+TEST(PaperPenetration, JohnsonCookFractureInSphAndFem)
 {
   const auto s = run_paper_case({"Materials/steel/Strength=johnson-cook", "Materials/steel/Failure=johnson-cook",
                                  "Output/Picture times=", "Output/Write snapshots=false"},
@@ -109,6 +116,41 @@ TEST(PaperPenetration, JohnsonCookFracture)
   EXPECT_GT(s.number("n_failed"), 10.0);
   EXPECT_NEAR(s.number("perforated"), 1.0, 1e-12);
   EXPECT_GT(s.number("closest_approach"), 0.25);
+
+  const auto f = run_paper_case({"Output/Write snapshots=false"}, "fem", "fem.prm");
+  EXPECT_NEAR(f.number("end_time"), 3e-6, 1e-12);
+  EXPECT_NEAR(f.number("n_cells"), 1800, 0.5); // 20 x 40 + 100 x 10
+  EXPECT_NEAR(f.number("perforated"), 1.0, 1e-12);
+  EXPECT_NEAR(f.number("residual_velocity"), s.number("residual_velocity"), 0.10 * s.number("residual_velocity"));
+  EXPECT_NEAR(f.number("hole_radius"), s.number("hole_radius"), 0.15 * s.number("hole_radius"));
+  EXPECT_LE(f.number("energy_error"), 0.01);
+  EXPECT_LT(f.number("momentum_error"), 1e-10);
+  EXPECT_GT(f.number("n_eroded_cells"), 10.0);
+  EXPECT_GT(f.number("eroded_energy"), 0.0);
+  EXPECT_GE(f.number("min_radius"), 0.0);
+  const std::string pictures = testing::TempDir() + "penetration_fem/pictures/";
+  for (unsigned int k = 0; k < 4; ++k)
+    EXPECT_GT(png_size(pictures + "density_00" + std::to_string(k) + ".png").first, 100u);
+}
+
+// The FEM-only hard cases: 300 m/s (the plate holds: no perforation, no erosion needed) and
+// 2000 m/s (perforation with heavy erosion) reach the end time, no NaN, energy within 2 %.
+TEST(PaperPenetrationHardCases, FemAt300And2000MetresPerSecond)
+{
+  for (const int v : {300, 2000})
+    {
+      const auto f = run_paper_case({"Bodies/projectile/Velocity=0, -" + std::to_string(v),
+                                     "Output/Picture times=", "Output/Write snapshots=false"},
+                                    "fem_" + std::to_string(v), "fem.prm");
+      EXPECT_NEAR(f.number("end_time"), 3e-6, 1e-12) << v;
+      EXPECT_LE(f.number("energy_error"), 0.02) << v;
+      EXPECT_LT(f.number("momentum_error"), 1e-10) << v;
+      EXPECT_NEAR(f.number("perforated"), v == 300 ? 0.0 : 1.0, 1e-12) << v;
+      if (v == 300)
+        EXPECT_NEAR(f.number("hole_radius"), 0.0, 1e-12);
+      else
+        EXPECT_GT(f.number("n_eroded_cells"), 100.0);
+    }
 }
 
 TEST(PaperPenetrationHardCases, At300MetresPerSecondWithStrengthNoPerforation)

@@ -98,6 +98,19 @@ TEST(Mpi, TaylorBarSolidIsIndependentOfTheRankCount)
               "--set 'Bodies/bar/Spacing=0.000508' --set 'Time/End time=60e-6'");
 }
 
+// The founding paper's case in FEM (cases/paper_penetration/fem.prm: contact between the
+// separate meshes and erosion; to 1.2 us, when the plug is out): the same perforation figures,
+// energies and erosion on 1, 2 and 3 ranks to 1e-10 relative (the contact is computed from the
+// surfaces gathered on every rank, in the nodes' and segments' canonical order).
+TEST(Mpi, PaperPenetrationFemIsIndependentOfTheRankCount)
+{
+  const std::vector<std::string> keys{"residual_velocity", "hole_radius", "projectile_head_radius",
+                                      "kinetic_energy", "internal_energy", "contact_energy",
+                                      "eroded_energy", "n_eroded_cells", "eroded_mass"};
+  expect_same("paper_penetration/fem.prm", "paper_fem", keys, 1e-10,
+              "--set 'Time/End time=1.2e-6' --set 'Output/Picture times='");
+}
+
 namespace
 {
   /// The scene on 2 ranks with checkpoints every `interval`; the run continued from the second
