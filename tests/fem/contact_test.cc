@@ -125,6 +125,10 @@ TEST(Contact, TwoElasticBarsCollide)
   solid.set_initial_velocity([&](const dealii::Point<2> &, const unsigned int body) {
     return ExplicitSolid::Vector2({body == 0 ? v0 : 0.0, 0.0});
   });
+  // A gauge in the middle of the struck bar: the node there (a node of the mesh, exactly).
+  const unsigned int gauge = solid.add_probe(dealii::Point<2>(1.5 * L + 0.3 * h, 0.5 * H + 0.2 * h));
+  EXPECT_NEAR(solid.probe_position(gauge)[0], 1.5 * L, 1e-12);
+  EXPECT_NEAR(solid.probe_position(gauge)[1], 0.5 * H, 1e-12);
   const double sigma = rho * c_d * v0 / 2.0, t_contact = 2.0 * L / c_d;
   double       first = -1.0, last = -1.0, plateau = 0.0;
   unsigned int n_plateau = 0;
@@ -147,6 +151,11 @@ TEST(Contact, TwoElasticBarsCollide)
   ASSERT_GT(n_plateau, 10u);
   EXPECT_NEAR(plateau / n_plateau, sigma, 0.01 * sigma);
   EXPECT_NEAR(last - first, t_contact, 0.01 * t_contact);
+  // The gauge moves with the struck bar (v0, the bar's ringing aside). It moved at v0 / 2 from
+  // the compression front's arrival (L / (2 c_d) after contact) until the release from the
+  // free end came back (1.5 L / c_d), at v0 since: u = v0 (t - L / c_d).
+  EXPECT_NEAR(solid.probe(gauge)[2], v0, 0.05 * v0);
+  EXPECT_NEAR(solid.probe(gauge)[0], v0 * (solid.time() - first - L / c_d), 0.01 * v0 * solid.time());
   // The velocities exchanged: each body's mean velocity.
   const auto cells = solid.cell_samples();
   if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
