@@ -27,7 +27,9 @@
  * - The time step is recomputed every step from the current element lengths, sound speeds and
  *   viscosities, and reports the cell that set it.
  * - Energy account: kinetic + internal (including the viscous heating) + hourglass work + wall
- *   loss = the initial total; the momentum changes only by the walls' and constraints' impulses.
+ *   loss + contact work + eroded energy = the initial total, each work booked with the mean of
+ *   the forces at the step's two ends (the forces the two half kicks apply); the momentum
+ *   changes only by the walls' and constraints' impulses.
  * - Contact (optional, fem/contact.h): every body is its own mesh (never welded); node-to-segment
  *   penalty contact between all surfaces, those that erosion exposes included, computed each
  *   step from the surfaces gathered on every rank (the same bits everywhere); its work is
@@ -264,7 +266,7 @@ namespace sphfem::fem
       unsigned int                body  = 0;
       unsigned int                index = 0; ///< global (coarse) cell index
       std::array<unsigned int, 4> vertex{{0, 0, 0, 0}}; ///< the corners' coarse vertex ids
-      std::array<double, 2>       hourglass{{0.0, 0.0}}; ///< stiffness form's force
+      std::array<double, 2>       hourglass{{0.0, 0.0}}; ///< the hourglass force (stiffness: its state; viscous: the last, for the work)
       double                      length = 0.0;
     };
     void   setup(const std::vector<BodyMesh> &bodies);
