@@ -34,7 +34,16 @@ else()
 endif()
 
 add_compile_options(-Wall -Wextra)
-if(CMAKE_BUILD_TYPE STREQUAL "Release")
+# SPHFEM_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer at -O0 (the quickest to
+# build). scripts/test.sh builds it in build-sanitize/ and runs the unit tests of
+# tests/CMakeLists.txt's SPHFEM_SANITIZE_TESTS there. Any report fails the test: UBSan does not
+# recover, ASan stops at the first error. deal.II, MPI and HDF5 are not instrumented.
+option(SPHFEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(SPHFEM_SANITIZE)
+  add_compile_options(-O0 -g1 -fno-omit-frame-pointer -fsanitize=address,undefined
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3 -march=x86-64-v2)
 endif()
 

@@ -1,6 +1,8 @@
 #include <analysis/parameters.h>
 #include <base/patterns.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace sphfem::analysis
@@ -129,6 +131,40 @@ namespace sphfem::analysis
       if (g.size() != d)
         file.fail("Analysis/Gauge points", "every point needs " + std::to_string(d) +
                                               " coordinates separated by ','");
+    // A gauge reads the body it lies in (FEM: the nearest node; SPH: the nearest particles): one
+    // away from every body would read the nearest node at any distance, or nothing.
+    for (unsigned int g = 0; g < gauge_list.size(); ++g)
+      {
+        bool near_a_body = false;
+        for (const auto &b : scene.bodies)
+          {
+            if (b.shape == "mesh")
+              {
+                near_a_body = true; // its extent is the Gmsh file's
+                break;
+              }
+            double out2 = 0.0; // squared distance from the shape
+            if (b.shape == "box")
+              for (unsigned int k = 0; k < d; ++k)
+                {
+                  const double o =
+                    std::max({b.lower_corner[k] - gauge_list[g][k], gauge_list[g][k] - b.upper_corner[k], 0.0});
+                  out2 += o * o;
+                }
+            else
+              {
+                double r2 = 0.0;
+                for (unsigned int k = 0; k < d; ++k)
+                  r2 += (gauge_list[g][k] - b.center[k]) * (gauge_list[g][k] - b.center[k]);
+                out2 = std::pow(std::max(std::sqrt(r2) - b.radius, 0.0), 2);
+              }
+            if (out2 <= b.spacing * b.spacing)
+              near_a_body = true;
+          }
+        if (!near_a_body)
+          file.fail("Analysis/Gauge points", "point " + std::to_string(g + 1) +
+                                                " lies farther than a spacing from every body");
+      }
     const std::map<std::string, unsigned int> gauges_needed = {
       {"plane-wave", 2}, {"interface-wave", 2}, {"oscillating-plate", 1}, {"lame", 1}, {"bar-wall", 0}};
     if (gauges_needed.count(reference) &&

@@ -2,18 +2,20 @@
  * sphfem: Riemann-SPH, deal.II FEM and their hybrid for high-velocity impact.
  *
  *   sphfem SCENE.prm [--output DIR] [--set "Subsection/entry=value"]... [--restart FILE]
- *                    [--threads N] [--help]
+ *                    [--threads N] [--max-particles N] [--help]
  *   sphfem --print-parameters
  *
  * Exit status: 0 success, 2 bad input (one line FILE:LINE: ENTRY: reason on stderr), 3 the run
  * went unstable (diagnosis on stderr; the snapshots and checkpoints written so far are kept, no
- * summary.json), 130 / 143 stopped by SIGINT / SIGTERM after writing a checkpoint.
+ * summary.json), 4 a file could not be written (a full disk: one line naming it and the last good
+ * checkpoint, no summary.json), 130 / 143 stopped by SIGINT / SIGTERM after writing a checkpoint.
  */
 #include <app/run_scene.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <iostream>
 #include <optional>
@@ -25,6 +27,7 @@ namespace
   const char *usage =
     "usage: sphfem SCENE.prm [--output DIR] [--set \"Subsection/entry=value\"]... [--quiet]\n"
     "                        [--restart CHECKPOINT.h5] [--inject-nan STEP] [--threads N]\n"
+    "                        [--max-particles N]\n"
     "       sphfem --print-parameters      (a complete default scene, every entry documented)\n"
     "       sphfem --help\n"
     "Runs the scene and writes used_parameters.prm, git_revision.txt, particles.pvd + .vtu\n"
@@ -34,8 +37,11 @@ namespace
     "--inject-nan puts a NaN into the state\n"
     "after STEP (to see the instability guard at work). --threads N: threads per MPI rank\n"
     "(default: the cores, shared among the ranks of a node, or DEAL_II_NUM_THREADS); the\n"
-    "results are the same for any number of threads, bit for bit.\n"
-    "Exit status: 0 done, 2 bad input, 3 the run went unstable, 130/143 stopped by\n"
+    "results are the same for any number of threads, bit for bit. --max-particles N: refuse\n"
+    "a scene whose bodies span more lattice points than N (default: what the memory\n"
+    "available holds, 3 kB a point), before anything is allocated.\n"
+    "Exit status: 0 done, 2 bad input (the output folder included), 3 the run went\n"
+    "unstable, 4 a file could not be written (disk full), 130/143 stopped by\n"
     "SIGINT/SIGTERM (a checkpoint is written first).\n";
 }
 
@@ -71,6 +77,7 @@ int main(int argc, char **argv)
   std::string              scene_file;
   std::vector<std::string> overrides;
   app::RunOptions          options;
+  double                   max_points = 0.0;
   for (int k = 1; k < argc; ++k)
     {
       const std::string arg = argv[k];
@@ -85,7 +92,7 @@ int main(int argc, char **argv)
           return 0;
         }
       if ((arg == "--output" || arg == "--set" || arg == "--restart" || arg == "--inject-nan" ||
-           arg == "--threads") &&
+           arg == "--threads" || arg == "--max-particles") &&
           k + 1 >= argc)
         {
           std::cerr << "sphfem: " << arg << " needs a value\n" << usage;
@@ -101,6 +108,17 @@ int main(int argc, char **argv)
         options.quiet = true;
       else if (arg == "--restart")
         options.restart_file = argv[++k];
+      else if (arg == "--max-particles")
+        {
+          const std::string value = argv[++k];
+          if (value.empty() || value.size() > 15 ||
+              value.find_first_not_of("0123456789") != std::string::npos || std::stod(value) < 1.0)
+            {
+              std::cerr << "sphfem: --max-particles needs a number >= 1, got '" << value << "'\n";
+              return 2;
+            }
+          max_points = std::stod(value);
+        }
       else if (arg == "--inject-nan")
         {
           const std::string value = argv[++k];
@@ -134,7 +152,7 @@ int main(int argc, char **argv)
 
   try
     {
-      const app::SceneParameters scene = app::SceneParameters::read(scene_file, overrides);
+      const app::SceneParameters scene = app::SceneParameters::read(scene_file, overrides, max_points);
       if (!mpi && scene.mode != "sph")
         mpi.emplace(argc, argv, n_threads);
       if (!root)
@@ -146,13 +164,20 @@ int main(int argc, char **argv)
     }
   catch (const base::InputError &e)
     {
-      std::cerr << e.what() << std::endl;
+      // Every rank reads the same scene and fails alike: one line, from the first rank.
+      if (root)
+        std::cerr << e.what() << std::endl;
       return 2;
     }
   catch (const run::InstabilityError &e)
     {
       std::cerr << "sphfem: " << e.what() << std::endl;
       return 3;
+    }
+  catch (const base::OutputError &e)
+    {
+      std::cerr << "sphfem: " << e.what() << std::endl;
+      return 4;
     }
   catch (const run::InterruptedError &e)
     {
@@ -161,7 +186,17 @@ int main(int argc, char **argv)
     }
   catch (const std::exception &e)
     {
-      std::cerr << "sphfem: error: " << e.what() << std::endl;
+      // A defect of the program, not of the input: one line still (deal.II's exceptions span
+      // many, with a stack trace).
+      std::string what = e.what();
+      what             = what.substr(0, what.find("Stacktrace:"));
+      std::string line;
+      for (const char c : what)
+        if (!std::isspace(static_cast<unsigned char>(c)) || (!line.empty() && line.back() != ' '))
+          line += std::isspace(static_cast<unsigned char>(c)) ? ' ' : c;
+      while (!line.empty() && (line.back() == ' ' || line.back() == '-'))
+        line.pop_back();
+      std::cerr << "sphfem: error: " << line << std::endl;
       return 1;
     }
 }

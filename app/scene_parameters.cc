@@ -9,9 +9,11 @@ namespace sphfem::app
     return {&run, &sph, &fem, &hybrid, &analysis};
   }
 
-  SceneParameters SceneParameters::read(const std::string &file, const std::vector<std::string> &overrides)
+  SceneParameters SceneParameters::read(const std::string &file, const std::vector<std::string> &overrides,
+                                        const double max_points)
   {
     SceneParameters scene;
+    scene.max_points = max_points;
     scene.scene::Scene::read(file, overrides, scene.modules());
     return scene;
   }

@@ -35,7 +35,10 @@ namespace sphfem::app
     analysis::Parameters       analysis;
 
     /// Reads and checks a scene; throws base::InputError with FILE:LINE: ENTRY: reason.
-    static SceneParameters read(const std::string &file, const std::vector<std::string> &overrides);
+    /// `max_points`: the most lattice points the bodies may span (scene::Scene::max_points; 0:
+    /// what the memory available holds).
+    static SceneParameters read(const std::string &file, const std::vector<std::string> &overrides,
+                                double max_points = 0.0);
     /// Writes a complete default scene, every entry documented.
     static void print_defaults(std::ostream &out);
 

@@ -4,6 +4,7 @@
  * A 64-bit FNV-1a hash of a run's state, for the restart test's `state_checksum`: the bytes of
  * every double in a fixed order, so equal states (to the last bit) give equal checksums.
  */
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <iomanip>
@@ -30,6 +31,16 @@ namespace sphfem::base
     {
       for (const double v : values)
         add(v);
+    }
+    /// Any bytes (a checkpoint entry's name, its text, its integers).
+    void add_bytes(const void *data, const std::size_t n_bytes)
+    {
+      const auto *bytes = static_cast<const unsigned char *>(data);
+      for (std::size_t k = 0; k < n_bytes; ++k)
+        {
+          hash ^= bytes[k];
+          hash *= 1099511628211ull;
+        }
     }
     /// 16 hex digits.
     std::string hex() const

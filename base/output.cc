@@ -1,6 +1,8 @@
 #include <base/output.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,14 +16,24 @@ namespace sphfem::base
   void write_file_atomically(const std::string &path, const std::string &text)
   {
     const std::string tmp = path + ".tmp";
+    errno                 = 0;
+    bool written          = false;
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
       out << text;
-      out.flush();
-      if (!out)
-        throw std::runtime_error("cannot write " + tmp);
+      out.close();
+      written = static_cast<bool>(out);
     }
-    std::filesystem::rename(tmp, path);
+    std::error_code error;
+    if (written)
+      std::filesystem::rename(tmp, path, error);
+    if (!written || error)
+      {
+        const std::string reason = !written ? (errno != 0 ? std::strerror(errno) : "write failed") :
+                                              error.message();
+        std::filesystem::remove(tmp, error);
+        throw OutputError("cannot write " + path + " (" + reason + ")");
+      }
   }
 
   namespace

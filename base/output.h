@@ -14,7 +14,17 @@
 
 namespace sphfem::base
 {
-  /// Writes `text` to `path` atomically (write `path.tmp`, then rename).
+  /// A file of the run could not be written (a folder that is not writable, a full disk): the
+  /// command line's exit status 4, one line; what was written before stays (a checkpoint is
+  /// renamed into place only once complete).
+  class OutputError : public std::runtime_error
+  {
+  public:
+    using std::runtime_error::runtime_error;
+  };
+
+  /// Writes `text` to `path` atomically (write `path.tmp`, then rename); throws OutputError
+  /// naming the file and the system's reason, and leaves no `path.tmp` behind.
   void write_file_atomically(const std::string &path, const std::string &text);
 
   /// An ordered flat JSON object of numbers and strings.

@@ -125,7 +125,8 @@ namespace sphfem::base
             const std::string rest = text.substr(keyword.size());
             const auto        eq   = rest.find('=');
             if (eq == std::string::npos)
-              throw InputError(where + trim(rest) + ": expected 'set ENTRY = VALUE'");
+              throw InputError(where + (trim(rest).empty() ? std::string("set") : trim(rest)) +
+                               ": expected 'set ENTRY = VALUE'");
             const std::string entry = trim(rest.substr(0, eq));
             const std::string value = trim(rest.substr(eq + 1));
             if (entry.empty())

@@ -1,5 +1,6 @@
 #include <base/state_registry.h>
 
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -139,7 +140,18 @@ namespace sphfem::base
 
   Hdf5File::~Hdf5File()
   {
-    H5Fclose(file);
+    if (file >= 0)
+      H5Fclose(file);
+  }
+
+  void Hdf5File::close()
+  {
+    // HDF5 writes its metadata and the last of the data here: a full disk shows now.
+    const herr_t flushed = H5Fflush(file, H5F_SCOPE_LOCAL);
+    const herr_t closed  = H5Fclose(file);
+    file                 = -1;
+    if (flushed < 0 || closed < 0)
+      throw std::runtime_error("the HDF5 file could not be flushed and closed (disk full?)");
   }
 
   bool Hdf5File::has(const std::string &path) const
@@ -226,16 +238,84 @@ namespace sphfem::base
       hook();
   }
 
+  void add_to_checksum(Checksum &checksum, const double value)
+  {
+    checksum.add(value);
+  }
+
+  void add_to_checksum(Checksum &checksum, const unsigned int value)
+  {
+    checksum.add_bytes(&value, sizeof(value));
+  }
+
+  void add_to_checksum(Checksum &checksum, const std::string &value)
+  {
+    const std::uint64_t n = value.size();
+    checksum.add_bytes(&n, sizeof(n));
+    checksum.add_bytes(value.data(), value.size());
+  }
+
+  void add_to_checksum(Checksum &checksum, const std::vector<double> &value)
+  {
+    const std::uint64_t n = value.size();
+    checksum.add_bytes(&n, sizeof(n));
+    checksum.add_bytes(value.data(), value.size() * sizeof(double));
+  }
+
+  void add_to_checksum(Checksum &checksum, const std::vector<unsigned int> &value)
+  {
+    const std::uint64_t n = value.size();
+    checksum.add_bytes(&n, sizeof(n));
+    checksum.add_bytes(value.data(), value.size() * sizeof(unsigned int));
+  }
+
+  void add_to_checksum(Checksum &checksum, const std::vector<std::string> &value)
+  {
+    const std::uint64_t n = value.size();
+    checksum.add_bytes(&n, sizeof(n));
+    for (const auto &s : value)
+      add_to_checksum(checksum, s);
+  }
+
   void StateRegistry::write(const Hdf5File &file) const
   {
+    std::vector<std::string> checksums;
     for (const auto &e : entries)
-      e.write(file);
+      {
+        Checksum checksum;
+        e.write(file, checksum);
+        checksums.push_back(e.name + " " + checksum.hex());
+      }
+    store(file, "checksums", checksums);
   }
 
   void StateRegistry::read(const Hdf5File &file) const
   {
+    if (!file.has("checksums"))
+      throw std::runtime_error("it has no checksums (written by another version of sphfem?)");
+    std::vector<std::string> lines;
+    load(file, "checksums", lines);
+    std::map<std::string, std::string> written;
+    for (const auto &line : lines)
+      {
+        const auto space = line.rfind(' ');
+        if (space != std::string::npos)
+          written[line.substr(0, space)] = line.substr(space + 1);
+      }
+    std::vector<std::function<void()>> hand_over;
     for (const auto &e : entries)
-      e.read(file);
+      {
+        Checksum checksum;
+        hand_over.push_back(e.read(file, checksum));
+        const auto w = written.find(e.name);
+        if (w == written.end())
+          fail(e.name, "no checksum was written for it");
+        if (w->second != checksum.hex())
+          fail(e.name, "the data do not match their checksum (" + checksum.hex() + ", written " +
+                         w->second + "): the file is damaged");
+      }
+    for (const auto &h : hand_over)
+      h();
   }
 
   void StateRegistry::finish_reading() const

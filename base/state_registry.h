@@ -16,7 +16,13 @@
  * The files go through HDF5's C interface with every return value checked: a missing entry,
  * one of another type or a damaged file throws std::runtime_error naming the entry (deal.II's
  * HDF5 wrapper checks only in debug builds and aborts when an exception passes an open file).
+ * Every entry's checksum (64-bit FNV-1a over its name and bytes) is written after the entries
+ * (the dataset `checksums`, "name hex" per entry) and checked when they are read back, before
+ * any is handed over: a bit flipped in the data that HDF5 itself reads without complaint is
+ * refused too, naming the entry.
  */
+#include <base/checksum.h>
+
 #include <hdf5.h>
 
 #include <functional>
@@ -44,6 +50,9 @@ namespace sphfem::base
     {
       return file;
     }
+    /// Flushes and closes the file now (else the destructor closes it without a check);
+    /// throws std::runtime_error if the data could not be written.
+    void close();
     /// Whether `path` ("group/name") is an entry of the file.
     bool has(const std::string &path) const;
 
@@ -74,10 +83,12 @@ namespace sphfem::base
 
     /// The before-writing hooks. Collective.
     void prepare_writing() const;
-    /// Writes every entry into the file (one rank).
+    /// Writes every entry into the file and their checksums as the dataset `checksums` (one
+    /// rank).
     void write(const Hdf5File &file) const;
-    /// Reads every entry from the file (every rank); throws std::runtime_error naming the
-    /// first entry that is missing or cannot be read.
+    /// Reads every entry from the file (every rank), checks their checksum and then hands them
+    /// over; throws std::runtime_error naming the first entry that is missing or cannot be read,
+    /// or saying that the data do not match their checksum.
     void read(const Hdf5File &file) const;
     /// The after-reading hooks, in the order they were added. Collective.
     void finish_reading() const;
@@ -90,8 +101,11 @@ namespace sphfem::base
   private:
     struct Entry
     {
-      std::string                            name;
-      std::function<void(const Hdf5File &)>  write, read;
+      std::string name;
+      /// Stores the entry and adds it to `checksum`.
+      std::function<void(const Hdf5File &, Checksum &)> write;
+      /// Loads the entry, adds it to `checksum` and returns what hands it over.
+      std::function<std::function<void()>(const Hdf5File &, Checksum &)> read;
     };
     std::vector<Entry>                 entries;
     std::vector<std::function<void()>> write_hooks, read_hooks;
@@ -111,15 +125,32 @@ namespace sphfem::base
   void load(const Hdf5File &file, const std::string &path, std::vector<unsigned int> &value);
   void load(const Hdf5File &file, const std::string &path, std::vector<std::string> &value);
 
+  /// What each type adds to a checkpoint's checksum: its bytes (a vector's length first).
+  void add_to_checksum(Checksum &checksum, double value);
+  void add_to_checksum(Checksum &checksum, unsigned int value);
+  void add_to_checksum(Checksum &checksum, const std::string &value);
+  void add_to_checksum(Checksum &checksum, const std::vector<double> &value);
+  void add_to_checksum(Checksum &checksum, const std::vector<unsigned int> &value);
+  void add_to_checksum(Checksum &checksum, const std::vector<std::string> &value);
+
   template <typename T>
   void StateRegistry::add(const std::string &name, std::function<T()> get,
                           std::function<void(const T &)> set)
   {
-    entries.push_back({name, [name, get](const Hdf5File &f) { store(f, name, get()); },
-                       [name, set](const Hdf5File &f) {
+    entries.push_back({name,
+                       [name, get](const Hdf5File &f, Checksum &checksum) {
+                         const T value = get();
+                         store(f, name, value);
+                         add_to_checksum(checksum, name);
+                         add_to_checksum(checksum, value);
+                       },
+                       [name, set](const Hdf5File &f, Checksum &checksum) {
                          T value;
                          load(f, name, value);
-                         set(value);
+                         add_to_checksum(checksum, name);
+                         add_to_checksum(checksum, value);
+                         return std::function<void()>(
+                           [set, value = std::move(value)]() { set(value); });
                        }});
   }
 } // namespace sphfem::base

@@ -24,7 +24,7 @@ namespace sphfem::coupling
           List(Double(), 2, 2, ","));
     r.add("Interface layer", layer_thickness,
           "Mode = hybrid: thickness of the interface particle layer inside the FE region, in "
-          "kernel supports 2h (-), >= 1 (DESIGN.md section 7).",
+          "kernel supports 2h (-), 1 to 4 (DESIGN.md section 7).",
           any_double);
     r.add("Force return", force_return,
           "Mode = hybrid: where the SPH forces on the interface particles go back to the FE. "
@@ -51,13 +51,14 @@ namespace sphfem::coupling
   {
     if (scene.mode != "hybrid")
       return;
+    sph::check_one_rank(scene, file);
     for (unsigned int k = 0; k < 2; ++k)
       if (!(zone_upper[k] > zone_lower[k]))
         file.fail("Hybrid/SPH zone upper corner",
                   "must be above 'SPH zone lower corner' in every direction");
-    if (!(layer_thickness >= 1.0))
+    if (!(layer_thickness >= 1.0 && layer_thickness <= 4.0))
       file.fail("Hybrid/Interface layer",
-                "must be >= 1 kernel support (got " + std::to_string(layer_thickness) + ")");
+                "must be 1 to 4 kernel supports (got " + std::to_string(layer_thickness) + ")");
     if (interface_stress == "sph" && force_return != "layer")
       file.fail("Hybrid/Interface stress",
                 "sph needs 'Force return = layer' (the layer's forces go back where its "

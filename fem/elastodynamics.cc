@@ -1,3 +1,4 @@
+#include <base/output.h>
 #include <base/parallel.h>
 #include <fem/elastodynamics.h>
 
@@ -14,6 +15,7 @@
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
+#include <algorithm>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -1238,17 +1240,26 @@ namespace sphfem::fem
     DataOutBase::VtkFlags flags;
     flags.compression_level = DataOutBase::VtkFlags::ZlibCompressionLevel::best_speed;
     data_out.set_flags(flags);
-    const std::string name = data_out.write_vtu_with_pvtu_record(
-      directory + "/", base_name, snapshot_records.size(), communicator, 5, 1);
+    std::string name;
+    try
+      {
+        name = data_out.write_vtu_with_pvtu_record(directory + "/", base_name,
+                                                   snapshot_records.size(), communicator, 5, 1);
+      }
+    catch (const std::exception &e)
+      {
+        std::string reason = std::string(e.what()).substr(0, 200);
+        std::replace(reason.begin(), reason.end(), '\n', ' ');
+        throw base::OutputError("cannot write the snapshot " + base_name + " " +
+                                std::to_string(snapshot_records.size()) + " in " + directory +
+                                " (" + reason + ")");
+      }
     snapshot_records.emplace_back(current_time, name);
     if (Utilities::MPI::this_mpi_process(communicator) == 0)
       {
-        const std::string path = directory + "/" + base_name + ".pvd";
-        {
-          std::ofstream pvd(path + ".tmp");
-          DataOutBase::write_pvd_record(pvd, snapshot_records);
-        }
-        std::rename((path + ".tmp").c_str(), path.c_str());
+        std::ostringstream pvd;
+        DataOutBase::write_pvd_record(pvd, snapshot_records);
+        base::write_file_atomically(directory + "/" + base_name + ".pvd", pvd.str());
       }
     return name;
   }

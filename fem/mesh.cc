@@ -4,6 +4,7 @@
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -58,6 +59,55 @@ namespace sphfem::fem
       std::reverse(steps.begin(), steps.end());
     return steps;
   }
+
+  namespace
+  {
+    /// The first cell centre of `of` that lies inside a cell of `in` (NaN if none), found
+    /// through a bucket grid over `in`'s cells.
+    Point<2> first_centre_inside(const Triangulation<2> &of, const Triangulation<2> &in)
+    {
+      const auto box_of = [](const auto &cell) {
+        Point<2> lo = cell->vertex(0), hi = lo;
+        for (const auto v : cell->vertex_indices())
+          for (unsigned int d = 0; d < 2; ++d)
+            {
+              lo[d] = std::min(lo[d], cell->vertex(v)[d]);
+              hi[d] = std::max(hi[d], cell->vertex(v)[d]);
+            }
+        return std::make_pair(lo, hi);
+      };
+      Point<2> lo = in.get_vertices()[0], hi = lo;
+      for (const auto &v : in.get_vertices())
+        for (unsigned int d = 0; d < 2; ++d)
+          {
+            lo[d] = std::min(lo[d], v[d]);
+            hi[d] = std::max(hi[d], v[d]);
+          }
+      const unsigned int n = std::max(1u, static_cast<unsigned int>(std::sqrt(in.n_active_cells())));
+      std::vector<std::vector<Triangulation<2>::active_cell_iterator>> buckets(n * n);
+      const auto bucket = [&](const Point<2> &p, const unsigned int d) {
+        const double f = (p[d] - lo[d]) / std::max(hi[d] - lo[d], 1e-300);
+        return std::min(n - 1, static_cast<unsigned int>(std::max(0.0, f * n)));
+      };
+      for (const auto &cell : in.active_cell_iterators())
+        {
+          const auto [l, h] = box_of(cell);
+          for (unsigned int i = bucket(l, 0); i <= bucket(h, 0); ++i)
+            for (unsigned int j = bucket(l, 1); j <= bucket(h, 1); ++j)
+              buckets[i * n + j].push_back(cell);
+        }
+      for (const auto &cell : of.active_cell_iterators())
+        {
+          const Point<2> c = cell->center();
+          if (c[0] <= lo[0] || c[0] >= hi[0] || c[1] <= lo[1] || c[1] >= hi[1])
+            continue;
+          for (const auto &other : buckets[bucket(c, 0) * n + bucket(c, 1)])
+            if (other->point_inside(c))
+              return c;
+        }
+      return Point<2>(std::nan(""), std::nan(""));
+    }
+  } // namespace
 
   std::vector<FaceCondition>
   build_mesh(const std::vector<BodyMesh> &bodies, Triangulation<2> &triangulation, const bool weld)
@@ -145,6 +195,21 @@ namespace sphfem::fem
         scale = std::max(scale, lo.distance(hi));
         blocks.push_back(std::move(block));
       }
+
+    // Blocks may not overlap. Boxes the scene reader has compared already (scene::shapes_overlap);
+    // a Gmsh block is compared here: no cell centre of one block inside a cell of the other.
+    for (unsigned int a = 0; a < blocks.size(); ++a)
+      for (unsigned int b = 0; b < blocks.size(); ++b)
+        if (a != b && (bodies[a].kind == BodyMesh::Kind::gmsh || bodies[b].kind == BodyMesh::Kind::gmsh))
+          {
+            const Point<2> inside = first_centre_inside(*blocks[b], *blocks[a]);
+            if (std::isfinite(inside[0]))
+              throw std::runtime_error("the meshes of FE bodies " + std::to_string(b) + " and " +
+                                       std::to_string(a) + " (in the scene's order, from 0) overlap "
+                                       "(a cell centre of the first at (" +
+                                       std::to_string(inside[0]) + ", " + std::to_string(inside[1]) +
+                                       ") lies in the second)");
+          }
 
     if (blocks.size() == 1)
       triangulation.copy_triangulation(*blocks[0]);

@@ -99,7 +99,9 @@ namespace sphfem::fem
    * Builds the coarse mesh of all bodies into `triangulation` (which must be empty) and returns
    * the condition of each boundary id. Bodies whose vertices coincide are welded into one mesh
    * when `weld` is set; otherwise every body keeps its own vertices (separate meshes that meet
-   * only through contact). Throws std::runtime_error with a reason if a mesh file cannot be read.
+   * only through contact). Throws std::runtime_error with a reason if a mesh file cannot be read
+   * or if a Gmsh block overlaps another block (a cell centre of one inside a cell of the other;
+   * boxes are compared by the scene reader).
    */
   std::vector<FaceCondition> build_mesh(const std::vector<BodyMesh> &bodies,
                                         dealii::Triangulation<2> &triangulation, bool weld = true);

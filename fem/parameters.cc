@@ -217,6 +217,23 @@ namespace sphfem::fem
 
   void Parameters::check_bodies(const scene::Scene &scene, const base::SceneFile &file) const
   {
+    if (scene.mode == "hybrid")
+      {
+        // The hybrid meshes its FE region at the particle spacing (the interface layer sits on
+        // the lattice): a graded mesh would be ignored, so it is refused.
+        for (unsigned int k = 0; k < scene.bodies.size(); ++k)
+          {
+            const auto &b = scene.bodies[k];
+            for (const double g : bodies[k].grading)
+              if (g != 1.0)
+                file.fail(b.path("Grading"), "the hybrid's FE region is uniform at the particle "
+                                             "spacing; Grading is for Mode = fem");
+            if (file.is_set(b.path("Fine end")))
+              file.fail(b.path("Fine end"), "the hybrid's FE region is not graded; Fine end is for "
+                                            "Mode = fem");
+          }
+        return;
+      }
     if (scene.mode != "fem")
       return;
     for (unsigned int k = 0; k < scene.bodies.size(); ++k)

@@ -1,3 +1,4 @@
+#include <base/output.h>
 #include <base/scene.h>
 #include <run/checkpoint.h>
 
@@ -23,15 +24,26 @@ namespace sphfem::run
                         const unsigned int number)
   {
     const std::string tmp = file + ".tmp";
-    {
-      base::Hdf5File h5(tmp, base::Hdf5File::Mode::create);
-      base::store(h5, "format", format);
-      base::store(h5, "used_parameters", used_parameters);
-      registry.write(h5);
-      if (checkpoint_abort_requested(number))
-        std::abort(); // before the file is closed: the test's killed writer
-    }
-    std::filesystem::rename(tmp, file);
+    std::error_code   error;
+    try
+      {
+        {
+          base::Hdf5File h5(tmp, base::Hdf5File::Mode::create);
+          base::store(h5, "format", format);
+          base::store(h5, "used_parameters", used_parameters);
+          registry.write(h5);
+          if (checkpoint_abort_requested(number))
+            std::abort(); // before the file is closed: the test's killed writer
+          h5.close();
+        }
+        std::filesystem::rename(tmp, file);
+      }
+    catch (const std::exception &e)
+      {
+        // A full disk, a folder gone: the half-written file goes, the previous checkpoint stays.
+        std::filesystem::remove(tmp, error);
+        throw base::OutputError("cannot write checkpoint " + file + " (" + e.what() + ")");
+      }
   }
 
   void read_checkpoint(const std::string &file, const std::string &format,

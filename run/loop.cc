@@ -27,10 +27,13 @@ namespace sphfem::run
       return !under_mpi() || dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
     }
 
-    void barrier()
+    /// The first rank's `failure` on every rank (a barrier too): what one rank could not write,
+    /// every rank stops for.
+    std::string shared_failure(const std::string &failure)
     {
-      if (under_mpi())
-        MPI_Barrier(MPI_COMM_WORLD);
+      if (!under_mpi() || dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1)
+        return failure;
+      return dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, failure, 0);
     }
 
     /// "a", "a and b", ...
@@ -59,7 +62,10 @@ namespace sphfem::run
     std::sort(picture_times.begin(), picture_times.end());
     // A previous run's result must not pass for this one's.
     if (root)
-      std::filesystem::remove(directory_name + "/summary.json");
+      {
+        std::error_code error;
+        std::filesystem::remove(directory_name + "/summary.json", error);
+      }
     registry.add("time", time);
     registry.add("n_steps", n_steps);
     registry.add("next_snapshot", next_snapshot);
@@ -69,6 +75,20 @@ namespace sphfem::run
   }
 
   base::Summary Loop::run(Solver &solver)
+  {
+    try
+      {
+        return run_steps(solver);
+      }
+    catch (const base::OutputError &e)
+      {
+        throw base::OutputError(std::string(e.what()) +
+                                (last_checkpoint.empty() ? "; no checkpoint was written" :
+                                                           "; last good checkpoint " + last_checkpoint));
+      }
+  }
+
+  base::Summary Loop::run_steps(Solver &solver)
   {
     begin(solver); // the output folder; a new run or the restart checkpoint
     SignalGuard signals;
@@ -90,13 +110,25 @@ namespace sphfem::run
 
   void Loop::begin(Solver &solver)
   {
+    std::string failure;
     if (root)
-      {
-        std::filesystem::create_directories(directory_name);
-        base::write_file_atomically(directory_name + "/used_parameters.prm", scene.used_parameters);
-        base::write_file_atomically(directory_name + "/git_revision.txt", base::git_revision() + "\n");
-      }
-    barrier();
+      try
+        {
+          std::filesystem::create_directories(directory_name);
+          base::write_file_atomically(directory_name + "/used_parameters.prm", scene.used_parameters);
+          base::write_file_atomically(directory_name + "/git_revision.txt", base::git_revision() + "\n");
+        }
+      catch (const std::exception &e)
+        {
+          // Before the first step: the output folder is the run's input (--output).
+          std::string reason = e.what();
+          if (const auto *fs_error = dynamic_cast<const std::filesystem::filesystem_error *>(&e))
+            reason = fs_error->code().message();
+          failure = directory_name + ": cannot create the output folder or write in it (" + reason + ")";
+        }
+    failure = shared_failure(failure);
+    if (!failure.empty())
+      throw base::InputError(failure);
     if (talk)
       std::cout << "sphfem: scene " << scene.scene_file << " (" << scene.dimension << "D, "
                 << scene.mode << ", " << solver.scheme() << ")" << std::endl;
@@ -213,10 +245,20 @@ namespace sphfem::run
     ++n_checkpoints;
     registry.prepare_writing();
     const std::string file = directory_name + "/" + name;
+    std::string       failure;
     if (root)
-      write_checkpoint(file, solver.checkpoint_format(), scene.used_parameters, registry,
-                       n_checkpoints - 1);
-    barrier();
+      try
+        {
+          write_checkpoint(file, solver.checkpoint_format(), scene.used_parameters, registry,
+                           n_checkpoints - 1);
+        }
+      catch (const base::OutputError &e)
+        {
+          failure = e.what();
+        }
+    failure = shared_failure(failure);
+    if (!failure.empty())
+      throw base::OutputError(failure);
     return file;
   }
 

@@ -60,6 +60,7 @@ namespace sphfem::run
   class Progress;
   class SignalGuard;
 
+
   class Loop
   {
   public:
@@ -76,9 +77,12 @@ namespace sphfem::run
 
     /// Runs `solver` from t = 0 (or from the restart checkpoint) to the end time; returns the
     /// summary it also wrote to summary.json.
+    /// A file that cannot be written throws base::OutputError naming it and the last good
+    /// checkpoint (an output folder that cannot be created: base::InputError, before anything).
     base::Summary run(Solver &solver);
 
   private:
+    base::Summary run_steps(Solver &solver);
     using Clock = std::chrono::steady_clock;
 
     void begin(Solver &solver);

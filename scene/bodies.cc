@@ -119,6 +119,11 @@ namespace sphfem::scene
           {"Upper faces", &upper_faces}})
       if (faces->size() != d)
         file.fail(path(entry), "expected one value per direction");
+    for (const auto *faces : {&lower_faces, &upper_faces})
+      for (const auto &f : *faces)
+        if (f == "traction" && traction.empty())
+          file.fail(path("Traction"), "the body has traction faces: give the traction vector "
+                                      "(e.g. '0; 0')");
     for (const auto &[entry, text, time_dependent] :
          {std::tuple<std::string, const std::string *, bool>{"Traction", &traction, true},
           {"Velocity function", &velocity_function, false}})
@@ -157,6 +162,64 @@ namespace sphfem::scene
       if (inside_shape(scene.bodies[scene.body_index(name)], x, scene.dimension))
         return false;
     return true;
+  }
+
+  namespace
+  {
+    /// The bounding box of body b's shape.
+    std::pair<Point3, Point3> bounding_box(const BodyParameters &body, const unsigned int dim)
+    {
+      Point3 lo{0.0, 0.0, 0.0}, hi{0.0, 0.0, 0.0};
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          lo[d] = body.shape == "ball" ? body.center[d] - body.radius : body.lower_corner[d];
+          hi[d] = body.shape == "ball" ? body.center[d] + body.radius : body.upper_corner[d];
+        }
+      return {lo, hi};
+    }
+  } // namespace
+
+  double lattice_box_points(const Scene &scene, const unsigned int b)
+  {
+    const BodyParameters &body = scene.bodies[b];
+    const auto [lo, hi]        = bounding_box(body, scene.dimension);
+    double n                   = 1.0;
+    for (unsigned int d = 0; d < scene.dimension; ++d)
+      n *= std::floor((hi[d] - lo[d]) / body.spacing) + 3.0;
+    return n;
+  }
+
+  bool shapes_overlap(const Scene &scene, const unsigned int a, const unsigned int b)
+  {
+    const unsigned int dim = scene.dimension;
+    const auto [lo_a, hi_a] = bounding_box(scene.bodies[a], dim);
+    const auto [lo_b, hi_b] = bounding_box(scene.bodies[b], dim);
+    Point3 lo{0.0, 0.0, 0.0}, hi{0.0, 0.0, 0.0};
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        lo[d] = std::max(lo_a[d], lo_b[d]);
+        hi[d] = std::min(hi_a[d], hi_b[d]);
+        // Faces that touch (or miss by round-off) are no overlap.
+        const double scale = std::max({std::abs(lo[d]), std::abs(hi[d]),
+                                       std::min(scene.bodies[a].spacing, scene.bodies[b].spacing)});
+        if (!(hi[d] - lo[d] > 1e-9 * scale))
+          return false;
+      }
+    // 24 samples per direction at cell centres of the common box: the common box of two boxes
+    // lies in both, so its first sample decides; balls and carve-outs need the grid.
+    const unsigned int n = 24;
+    std::array<unsigned int, 3> k{0, 0, 0};
+    const unsigned int n_total = dim == 1 ? n : dim == 2 ? n * n : n * n * n;
+    for (unsigned int i = 0; i < n_total; ++i)
+      {
+        k = {i % n, (i / n) % n, i / (n * n)};
+        Point3 x{0.0, 0.0, 0.0};
+        for (unsigned int d = 0; d < dim; ++d)
+          x[d] = lo[d] + (k[d] + 0.5) / n * (hi[d] - lo[d]);
+        if (inside_body(scene, a, x) && inside_body(scene, b, x))
+          return true;
+      }
+    return false;
   }
 
   std::vector<Point3> fill_body(const Scene &scene, const unsigned int b)

@@ -61,4 +61,18 @@ namespace sphfem::scene
 
   /// The lattice points origin + (k + 1/2) spacing inside body b's region.
   std::vector<Point3> fill_body(const Scene &scene, unsigned int b);
+
+  /// How many lattice points fill_body() visits for body b (its bounding box's lattice, a
+  /// floating-point count: it may exceed every integer type for a mistyped corner).
+  double lattice_box_points(const Scene &scene, unsigned int b);
+
+  /// The memory a lattice point costs a run (bytes), rounded up from the paper's case: an SPH
+  /// particle 2.7 kB (resident memory at 7,200 and 28,800 particles), an FE node with its cell
+  /// 2.4 kB.
+  constexpr double bytes_per_lattice_point = 3000.0;
+
+  /// Whether two bodies' shapes (not their lattices) overlap by more than round-off, ignoring
+  /// the parts that carve-outs remove from either: sampled on a grid of the shapes' common
+  /// bounding box, so an overlap thinner than the lattice spacing is found too.
+  bool shapes_overlap(const Scene &scene, unsigned int a, unsigned int b);
 } // namespace sphfem::scene

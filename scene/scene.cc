@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <ostream>
 #include <sstream>
@@ -99,6 +100,10 @@ namespace sphfem::scene
     declare(registry, file.subsections_of("Materials"), file.subsections_of("Bodies"), modules);
     file.apply(registry, overrides);
     complete(file);
+    // The modules look the bodies' materials up as they complete their entries.
+    for (const auto &b : bodies)
+      if (material_index(b.material) == static_cast<unsigned int>(-1))
+        file.fail(b.path("Material"), "unknown material '" + b.material + "'");
     for (Entries *m : modules)
       m->complete(*this, file);
     scene_name = file.scene_name();
@@ -180,7 +185,38 @@ namespace sphfem::scene
       file.fail("Bodies", "the scene defines no body");
     for (const auto &b : bodies)
       b.check(*this, file);
-    // Bodies may not overlap (unless one carves the other out).
+    // The lattices are counted before any is filled: a mistyped corner or spacing (or an entry
+    // left at its default) must not allocate until the kernel kills the run.
+    const double limit = point_limit();
+    double       total = 0.0, largest = 0.0;
+    unsigned int largest_body = 0;
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      if (bodies[b].shape != "mesh")
+        {
+          const double n = lattice_box_points(*this, b);
+          total += n;
+          if (n > largest)
+            {
+              largest      = n;
+              largest_body = b;
+            }
+        }
+    if (!(total <= limit))
+      {
+        const BodyParameters &body = bodies[largest_body];
+        std::string           entry = "Spacing";
+        for (const std::string corner : {"Lower corner", "Upper corner"})
+          if (body.shape == "box" && !file.is_set(body.path(corner)))
+            entry = corner; // left at its default: the likely culprit
+        std::ostringstream reason;
+        reason.precision(3);
+        reason << "body '" << body.name << "' spans " << largest << " lattice points at spacing "
+               << body.spacing << " m (the bodies together " << total << ", about "
+               << total * bytes_per_lattice_point / 1e9 << " GB), above the limit of " << limit
+               << (max_points > 0.0 ? " (--max-particles)" : " (the memory available)")
+               << ": check its 'Lower corner', 'Upper corner' / 'Radius' and 'Spacing'";
+        file.fail(body.path(entry), reason.str());
+      }
     std::vector<std::vector<Point3>> points(bodies.size());
     for (unsigned int b = 0; b < bodies.size(); ++b)
       {
@@ -198,6 +234,37 @@ namespace sphfem::scene
             if (inside_body(*this, a, x))
               file.fail(bodies[b].path("Shape"),
                         "body '" + bodies[b].name + "' overlaps body '" + bodies[a].name + "'");
+    // Bodies may not overlap (unless one carves the other out): their shapes, so that an overlap
+    // thinner than half a spacing (which no lattice point sees) is refused too.
+    for (unsigned int a = 0; a < bodies.size(); ++a)
+      for (unsigned int b = a + 1; b < bodies.size(); ++b)
+        {
+          if (bodies[a].shape == "mesh" || bodies[b].shape == "mesh")
+            continue;
+          const auto carves = [&](const unsigned int x, const unsigned int y) {
+            const auto &c = bodies[x].carve_out;
+            return std::find(c.begin(), c.end(), bodies[y].name) != c.end();
+          };
+          if (!carves(a, b) && !carves(b, a) && shapes_overlap(*this, a, b))
+            file.fail(bodies[b].path(bodies[b].shape == "ball" ? "Center" : "Lower corner"),
+                      "body '" + bodies[b].name + "' overlaps body '" + bodies[a].name + "'");
+        }
+  }
+
+  double Scene::point_limit() const
+  {
+    if (max_points > 0.0)
+      return max_points;
+    std::ifstream meminfo("/proc/meminfo");
+    std::string   key;
+    double        kilobytes = 0.0;
+    while (meminfo >> key >> kilobytes)
+      {
+        if (key == "MemAvailable:")
+          return kilobytes * 1024.0 / bytes_per_lattice_point;
+        meminfo.ignore(256, '\n');
+      }
+    return 1e8; // no /proc: a limit that a workstation holds
   }
 
   unsigned int Scene::material_index(const std::string &name) const

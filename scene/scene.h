@@ -47,6 +47,11 @@ namespace sphfem::scene
     std::vector<materials::MaterialParameters> materials;
     std::vector<BodyParameters>                 bodies;
 
+    /// The most lattice points the scene's bodies may hold together (their boxes counted before
+    /// anything is allocated); 0: the memory available (/proc/meminfo) over
+    /// scene::bytes_per_lattice_point. The command line's --max-particles sets it.
+    double max_points = 0.0;
+
     std::string scene_name;      ///< the file's name without folder and extension
     std::string scene_file;      ///< as given
     std::string used_parameters; ///< every entry as used, in PRM format
@@ -85,6 +90,8 @@ namespace sphfem::scene
     void complete(const base::SceneFile &file);
     void check_settings(const base::SceneFile &file) const;
     void check_bodies(const base::SceneFile &file) const;
+    /// max_points, or what the memory available holds.
+    double point_limit() const;
   };
 
   /**

@@ -1,6 +1,10 @@
 #include <base/patterns.h>
 #include <sph/parameters.h>
 
+#include <deal.II/base/mpi.h>
+
+#include <sstream>
+
 namespace sphfem::sph
 {
   using namespace base::patterns;
@@ -98,10 +102,21 @@ namespace sphfem::sph
           non_negative);
   }
 
+  void check_one_rank(const scene::Scene &scene, const base::SceneFile &file)
+  {
+    if (dealii::Utilities::MPI::job_supports_mpi() &&
+        dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+      file.fail("Mode", "Mode = " + scene.mode + " runs on one MPI rank (the particles are not "
+                        "distributed yet), not on " +
+                          std::to_string(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)) +
+                          ": run it without mpirun (threads: --threads N)");
+  }
+
   void Parameters::check_settings(const scene::Scene &scene, const base::SceneFile &file) const
   {
     if (scene.mode == "fem")
       return;
+    check_one_rank(scene, file);
     const auto &domain = scene.domain;
     if (scene.axisymmetric() && scene.dimension == 2)
       {
@@ -116,6 +131,9 @@ namespace sphfem::sph
         file.fail("Domain/Lower boundary",
                   "'axis' is the lower x face of an axisymmetric scene only");
     file.require_positive("SPH/Smoothing factor", scheme.smoothing_factor);
+    if (scheme.smoothing_factor > 4.0)
+      file.fail("SPH/Smoothing factor", "must be <= 4 (h = factor x spacing; 1 to 2 is usual; got " +
+                                          std::to_string(scheme.smoothing_factor) + ")");
     file.require_positive("SPH/CFL number", scheme.cfl);
     if (scheme.cfl > 1.0)
       file.fail("SPH/CFL number", "must be <= 1 (got " + std::to_string(scheme.cfl) + ")");
@@ -137,12 +155,35 @@ namespace sphfem::sph
         if (position_noise[k] >= 0.25)
           file.fail(b.path("Position noise"),
                     "must be below 0.25 (got " + std::to_string(position_noise[k]) + ")");
+        if (position_noise[k] != 0.0 && scene.mode == "hybrid")
+          file.fail(b.path("Position noise"), "the hybrid's particles sit on the lattice of its FE "
+                                              "nodes (the interface layer): no noise");
+        if (!(position_noise[k] >= 0.0))
+          file.fail(b.path("Position noise"),
+                    "must be >= 0 (got " + std::to_string(position_noise[k]) + ")");
+        if (!b.velocity_function.empty() && scene.dimension != 2)
+          file.fail(b.path("Velocity function"), "is 2D (expressions of x and y); in " +
+                                                   std::to_string(scene.dimension) +
+                                                   "D give the constant 'Velocity'");
         if (m.equation_of_state == "ideal-gas" && !(b.pressure > 0.0))
           file.fail(b.path("Pressure"), "an ideal gas needs a pressure > 0");
         if (b.shape == "mesh")
           file.fail(b.path("Shape"), "mesh bodies are for Mode = fem (SPH fills box or ball)");
         if (m.equation_of_state == "linear-elastic" && scene.dimension == 3)
           file.fail(b.path("Material"), "linear-elastic SPH (elastic strength) is 1D and 2D");
+        for (unsigned int d = 0; d < scene.dimension; ++d)
+          if (scene.domain.lower_boundary[d] == "periodic")
+            {
+              // The neighbour search needs a period of at least two kernel supports (2 h each).
+              const double period  = scene.domain.upper_corner[d] - scene.domain.lower_corner[d];
+              const double support = 2.0 * scheme.smoothing_factor * b.spacing;
+              if (period < 2.0 * support)
+                file.fail("Domain/Upper corner",
+                          "the periodic length " + std::to_string(period) + " m of direction " +
+                            std::to_string(d) + " is shorter than two kernel supports of body '" +
+                            b.name + "' (4 x Smoothing factor x Spacing = " +
+                            std::to_string(2.0 * support) + " m)");
+            }
         // Mode = hybrid: coupling/ checks the points of its SPH zone.
         if (scene.mode == "sph")
           check_inside_domain(scene, file, k, scene::fill_body(scene, k));
@@ -153,11 +194,20 @@ namespace sphfem::sph
                            const unsigned int body, const std::vector<scene::Point3> &points)
   {
     const auto &domain = scene.domain;
+    // Free faces too: the guard takes a particle for escaped by the domain's extent, and the
+    // neighbour search's cells cover the domain.
     for (const auto &x : points)
       for (unsigned int k = 0; k < scene.dimension; ++k)
-        if ((domain.lower_boundary[k] != "free" && x[k] < domain.lower_corner[k]) ||
-            (domain.upper_boundary[k] != "free" && x[k] > domain.upper_corner[k]))
-          file.fail(scene.bodies[body].path("Shape"),
-                    "the body does not fit inside the domain's walls / periodic faces");
+        if (x[k] < domain.lower_corner[k] || x[k] > domain.upper_corner[k])
+          {
+            std::ostringstream where;
+            where << "the body does not fit inside the domain (a particle at " << x[k]
+                  << " m in direction " << k << ", the domain spans " << domain.lower_corner[k]
+                  << " to " << domain.upper_corner[k] << " m)";
+            const auto &b = scene.bodies[body];
+            file.fail(b.path(b.shape == "ball" ? "Center" :
+                             x[k] < domain.lower_corner[k] ? "Lower corner" : "Upper corner"),
+                      where.str());
+          }
   }
 } // namespace sphfem::sph

@@ -45,8 +45,11 @@ namespace sphfem::sph
     void check_bodies(const scene::Scene &scene, const base::SceneFile &file) const override;
   };
 
-  /// Whether the lattice points of body `body` that become particles lie inside the domain's
-  /// walls and periodic faces (fails naming the body's Shape otherwise).
+  /// Whether the lattice points of body `body` that become particles lie inside the domain box
+  /// (every face, free ones too; fails naming the body's corner otherwise).
+  /// Refuses Mode = sph / hybrid on more than one MPI rank (FILE:LINE of 'Mode').
+  void check_one_rank(const scene::Scene &scene, const base::SceneFile &file);
+
   void check_inside_domain(const scene::Scene &scene, const base::SceneFile &file,
                            unsigned int body, const std::vector<scene::Point3> &points);
 } // namespace sphfem::sph

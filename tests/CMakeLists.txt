@@ -69,3 +69,18 @@ set_tests_properties(SpeedVsError.SmokeReportWritesTableAndPlot PROPERTIES LABEL
 sphfem_test(interface_layer_test coupling/interface_layer_test.cc MPI LIBRARIES sphfem_app)
 sphfem_test(hybrid_cases_test cases/hybrid_cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 sphfem_test(contact_test fem/contact_test.cc MPI LIBRARIES sphfem_fem)
+# The scene reader under fuzzing: mutated shipped scenes read and run in-process for two steps.
+sphfem_test(fuzz_test app/fuzz_test.cc MPI LIBRARIES sphfem_app LABELS regression)
+add_dependencies(fuzz_test sphfem)
+# Long regression runs: ctest -L long (scripts/test.sh leaves them out to fit CI).
+sphfem_test(long_cases_test cases/long_cases_test.cc MPI LIBRARIES sphfem_app LABELS long)
+
+# The sanitizer build's share (scripts/test.sh, build-sanitize/; ASan stops at the first error,
+# leaks included, UBSan does not recover: any report fails the test): the unit tests of the particle
+# scheme, the materials, the scene reader and the checkpoints, with the libraries they need. The
+# FE engine, the hybrid and the program itself (the cli, mpi and regression tests) take about
+# 17 minutes more to build with the sanitizers on 2 cores: they do not fit CI's 30 minutes.
+set(SPHFEM_SANITIZE_TESTS kernel_test neighbour_search_test riemann_contact_test boundaries_test
+    axisymmetric_test solid_waves_test eos_test strength_test riemann_exact_test scene_test
+    checkpoint_test state_registry_test solid_element_test)
+add_custom_target(sanitize_tests DEPENDS ${SPHFEM_SANITIZE_TESTS})

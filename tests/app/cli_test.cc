@@ -264,7 +264,7 @@ TEST(CommandLine, BadHybridInputIsOneLineWithExitStatus2)
   expect_input_error("set Interface stress      = sph", "set Interface stress      = spf",
                      "interface_stress_typo", "Hybrid/Interface stress", "'spf' is not .*", base);
   expect_input_error("set Interface layer       = 1", "set Interface layer       = 0.5",
-                     "thin_layer", "Hybrid/Interface layer", "must be >= 1 kernel support .*", base);
+                     "thin_layer", "Hybrid/Interface layer", "must be 1 to 4 kernel supports .*", base);
 }
 
 // The solid and r-z entries, on the paper's penetration scene.
@@ -324,4 +324,100 @@ TEST(CommandLine, BadContactAndErosionInputIsOneLineWithExitStatus2)
   expect_input_error("set Dimension = 1", "set Dimension = 1\nsubsection FEM\n  set Contact = penalty\nend",
                      "sph_contact", "FEM/Contact",
                      "contact and erosion are entries of Mode = fem \\(the large-deformation solid\\)");
+}
+
+namespace
+{
+  std::string shipped(const std::string &name)
+  {
+    std::ifstream     in(std::string(SPHFEM_SOURCE_DIR) + "/cases/" + name);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+} // namespace
+
+// Scenes that ran before and misbehaved (issue "Reliability"): each is refused now in one line
+// FILE:LINE: ENTRY: reason before anything is allocated or written.
+TEST(CommandLine, ScenesThatMisbehavedAreRefusedInOneLine)
+{
+  const std::string paper = shipped("paper_penetration/sph.prm");
+  // The plate's Upper corner deleted: it took its default (1, 1), a 1 m box at 10 um spacing
+  // (1e10 lattice points: the run allocated until the kernel killed it).
+  expect_input_error("    set Upper corner   = 1e-3, 1e-4\n", "", "lattice_default_corner",
+                     "Bodies/plate/Upper corner",
+                     "body 'plate' spans 1e\\+10 lattice points at spacing 1e-05 m .*above the limit "
+                     "of .* \\(the memory available\\): check its 'Lower corner', 'Upper corner' / "
+                     "'Radius' and 'Spacing'", paper);
+  // A body outside the domain on a free face (the guard took it for escaped only 10 domain
+  // extents away).
+  expect_input_error("set Upper corner   = 2e-4, 5e-4", "set Upper corner   = 2e-4, 3.5e-3",
+                     "outside_free_face", "Bodies/projectile/Upper corner",
+                     "the body does not fit inside the domain \\(a particle at 0.003[0-9]* m in "
+                     "direction 1, the domain spans -0.003 to 0.003 m\\)", paper);
+  // Bodies overlapping by 0.3 spacing: no lattice point of one lies in the other.
+  expect_input_error("set Lower corner   = 0, 1e-4", "set Lower corner   = 0, 0.97e-4",
+                     "thin_overlap", "Bodies/projectile/Lower corner",
+                     "body 'projectile' overlaps body 'plate'", paper);
+  // A gauge away from every body: FEM read the nearest node at any distance, the hybrid 0.
+  for (const std::string mode : {"fem", "hybrid"})
+    expect_input_error("subsection Analysis\n", "subsection Analysis\n  set Gauge points = 2e-3, 2e-3\n",
+                       "far_gauge_" + mode, "Analysis/Gauge points",
+                       "point 1 lies farther than a spacing from every body",
+                       shipped("paper_penetration/" + mode + ".prm"));
+  // A bad initial velocity expression in SPH (2D) is refused when read, as in FEM.
+  expect_input_error("    set Velocity       = 0, -720      # (m/s)\n",
+                     "    set Velocity       = 0, -720      # (m/s)\n    set Velocity function = 0; -720 * foo(x)\n",
+                     "velocity_function_sph", "Bodies/projectile/Velocity function",
+                     "cannot parse '0; -720 \\* foo\\(x\\)': .*", paper);
+  // The 2D initial velocity field in 1D (it was silently ignored).
+  expect_input_error("    set Density      = 1\n", "    set Density      = 1\n    set Velocity function = 0; 1\n",
+                     "velocity_function_1d", "Bodies/left/Velocity function",
+                     "is 2D \\(expressions of x and y\\); in 1D give the constant 'Velocity'");
+  // Entries the hybrid ignored without a word.
+  const std::string hybrid = shipped("paper_penetration/hybrid.prm");
+  const std::string plate  = "    set Density        = 7900\n  end\n  subsection projectile";
+  expect_input_error(plate, "    set Density        = 7900\n    set Grading = 1.1, 1\n  end\n  subsection projectile",
+                     "hybrid_grading", "Bodies/plate/Grading",
+                     "the hybrid's FE region is uniform at the particle spacing; Grading is for "
+                     "Mode = fem", hybrid);
+  expect_input_error(plate, "    set Density        = 7900\n    set Fine end = upper, lower\n  end\n  subsection projectile",
+                     "hybrid_fine_end", "Bodies/plate/Fine end", ".*Fine end is for Mode = fem", hybrid);
+  expect_input_error(plate, "    set Density        = 7900\n    set Position noise = 0.1\n  end\n  subsection projectile",
+                     "hybrid_noise", "Bodies/plate/Position noise",
+                     "the hybrid's particles sit on the lattice of its FE nodes .*", hybrid);
+}
+
+// --max-particles: the limit the memory check uses, named in the message.
+TEST(CommandLine, MaxParticlesRefusesALargerSceneBeforeAllocating)
+{
+  const fs::path dir = fs::path(testing::TempDir()) / "cli_max_particles";
+  fs::remove_all(dir);
+  const std::string scene = std::string(SPHFEM_SOURCE_DIR) + "/cases/paper_penetration/sph.prm";
+  const Result r = run(scene + " --quiet --max-particles 2000 --output " + dir.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  // The plate's box: about (100 + 3) x (10 + 3) points, the projectile's (20 + 3) x (40 + 3).
+  EXPECT_TRUE(std::regex_match(r.output, std::regex("^\\S+sph\\.prm:[0-9]+: Bodies/plate/Spacing: body "
+                                                    "'plate' spans 1.[23][0-9]*e\\+03 lattice points .*the "
+                                                    "bodies together 2.[0-9]*e\\+03.*above the limit of "
+                                                    "2e\\+03 \\(--max-particles\\).*\n$")))
+    << r.output;
+  EXPECT_FALSE(fs::exists(dir)) << "nothing may be written";
+  EXPECT_EQ(run(scene + " --max-particles 0").status, 2);
+  EXPECT_EQ(run(scene + " --max-particles 12x").status, 2);
+}
+
+// An output folder that cannot be created: exit 2, one line, before anything else.
+TEST(CommandLine, AnOutputFolderThatCannotBeCreatedIsOneLine)
+{
+  const fs::path dir = fs::path(testing::TempDir()) / "cli_not_a_folder";
+  fs::remove_all(dir);
+  std::ofstream(dir.string()) << "a file, not a folder\n";
+  const Result r = run(std::string(SPHFEM_SOURCE_DIR) + "/cases/sod/sod_1d.prm --quiet --output " +
+                       (dir / "out").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(std::regex_match(r.output, std::regex("^\\S+cli_not_a_folder/out: cannot create the output "
+                                                    "folder or write in it \\(.+\\)\n$")))
+    << r.output;
+  fs::remove(dir);
 }

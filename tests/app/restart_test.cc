@@ -113,6 +113,76 @@ TEST(Restart, AKilledWriterLeavesThePreviousCheckpointValid)
   EXPECT_EQ(state_checksum(dir), state_checksum(reference()));
 }
 
+// Damaged checkpoints handed to --restart: exit 2, one line naming the file; nothing written
+// as a result.
+TEST(Restart, ADamagedCheckpointIsRefusedInOneLine)
+{
+  const fs::path  dir   = fresh("damaged");
+  fs::create_directories(dir);
+  const std::string bytes = read_file(reference() / "checkpoint_00000.h5");
+  ASSERT_GT(bytes.size(), 10000u);
+  // A bit flipped in the middle (the particle arrays), the file cut to half, a snapshot.
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x04;
+  std::ofstream(dir / "flipped.h5", std::ios::binary) << flipped;
+  std::ofstream(dir / "truncated.h5", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  fs::copy_file(reference() / "particles_00001.vtu", dir / "snapshot.vtu");
+  for (const std::string name : {"flipped.h5", "truncated.h5", "snapshot.vtu"})
+    {
+      const fs::path file = dir / name;
+      const Result r = run(scene + settings + " --output " + (dir / "out").string() + " --restart " +
+                           file.string());
+      EXPECT_EQ(r.status, 2) << name << ": " << r.output;
+      EXPECT_TRUE(std::regex_match(r.output, std::regex("^" + file.string() + ": [^\n]+\n$")))
+        << name << ": " << r.output;
+      EXPECT_FALSE(fs::exists(dir / "out" / "summary.json")) << name;
+    }
+}
+
+// A disk that fills during a snapshot (the snapshot's file is /dev/full): exit 4, one line
+// naming the file and the last good checkpoint, no summary.json, no half-written file; the run
+// continues from that checkpoint to the uninterrupted end.
+TEST(Restart, ADiskFullDuringASnapshotKeepsThePreviousCheckpoint)
+{
+  const fs::path dir = fresh("disk_full");
+  fs::create_directories(dir);
+  // The snapshot at 1 us (the second after t = 0), written after the first checkpoint (0.5 us).
+  fs::create_symlink("/dev/full", dir / "particles_00002.vtu.tmp");
+  const Result r = run(scene + settings + " --output " + dir.string());
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_TRUE(std::regex_match(r.output, std::regex("^sphfem: cannot write \\S+particles_00002\\.vtu "
+                                                    "\\(No space left on device\\); last good checkpoint "
+                                                    "\\S+checkpoint_00000\\.h5\n$")))
+    << r.output;
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir / "particles_00002.vtu"));
+  EXPECT_FALSE(fs::exists(dir / "checkpoint_00001.h5"));
+  const Result c = run(scene + settings + " --output " + dir.string() + " --restart " +
+                       (dir / "checkpoint_00000.h5").string());
+  ASSERT_EQ(c.status, 0) << c.output;
+  EXPECT_EQ(state_checksum(dir), state_checksum(reference()));
+}
+
+// The same for a checkpoint: the half-written file goes, the previous checkpoint stays valid.
+TEST(Restart, ADiskFullDuringACheckpointKeepsThePreviousOne)
+{
+  const fs::path dir = fresh("disk_full_checkpoint");
+  fs::create_directories(dir);
+  fs::create_symlink("/dev/full", dir / "checkpoint_00001.h5.tmp");
+  const Result r = run(scene + settings + " --output " + dir.string());
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_TRUE(std::regex_match(r.output, std::regex("^sphfem: cannot write checkpoint \\S+checkpoint_00001"
+                                                    "\\.h5 \\([^\n]+\\); last good checkpoint "
+                                                    "\\S+checkpoint_00000\\.h5\n$")))
+    << r.output;
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir / "checkpoint_00001.h5"));
+  const Result c = run(scene + settings + " --output " + dir.string() + " --restart " +
+                       (dir / "checkpoint_00000.h5").string());
+  ASSERT_EQ(c.status, 0) << c.output;
+  EXPECT_EQ(state_checksum(dir), state_checksum(reference()));
+}
+
 TEST(InstabilityGuard, FiresOnAnInjectedNaN)
 {
   const fs::path dir = fresh("nan");

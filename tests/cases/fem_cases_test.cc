@@ -44,8 +44,13 @@ TEST(PlaneWave, SpeedAndAmplitudeOverTenPulseWidths)
 TEST(BarWall, ContactStressAndReboundTime)
 {
   const auto s = run_case("bar_wall/fem.prm", {}, "bar_wall");
-  EXPECT_LT(s.number("contact_stress_error"), 0.02);
-  EXPECT_LT(s.number("contact_time_error"), 0.02);
+  // The reference from the scene's E, nu and rho here, not from the solver: the bar is held in
+  // uniaxial strain (rollers), c_L = sqrt(E (1 - nu) / ((1 + nu) (1 - 2 nu) rho)) = 5856.4 m/s.
+  const double young = 200e9, nu = 0.3, rho = 7850.0, v0 = 10.0, length = 0.05;
+  const double c_l   = std::sqrt(young * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu) * rho));
+  EXPECT_NEAR(s.number("contact_stress"), rho * c_l * v0, 0.02 * rho * c_l * v0);
+  EXPECT_NEAR(s.number("contact_time"), 2.0 * length / c_l, 0.02 * 2.0 * length / c_l);
+  EXPECT_NEAR(s.number("contact_stress_exact"), rho * c_l * v0, 1e-9 * rho * c_l * v0);
   const double kinetic0 = 0.5 * 7850.0 * 0.05 * 0.001 * 100.0;
   EXPECT_NEAR(s.number("kinetic_energy") + s.number("strain_energy"), kinetic0, 0.02 * kinetic0);
   EXPECT_GT(s.number("kinetic_energy"), 0.95 * kinetic0);

@@ -108,6 +108,15 @@ TEST(HybridPenetration, WidePlateAgreesWithPureSph)
 {
   const auto sph    = run_case("wide_plate/sph.prm", {}, "wide_sph");
   const auto hybrid = run_case("wide_plate/hybrid.prm", {}, "wide_hybrid");
+  // Both perforate (two zero hole radii would agree too): the hole at least half the
+  // projectile's 0.2 mm radius, the projectile through with speed (measured: SPH 0.252 mm and
+  // 402 m/s, hybrid 0.253 mm and 402 m/s).
+  for (const auto *s : {&sph, &hybrid})
+    {
+      EXPECT_NEAR(s->number("perforated"), 1.0, 0.5);
+      EXPECT_GT(s->number("hole_radius"), 0.5 * 0.2e-3);
+      EXPECT_GT(s->number("residual_velocity"), 100.0);
+    }
   EXPECT_NEAR(hybrid.number("residual_velocity"), sph.number("residual_velocity"),
               0.02 * sph.number("residual_velocity"));
   EXPECT_NEAR(hybrid.number("hole_radius"), sph.number("hole_radius"), 0.05 * sph.number("hole_radius"));

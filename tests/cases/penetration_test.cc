@@ -66,11 +66,16 @@ TEST(PaperPenetration, ShippedSceneHydrodynamicAsThePaper)
   // Perforation slows the projectile but it goes on.
   EXPECT_GT(s.number("residual_velocity"), 0.0);
   EXPECT_LT(s.number("residual_velocity"), 720.0);
-  // The mushroomed head, a hole wider than the projectile, the raised lip (Fig. 1).
+  // The mushroomed head, a hole wider than the projectile, the raised lip (Fig. 1). The paper
+  // gives pictures, no numbers, and no converged run exists yet (the convergence issue): the
+  // bounds are the shapes its Fig. 1 shows at 1.2 us, read off the picture with a margin (head
+  // about 3 R, hole above R, lip near the plate's thickness), not our own figures. Measured
+  // (10 um): head 3.4 R, hole 2.5 R, lip 1.05 thicknesses, closest approach 0.46 spacing.
   EXPECT_GT(s.number("projectile_head_radius"), 2.5 * projectile_radius);
   EXPECT_GT(s.number("hole_radius"), projectile_radius);
   EXPECT_GT(s.number("crater_lip_height"), 0.5 * plate_thickness);
-  EXPECT_GT(s.number("closest_approach"), 0.25); // no interpenetration
+  // Pairs of different bodies closer than a quarter spacing would be interpenetration.
+  EXPECT_GT(s.number("closest_approach"), 0.25);
   // Four frames and the sequence, 800 x 800 pixels each frame.
   const std::string pictures = testing::TempDir() + "penetration_shipped/pictures/";
   for (int k = 0; k < 4; ++k)
@@ -92,8 +97,11 @@ TEST(PaperPenetration, JohnsonCookSteelPerforatesWithoutMushrooming)
   EXPECT_GT(s.number("residual_velocity"), 0.0);
   EXPECT_LT(s.number("residual_velocity"), 720.0);
   EXPECT_GT(s.number("closest_approach"), 0.25);
-  EXPECT_GT(s.number("max_plastic_strain"), 1.0); // the plug's shear band
-  EXPECT_GT(s.number("max_temperature"), 400.0);  // adiabatic heating there
+  // A plug sheared out needs strains of order one in its band and heats it (Taylor-Quinney
+  // 0.9 of the plastic work: 1 of strain at ~1 GPa flow stress is ~250 K in steel); measured
+  // 5.5 and 1488 K at 10 um (the band's peak strain grows as the spacing falls: a lower bound).
+  EXPECT_GT(s.number("max_plastic_strain"), 1.0);
+  EXPECT_GT(s.number("max_temperature"), 400.0);
   EXPECT_NEAR(s.number("n_failed"), 0.0, 1e-12);  // no failure model in this variant
   // A 4340 projectile mushrooms far less than the hydrodynamic one (measured 1.25x against
   // 3.3x the initial radius).

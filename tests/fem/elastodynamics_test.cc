@@ -232,3 +232,30 @@ TEST(ExplicitElastodynamics, RigidBodyMotionIsExact)
   EXPECT_NEAR(solver.energy().kinetic, kinetic, 1e-9 * kinetic);
   EXPECT_NEAR(solver.energy().strain, 0.0, 1e-9 * kinetic);
 }
+
+// Gmsh bodies that overlap are refused when the mesh is built (the scene reader compares box
+// shapes only); side by side they are accepted.
+TEST(Mesh, OverlappingGmshBodiesAreRefused)
+{
+  fem::BodyMesh left, right;
+  left.kind = right.kind = fem::BodyMesh::Kind::gmsh;
+  left.file              = distorted_mesh("overlap_left", 4, 0.0, 1.0, 1.0, 0.0);
+  right.file             = distorted_mesh("overlap_right", 4, 1.0, 1.0, 1.0, 0.0);
+  {
+    dealii::Triangulation<2> mesh;
+    EXPECT_NO_THROW(fem::build_mesh({left, right}, mesh, false));
+  }
+  right.file = distorted_mesh("overlap_shifted", 4, 0.8, 1.0, 1.0, 0.0); // 0.2 into the left one
+  dealii::Triangulation<2> mesh;
+  try
+    {
+      fem::build_mesh({left, right}, mesh, false);
+      ADD_FAILURE() << "overlapping meshes were accepted";
+    }
+  catch (const std::runtime_error &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("the meshes of FE bodies 1 and 0 (in the scene's order, from 0) overlap"),
+                std::string::npos)
+        << e.what();
+    }
+}

@@ -175,3 +175,33 @@ TEST(Mpi, SolidRestartOnTwoRanksEndsBitForBitIdentical)
                               "--set 'Bodies/bar/Spacing=0.0004' --set 'Output/Write snapshots=false'",
                               "the solid's state was written on 2 rank(s), not 1");
 }
+
+// The particle modes run on one rank so far: under mpirun -np 2 they stop with one line naming
+// the scene's Mode entry, exit status 2, before anything is written (they exited 1 before, the
+// hybrid after writing into the output folder).
+TEST(Mpi, SphAndHybridOnTwoRanksAreRefusedBeforeAnythingIsWritten)
+{
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  for (const std::string mode : {"sph", "hybrid"})
+    {
+      const std::string dir = "/tmp/sphfem_mpi_test_refused_" + mode;
+      std::filesystem::remove_all(dir);
+      const std::string command = std::string(MPIEXEC) + " --oversubscribe -np 2 " + SPHFEM_BINARY +
+                                  " " + SPHFEM_SOURCE_DIR + "/cases/paper_penetration/" + mode +
+                                  ".prm --quiet --output " + dir + " 2> " + dir + ".log";
+      const int status = std::system(command.c_str());
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << command;
+      std::ifstream     in(dir + ".log");
+      std::stringstream text;
+      text << in.rdbuf();
+      // The first line is ours; mpirun adds its own report of the exit status after it.
+      const std::string first = text.str().substr(0, text.str().find('\n') + 1);
+      EXPECT_TRUE(std::regex_match(first, std::regex("^\\S+/" + mode + "\\.prm:[0-9]+: Mode: Mode = " + mode +
+                                                     " runs on one MPI rank .*, not on 2: .*\n$")))
+        << text.str();
+      EXPECT_EQ(text.str().find("runs on one MPI rank", text.str().find('\n')), std::string::npos)
+        << "one line, from the first rank: " << text.str();
+      EXPECT_FALSE(std::filesystem::exists(dir)) << "nothing may be written";
+    }
+}

@@ -82,8 +82,13 @@ TEST(RadialReturn, UniaxialStrainPathReachesTheHugoniotElasticLimit)
 TEST(JohnsonCook, FlowStressAtAHandComputedPoint)
 {
   const JohnsonCook copper;
-  EXPECT_NEAR(copper.homologous(500.0), 0.1947318908748824, 1e-15);
-  EXPECT_NEAR(copper.yield_stress(0.1, 1000.0, 500.0), 227330057.5827045, 1e-3);
+  EXPECT_NEAR(copper.homologous(500.0), 207.0 / 1063.0, 1e-15);
+  // The hand value has six digits (227.330 MPa: +-0.5 kPa); the formula written out here,
+  // with the library's pow and log, to round-off.
+  const double by_formula = (90e6 + 292e6 * std::pow(0.1, 0.31)) * (1.0 + 0.025 * std::log(1000.0)) *
+                            (1.0 - std::pow(207.0 / 1063.0, 1.09));
+  EXPECT_NEAR(copper.yield_stress(0.1, 1000.0, 500.0), 227.330e6, 0.5e3);
+  EXPECT_NEAR(copper.yield_stress(0.1, 1000.0, 500.0), by_formula, 1e-12 * by_formula);
   // Below the reference rate, at room temperature and without plastic strain: A.
   EXPECT_NEAR(copper.yield_stress(0.0, 0.01, 293.0), 90e6, 1e-6);
   // At the melt temperature the material has no strength.

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iterator>
+#include <regex>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -93,4 +95,77 @@ TEST(Checkpoint, AFileThatDoesNotFitIsRefusedInOneLine)
   refusing.add("x", x);
   refusing.after_reading([]() { throw std::runtime_error("the checkpoint has 3 particles, the scene 4"); });
   EXPECT_EQ(message(file, scene, refusing), file + ": the checkpoint has 3 particles, the scene 4");
+}
+
+// A damaged file never feeds a run: a bit flipped in the data (which HDF5 reads without
+// complaint), a truncated file and one without a checksum (another version) are refused in one
+// line naming the file; nothing is handed over.
+TEST(Checkpoint, ADamagedFileIsRefusedInOneLine)
+{
+  std::vector<double> field(4096);
+  for (std::size_t k = 0; k < field.size(); ++k)
+    field[k] = 1.0 + 1e-3 * static_cast<double>(k);
+  const std::string file = file_name("damaged");
+  {
+    double                      x = 0.5;
+    sphfem::base::StateRegistry r;
+    r.add("x", x);
+    r.add("particles/field", field);
+    r.prepare_writing();
+    sphfem::run::write_checkpoint(file, format, scene, r, 0);
+  }
+  auto read_back = [&](const std::string &name, double &x, std::vector<double> &values) {
+    sphfem::base::StateRegistry r;
+    r.add("x", x);
+    r.add("particles/field", values);
+    return message(name, scene, r);
+  };
+  std::string bytes;
+  {
+    std::ifstream in(file, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  double x = 0.0;
+  std::vector<double> values;
+  ASSERT_EQ(read_back(file, x, values), "");
+  EXPECT_NEAR(values[2000], field[2000], 0.0);
+
+  // One bit of field[2000] flipped where the file holds it.
+  const double target = field[2000];
+  const auto   at     = bytes.find(std::string(reinterpret_cast<const char *>(&target), sizeof(double)));
+  ASSERT_NE(at, std::string::npos);
+  std::string flipped = bytes;
+  flipped[at + 3] ^= 0x10;
+  const std::string flipped_file = file_name("flipped");
+  std::ofstream(flipped_file, std::ios::binary) << flipped;
+  x = 0.0;
+  values.clear();
+  const std::string m = read_back(flipped_file, x, values);
+  EXPECT_TRUE(std::regex_match(m, std::regex("^" + flipped_file + ": unreadable checkpoint \\(entry "
+                                             "'particles/field': the data do not match their "
+                                             "checksum \\([0-9a-f]{16}, written [0-9a-f]{16}\\): "
+                                             "the file is damaged\\)$")))
+    << m;
+  EXPECT_NEAR(x, 0.0, 0.0) << "nothing may be handed over";
+  EXPECT_TRUE(values.empty());
+
+  // Cut short.
+  const std::string truncated = file_name("truncated");
+  std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  const std::string t = read_back(truncated, x, values);
+  EXPECT_EQ(t.rfind(truncated + ": ", 0), 0u) << t;
+  EXPECT_EQ(t.find('\n'), std::string::npos) << t;
+  EXPECT_NEAR(x, 0.0, 0.0);
+
+  // Written without a checksum (as an older version did).
+  const std::string old_file = file_name("no_checksum");
+  {
+    sphfem::base::Hdf5File h5(old_file, sphfem::base::Hdf5File::Mode::create);
+    sphfem::base::store(h5, "format", format);
+    sphfem::base::store(h5, "used_parameters", scene);
+    sphfem::base::store(h5, "x", 0.5);
+    sphfem::base::store(h5, "particles/field", field);
+  }
+  EXPECT_EQ(read_back(old_file, x, values),
+            old_file + ": unreadable checkpoint (it has no checksums (written by another version of sphfem?))");
 }

@@ -55,7 +55,9 @@ namespace
      cases + "plane_wave/hybrid.prm", "2e-6, 4e-6", "2e-6", "unstable_state.vtu and unstable_mesh.vtu"},
     {"fem-solid",
      cases + "taylor_copper/fem.prm --set 'Bodies/bar/Spacing=0.0004' --set 'Time/End time=10e-6'",
-     cases + "taylor_copper/fem.prm", "2e-6, 6e-6", "3e-6", "unstable_state.vtu"},
+     // a quarter of the bar's impact: about 10 s, long enough for SIGTERM at 2 s
+     cases + "taylor_copper/fem.prm --set 'Time/End time=20e-6'", "2e-6, 6e-6", "3e-6",
+     "unstable_state.vtu"},
   };
 
   fs::path fresh(const std::string &name)

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace sphfem;
 
 namespace
@@ -46,15 +48,26 @@ TEST(Boundaries, ClampedImageReversesTheVelocityAndKeepsTheStress)
   EXPECT_NEAR(p.deviator[1].xy, 3e4, 1e-9);
   EXPECT_NEAR(p.deviator[1].xx, 1e5, 1e-9);
 
-  // Its contact with the image along e = -x: both the normal and the tangential contact
-  // velocities vanish (same impedances, same traction on the face).
-  const double z = 1000.0 * 50.0, zs = 1000.0 * 20.0;
-  const double sn = 1e5; // e.S.e for e = -x
-  const auto   star = sph::acoustic_contact(-2.0, 2e5 - sn, z, 2.0, 2e5 - sn, z);
-  EXPECT_NEAR(star.velocity, 0.0, 1e-15);
-  // Tangential: w = -3 and +3 (y), traction tau = S_xy e_x ... the same on both sides.
-  const double tau = -3e4;
-  EXPECT_NEAR((zs * -3.0 + zs * 3.0 + tau - tau) / (2.0 * zs), 0.0, 1e-15);
+  // Its contact with the image, solved from the two states the particle arrays now hold, along
+  // e from the particle to its image: both the normal and the tangential contact velocities
+  // vanish (the face holds still).
+  const double z = 1000.0 * 50.0, zs = 1000.0 * 20.0; // the same impedances on both sides
+  sph::Vector<2> e = p.position[1] - p.position[0];
+  e                = e / std::sqrt(e[0] * e[0] + e[1] * e[1]);
+  const sph::Vector<2> t({-e[1], e[0]});
+  auto dot = [](const sph::Vector<2> &a, const sph::Vector<2> &b) { return a[0] * b[0] + a[1] * b[1]; };
+  // a . S b for particle k
+  auto stress = [&](const unsigned int k, const sph::Vector<2> &a, const sph::Vector<2> &b) {
+    const auto &s = p.deviator[k];
+    return a[0] * (s.xx * b[0] + s.xy * b[1]) + a[1] * (s.xy * b[0] + s.yy * b[1]);
+  };
+  const auto normal = sph::acoustic_contact(dot(p.velocity[0], e), p.pressure[0] - stress(0, e, e), z,
+                                            dot(p.velocity[1], e), p.pressure[1] - stress(1, e, e), z);
+  EXPECT_NEAR(normal.velocity, 0.0, 1e-12);
+  // The tangential problem has the same form with the shear impedance and -t.S.e.
+  const auto tangential = sph::acoustic_contact(dot(p.velocity[0], t), -stress(0, t, e), zs,
+                                                dot(p.velocity[1], t), -stress(1, t, e), zs);
+  EXPECT_NEAR(tangential.velocity, 0.0, 1e-12);
 }
 
 TEST(Boundaries, SlipWallImageReflectsTheNormalVelocityAndFlipsTheShear)

@@ -35,8 +35,10 @@ TEST(ShockContact, SteelOnSteelAt720MetresPerSecondGivesTheHugoniotPressure)
 {
   // Symmetric impact: each side is shocked by u_p = 360 m/s. Acoustic: rho0 c0 u_p = 13.0 GPa;
   // Hugoniot: rho0 (c0 + s u_p) u_p = 14.5 GPa (Spheral steel) / 14.6 GPa (Howell & Ball).
-  for (const auto &steel : {materials::MieGruneisen{7900, 4570, 1.49, 1.93},
-                            materials::MieGruneisen{7900, 4600, 1.49, 2.17}})
+  // The published figures have three digits: +-0.05 GPa.
+  for (const auto &[steel, published] :
+       {std::pair{materials::MieGruneisen{7900, 4570, 1.49, 1.93}, 14.5e9},
+        std::pair{materials::MieGruneisen{7900, 4600, 1.49, 2.17}, 14.6e9}})
     {
       const double up       = 360.0;
       const double hugoniot = steel.rho0 * (steel.c0 + steel.s * up) * up;
@@ -49,8 +51,8 @@ TEST(ShockContact, SteelOnSteelAt720MetresPerSecondGivesTheHugoniotPressure)
                                         steel.c0, w, 3, zi, zj);
       EXPECT_NEAR(s.velocity, 0.0, 1e-9);
       EXPECT_NEAR(s.pressure / hugoniot, 1.0, 1e-12);
+      EXPECT_NEAR(s.pressure, published, 0.05e9);
     }
-  EXPECT_NEAR(7900.0 * (4600 + 1.49 * 360) * 360 / 1e9, 14.6, 0.03);
 }
 
 TEST(ShockContact, StrongGasShockMatchesRankineHugoniot)
