@@ -6,6 +6,7 @@
 #   bash bench/thread_speedup.sh [BUILD_DIR]      (default: build)
 set -euo pipefail
 build="${1:-build}"
+cmake --build "$build" --target sph_bench fem_bench > /dev/null
 for b in sph_bench fem_bench; do
   if [ ! -x "$build/bin/$b" ]; then
     echo "thread_speedup: no $build/bin/$b (needs libbenchmark-dev; bash scripts/build.sh)" >&2

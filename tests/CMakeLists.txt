@@ -11,6 +11,11 @@ function(sphfem_test name source)
     add_executable(${name} ${source})
     target_link_libraries(${name} PRIVATE ${T_LIBRARIES} GTest::gtest GTest::gtest_main)
   endif()
+  # The tests' own code is checks and set-up: -O1 builds it faster than the libraries' -O3 (CI's
+  # 30 minutes); the physics they run is the libraries'.
+  if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT SPHFEM_SANITIZE)
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   target_compile_definitions(${name} PRIVATE
     SPHFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     SPHFEM_BINARY="$<TARGET_FILE:sphfem>"

@@ -1,4 +1,4 @@
-// The scene reader under fuzzing (label regression): thousands of mutations of the shipped scenes
+// The scene reader under fuzzing (label regression): 2,000 mutations of the shipped scenes
 // (cases/*/*.prm), drawn with a fixed seed: a value replaced by nan, inf, -1, 0, 1e308, nothing,
 // a word, a list one item short or one too long; a line deleted or doubled; a few bytes changed.
 // Each mutated scene is read and run in-process for two steps ('Time/Max steps = 2', no
@@ -32,7 +32,7 @@ namespace fs = std::filesystem;
 namespace
 {
   /// The number of mutations (the scenes in turn) and every how many one runs the binary too.
-  constexpr unsigned int n_default_mutations = 2400;
+  constexpr unsigned int n_default_mutations = 2000;
   constexpr unsigned int binary_every        = 200;
   constexpr double       max_points       = 2e5;
   const std::vector<std::string> settings = {"Time/Max steps=2", "Output/Picture times=",

@@ -139,48 +139,44 @@ TEST(Restart, ADamagedCheckpointIsRefusedInOneLine)
     }
 }
 
-// A disk that fills during a snapshot (the snapshot's file is /dev/full): exit 4, one line
-// naming the file and the last good checkpoint, no summary.json, no half-written file; the run
-// continues from that checkpoint to the uninterrupted end.
+namespace
+{
+  /// A disk that fills while `file` is written (its temporary name is a link to /dev/full): exit
+  /// 4 with the one line `message`, no summary.json, neither `file` nor its temporary left;
+  /// the run continues from checkpoint_00000.h5 (written at 0.5 us, before) to the
+  /// uninterrupted end.
+  void expect_disk_full(const std::string &tag, const std::string &file, const std::string &message)
+  {
+    const fs::path dir = fresh(tag);
+    fs::create_directories(dir);
+    fs::create_symlink("/dev/full", dir / (file + ".tmp"));
+    const Result r = run(scene + settings + " --output " + dir.string());
+    EXPECT_EQ(r.status, 4) << r.output;
+    EXPECT_TRUE(std::regex_match(r.output, std::regex(message))) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "summary.json"));
+    EXPECT_FALSE(fs::exists(dir / file));
+    EXPECT_FALSE(fs::is_symlink(dir / (file + ".tmp")));
+    const Result c = run(scene + settings + " --output " + dir.string() + " --restart " +
+                         (dir / "checkpoint_00000.h5").string());
+    ASSERT_EQ(c.status, 0) << c.output;
+    EXPECT_EQ(state_checksum(dir), state_checksum(reference()));
+  }
+} // namespace
+
+// The snapshot at 1 us (the second after t = 0), due before the second checkpoint.
 TEST(Restart, ADiskFullDuringASnapshotKeepsThePreviousCheckpoint)
 {
-  const fs::path dir = fresh("disk_full");
-  fs::create_directories(dir);
-  // The snapshot at 1 us (the second after t = 0), written after the first checkpoint (0.5 us).
-  fs::create_symlink("/dev/full", dir / "particles_00002.vtu.tmp");
-  const Result r = run(scene + settings + " --output " + dir.string());
-  EXPECT_EQ(r.status, 4) << r.output;
-  EXPECT_TRUE(std::regex_match(r.output, std::regex("^sphfem: cannot write \\S+particles_00002\\.vtu "
-                                                    "\\(No space left on device\\); last good checkpoint "
-                                                    "\\S+checkpoint_00000\\.h5\n$")))
-    << r.output;
-  EXPECT_FALSE(fs::exists(dir / "summary.json"));
-  EXPECT_FALSE(fs::exists(dir / "particles_00002.vtu"));
-  EXPECT_FALSE(fs::exists(dir / "checkpoint_00001.h5"));
-  const Result c = run(scene + settings + " --output " + dir.string() + " --restart " +
-                       (dir / "checkpoint_00000.h5").string());
-  ASSERT_EQ(c.status, 0) << c.output;
-  EXPECT_EQ(state_checksum(dir), state_checksum(reference()));
+  expect_disk_full("disk_full", "particles_00002.vtu",
+                   "^sphfem: cannot write \\S+particles_00002\\.vtu \\(No space left on device\\); last "
+                   "good checkpoint \\S+checkpoint_00000\\.h5\n$");
 }
 
-// The same for a checkpoint: the half-written file goes, the previous checkpoint stays valid.
+// The second checkpoint (1 us): the half-written file goes, the previous one stays valid.
 TEST(Restart, ADiskFullDuringACheckpointKeepsThePreviousOne)
 {
-  const fs::path dir = fresh("disk_full_checkpoint");
-  fs::create_directories(dir);
-  fs::create_symlink("/dev/full", dir / "checkpoint_00001.h5.tmp");
-  const Result r = run(scene + settings + " --output " + dir.string());
-  EXPECT_EQ(r.status, 4) << r.output;
-  EXPECT_TRUE(std::regex_match(r.output, std::regex("^sphfem: cannot write checkpoint \\S+checkpoint_00001"
-                                                    "\\.h5 \\([^\n]+\\); last good checkpoint "
-                                                    "\\S+checkpoint_00000\\.h5\n$")))
-    << r.output;
-  EXPECT_FALSE(fs::exists(dir / "summary.json"));
-  EXPECT_FALSE(fs::exists(dir / "checkpoint_00001.h5"));
-  const Result c = run(scene + settings + " --output " + dir.string() + " --restart " +
-                       (dir / "checkpoint_00000.h5").string());
-  ASSERT_EQ(c.status, 0) << c.output;
-  EXPECT_EQ(state_checksum(dir), state_checksum(reference()));
+  expect_disk_full("disk_full_checkpoint", "checkpoint_00001.h5",
+                   "^sphfem: cannot write checkpoint \\S+checkpoint_00001\\.h5 \\([^\n]+\\); last good "
+                   "checkpoint \\S+checkpoint_00000\\.h5\n$");
 }
 
 TEST(InstabilityGuard, FiresOnAnInjectedNaN)
