@@ -24,11 +24,13 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 #        resolution entry, {level: [resolutions]}); a variant's own scene replaces the case's.
 # "reference": the finest run of each variant is the reference of its coarser runs, or, with
 # "shared_reference", the first variant's finest run is the reference of all variants.
+UNCORRECTED = ["SPH/Corrected forces=false", "SPH/Corrected continuity=false"]
 SOD_VARIANTS = [
-    ("sph 2nd/van-leer", []),
+    ("sph 2nd/van-leer", []),  # as shipped: two-shock impedance, eta 1.2, kernel-corrected
     ("sph 2nd/minmod", ["SPH/Limiter=minmod"]),
-    ("sph 2nd/low-dissipation", ["SPH/Dissipation=low"]),
-    ("sph 1st order", ["SPH/Reconstruction=first-order"]),
+    # the 1D scheme before issue 24: no kernel correction, acoustic impedance, eta 1.5
+    ("sph 2nd/uncorrected", UNCORRECTED + ["SPH/Impedance=acoustic", "SPH/Smoothing factor=1.5"]),
+    ("sph 1st order", ["SPH/Reconstruction=first-order"] + UNCORRECTED),
 ]
 CASES = [
     dict(name="sod_1d", title="Sod 1D (L1 density)", scene="cases/sod/sod_1d.prm",
@@ -122,6 +124,32 @@ CASES = [
 ]
 
 
+# Convergence studies (bench/convergence.py, docs/convergence/CASE.json) whose error bars the
+# table quotes: (case, variant) -> study.
+STUDIES = {("paper_penetration", "sph 2nd/shock, hydrodynamic"): "paper_hydro",
+           ("paper_penetration", "sph 2nd/shock, johnson-cook"): "paper_jc",
+           ("wide_plate", "sph 2nd/shock, johnson-cook"): "wide_plate",
+           ("wide_plate", "hybrid sph + fem Q1"): "wide_plate_hybrid"}
+
+
+def error_bar(case, variant, resolution, figure):
+    """The study's error bar (relative) on `figure` at this resolution, with the study's
+    verdict, or None where no study of this case and variant exists."""
+    study = STUDIES.get((case, variant))
+    path = os.path.join(ROOT, "docs", "convergence", "%s.json" % study) if study else ""
+    if not path or not os.path.exists(path):
+        return None
+    with open(path) as f:
+        data = json.load(f)
+    a = data["analysis"].get(figure)
+    if not a or "error_bars" not in a:
+        return None
+    for row, bar in zip(data["rows"], a["error_bars"]):
+        if abs(row["resolution"] - resolution) <= 1e-9 * resolution and bar is not None:
+            return bar, a["verdict"], study
+    return None
+
+
 def run_case(binary, scene, overrides, workdir):
     command = [binary, os.path.join(ROOT, scene), "--quiet", "--threads", "1", "--output", workdir,
                "--set", "Output/Write snapshots=false"]
@@ -183,6 +211,7 @@ def main():
                         for key in [case["error"]] + case["extra"]:
                             if key != "energy_error":
                                 s[key] = abs(s[key] - reference[key]) / abs(reference[key])
+                    bar = error_bar(case["name"], label, n, case["error"])
                     size = s.get("n_particles", s.get("n_dofs"))
                     rate = s.get("particle_steps_per_s", s.get("dof_steps_per_s_per_core"))
                     is_reference = "reference" in case and n == case["reference"][level] and \
@@ -195,7 +224,9 @@ def main():
                                steps=s["n_steps"], error=s[case["error"]],
                                error_name=case.get("error_label", case["error"]),
                                extra=", ".join("%s %.3g" % (k, s[k]) for k in case["extra"]),
-                               wall=s["wall_time_s"], rate=rate)
+                               wall=s["wall_time_s"], rate=rate,
+                               bar="+- %.2g %% (%s, %s)" % (100 * bar[0], bar[2], bar[1].split(" (")[0])
+                               if bar else "-")
                     rows.append(row)
                     print("%-18s %-24s %-12s error %.3e  wall %.3f s  %.3g /s/core"
                           % (case["name"], label, row["resolution"], row["error"], row["wall"],
@@ -208,12 +239,16 @@ def main():
              "Wall time: the whole run, set-up included. Rate: particle-steps/s (SPH) or "
              "DoF-steps/s (FEM) of the step loop, per core.",
              "",
-             "| case | mode / variant | resolution | size | steps | error | value | other figures | wall s | rate /s/core |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "Error bar: where a convergence study of the case exists (bench/convergence.py, "
+             "docs/convergence/), its error bar on the figure at that resolution (Richardson with "
+             "Roache's safety factor, or 3x the spread where the study does not converge).",
+             "",
+             "| case | mode / variant | resolution | size | steps | error | value | error bar (study) | other figures | wall s | rate /s/core |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append("| %s | %s | %s | %d %s | %d | %s | %.3e | %s | %.3f | %.3g |"
+        lines.append("| %s | %s | %s | %d %s | %d | %s | %.3e | %s | %s | %.3f | %.3g |"
                      % (r["case"], r["variant"], r["resolution"], r["size"], r["unit"], r["steps"],
-                        r["error_name"], r["error"], r["extra"], r["wall"], r["rate"]))
+                        r["error_name"], r["error"], r["bar"], r["extra"], r["wall"], r["rate"]))
     with open(os.path.join(args.outdir, "speed_vs_error.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 

@@ -526,7 +526,8 @@ namespace sphfem::fem
             if (dt > 0.0)
               {
                 const auto   work = solid::update_point(m, parameters.viscosity, rates, dt,
-                                                        point_mass[i] / volume, e.length, s);
+                                                        point_mass[i] / volume, e.length, s,
+                                                        solid::element_size(x, y));
                 if (owned)
                   local_viscous += point_mass[i] * work.viscous;
               }

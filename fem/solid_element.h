@@ -78,6 +78,13 @@ namespace sphfem::fem::solid
     return a / std::sqrt(std::max(x31 * x31 + y31 * y31, x42 * x42 + y42 * y42));
   }
 
+  /// The element's size sqrt(area) (m): the side of a square element, the crack band's size.
+  inline double element_size(const std::array<double, 4> &x, const std::array<double, 4> &y)
+  {
+    const double x31 = x[2] - x[0], y31 = y[2] - y[0], x42 = x[3] - x[1], y42 = y[3] - y[1];
+    return std::sqrt(std::abs(0.5 * (x31 * y42 - x42 * y31)));
+  }
+
   /// A solid's material: reference density, equation of state, strength and failure.
   struct Material
   {
@@ -163,11 +170,12 @@ namespace sphfem::fem::solid
 
   /**
    * Advances the point over dt: L of the step, the new density, the element length l for the
-   * viscosity. Returns the step's viscous work and plastic strain increment.
+   * viscosity and the element size sqrt(area) for the crack band (0: none). Returns the step's
+   * viscous work and plastic strain increment.
    */
   inline PointWork update_point(const Material &m, const Viscosity &viscosity, const PointRates &l,
                                 const double dt, const double new_density, const double length,
-                                PointState &s)
+                                PointState &s, const double size = 0.0)
   {
     PointWork    work;
     const double v_old = 1.0 / s.density, v_new = 1.0 / new_density, dv = v_new - v_old;
@@ -186,13 +194,13 @@ namespace sphfem::fem::solid
         s.strain_rate = materials::equivalent_strain_rate(d_xx, d_yy, d_zz, d_xy);
         const auto u  = materials::plastic_correction(m.strength, trial, s.plastic_strain,
                                                       s.strain_rate, s.temperature, s.pressure,
-                                                      new_density);
+                                                      new_density, size);
         s.stress = u.stress;
         s.plastic_strain += u.plastic_strain_increment;
         s.temperature += u.temperature_increment;
         s.damage = std::min(1.0, s.damage + u.damage_increment);
         work.plastic = u.plastic_strain_increment;
-        if (materials::has_failed(m.strength, s.plastic_strain, s.damage))
+        if (materials::has_failed(m.strength, s.plastic_strain, s.damage, size))
           {
             s.failed = true;
             s.stress = {};

@@ -79,6 +79,14 @@ namespace sphfem::materials
           any_double);
     r.add("Failure strain", failure_strain,
           "plastic-strain: the equivalent plastic strain at failure (-), > 0.", non_negative);
+    r.add("Failure length", failure_length,
+          "Crack-band regularization of the failure (m), >= 0; 0: off. A point of size l "
+          "(SPH: the particle spacing h / eta; FE: the element length) fails at 'Failure length' "
+          "/ l times the failure strain, so the work a localised band spends before it fails, "
+          "per unit area, does not depend on the spacing. Give the size at which the failure "
+          "law holds (its calibration); without it a plug is sheared out more cheaply the finer "
+          "the spacing (docs/convergence/README.md).",
+          non_negative);
     r.add("Johnson-Cook fracture", jc_fracture,
           "johnson-cook failure: 'D1, D2, D3, D4, D5' of eps_f = (D1 + D2 exp(D3 s*))(1 + D4 "
           "ln rate*)(1 + D5 T*), s* = -p / sigma_eq (-).",
@@ -123,6 +131,8 @@ namespace sphfem::materials
                                "(elastic-perfectly-plastic, linear-hardening or johnson-cook)");
     if (failure == "plastic-strain")
       positive("Failure strain", failure_strain);
+    if (failure_length < 0.0)
+      file.fail(p + "Failure length", "must be >= 0 (0: off), got " + std::to_string(failure_length));
     if (minimum_pressure > 0.0)
       file.fail(p + "Minimum pressure",
                 "must be <= 0 (a tensile limit), got " + std::to_string(minimum_pressure));
@@ -162,6 +172,7 @@ namespace sphfem::materials
                     m.failure == "johnson-cook"   ? Failure::johnson_cook :
                                                     Failure::none;
     model.failure_strain = m.failure_strain;
+    model.failure_length = m.failure_length;
     model.minimum_pressure = m.minimum_pressure <= -1e30 ? -std::numeric_limits<double>::infinity() :
                                                            m.minimum_pressure;
     model.fracture       = {m.jc_fracture[0], m.jc_fracture[1], m.jc_fracture[2], m.jc_fracture[3],

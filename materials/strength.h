@@ -166,6 +166,9 @@ namespace sphfem::materials
     } failure = Failure::none;
     double              failure_strain = 0.0; ///< plastic_strain
     JohnsonCookFracture fracture;             ///< johnson_cook
+    /// Crack-band regularization (m): a point of size l fails at failure_length / l times the
+    /// failure strain of the law (see failure_strain_scale()); 0: off.
+    double failure_length = 0.0;
     /// Tensile limit of the pressure (spall): p is held >= this (Pa, <= 0); -inf: no limit.
     double minimum_pressure = -std::numeric_limits<double>::infinity();
 
@@ -293,10 +296,24 @@ namespace sphfem::materials
    * heating by the plastic work, and the Johnson-Cook damage increment d eps_p / eps_f at the
    * triaxiality -p / sigma_eq. Elastic and hydrodynamic models return the trial unchanged.
    */
+  /**
+   * The factor on a point's failure strain under the crack-band regularization (Bazant & Oh
+   * 1983): failure_length / size, 1 without it (or for a point of unknown size, 0). Once the
+   * plastic flow localises, its band is one or two points wide, so the work a band dissipates
+   * before it fails, per unit area, is about sigma eps_f size: scaling eps_f by 1 / size keeps
+   * it at sigma eps_f failure_length, the same at every spacing. Without it that work, and
+   * with it what a plug costs to shear out, shrinks with the spacing
+   * (docs/convergence/README.md). Meant for sizes down to the physical band's width.
+   */
+  inline double failure_strain_scale(const StrengthModel &model, const double size)
+  {
+    return model.failure_length > 0.0 && size > 0.0 ? model.failure_length / size : 1.0;
+  }
+
   inline PointUpdate plastic_correction(const StrengthModel &model, const Deviator &trial,
                                         const double plastic_strain, const double strain_rate,
                                         const double temperature, const double pressure,
-                                        const double density)
+                                        const double density, const double size = 0.0)
   {
     PointUpdate   u{trial};
     ReturnMapping r;
@@ -321,18 +338,19 @@ namespace sphfem::materials
                                      model.johnson_cook.homologous(temperature) :
                                      0.0;
         const double eps_f       = model.fracture.failure_strain(-pressure / q, strain_rate, homologous);
-        u.damage_increment       = r.plastic_strain_increment / eps_f;
+        u.damage_increment = r.plastic_strain_increment / (eps_f * failure_strain_scale(model, size));
       }
     return u;
   }
 
   /// Whether a point with this plastic strain and damage has failed under the model.
-  inline bool has_failed(const StrengthModel &model, const double plastic_strain, const double damage)
+  inline bool has_failed(const StrengthModel &model, const double plastic_strain, const double damage,
+                         const double size = 0.0)
   {
     switch (model.failure)
       {
         case StrengthModel::Failure::plastic_strain:
-          return plastic_strain >= model.failure_strain;
+          return plastic_strain >= model.failure_strain * failure_strain_scale(model, size);
         case StrengthModel::Failure::johnson_cook:
           return damage >= 1.0;
         default:

@@ -51,6 +51,14 @@ namespace sphfem::sph
           "without it, an axial wave runs 5 % slow (cases/oscillating_plate/sph.prm). Momentum "
           "stays conserved pair by pair; default false (the published cases were run without).",
           Bool());
+    r.add("Corrected continuity", corrected_continuity,
+          "Second order: the continuity equation with the kernel correction (drho/dt = -rho "
+          "tr(L B), B = M^-1 the inverse kernel moment, the identity where M is ill-conditioned), "
+          "exact for a linear velocity field. Without it the volume change is off by the "
+          "kernel's lattice moment (-1.2 % in 1D at a smoothing factor 1.5), an error that does "
+          "not shrink with the spacing (cases/sod/sod_1d.prm). Mass, momentum and energy stay "
+          "conserved as without; default false.",
+          Bool());
   }
 
   sph::SchemeParameters SchemeEntries::to_scheme() const
@@ -69,6 +77,7 @@ namespace sphfem::sph
     s.artificial_stress          = artificial_stress;
     s.artificial_stress_exponent = artificial_stress_exponent;
     s.corrected_forces           = corrected_forces;
+    s.corrected_continuity       = corrected_continuity;
     return s;
   }
 
@@ -82,6 +91,8 @@ namespace sphfem::sph
       d += "/artificial-stress";
     if (corrected_forces)
       d += "/corrected-forces";
+    if (corrected_continuity)
+      d += "/corrected-continuity";
     return d;
   }
 
@@ -142,6 +153,8 @@ namespace sphfem::sph
       file.fail("SPH/Density change", "must be <= 0.5");
     if (scheme.corrected_forces && scheme.reconstruction != "second-order")
       file.fail("SPH/Corrected forces", "needs 'Reconstruction = second-order'");
+    if (scheme.corrected_continuity && scheme.reconstruction != "second-order")
+      file.fail("SPH/Corrected continuity", "needs 'Reconstruction = second-order'");
   }
 
   void Parameters::check_bodies(const scene::Scene &scene, const base::SceneFile &file) const

@@ -28,6 +28,7 @@ namespace sphfem::sph
     double       artificial_stress          = 0.0;
     double       artificial_stress_exponent = 4.0;
     bool         corrected_forces           = false;
+    bool         corrected_continuity       = false;
 
     void             declare(base::ParameterRegistry &registry);
     SchemeParameters to_scheme() const;

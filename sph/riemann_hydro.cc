@@ -367,7 +367,7 @@ namespace sphfem::sph
     // With corrected forces, B_i = M_i^-1 where M_i is well conditioned (det M > (tr M / dim)^dim
     // / 4: a particle with a half-empty support, on a plane free surface, has det M ~ 1/2 of
     // that), the identity elsewhere (failed particles, spray, corners of a few neighbours).
-    const bool corrected = parameters.corrected_forces;
+    const bool corrected = parameters.corrected_forces || parameters.corrected_continuity;
     // Interface particles with a stress of their own keep B = I (sph/interface_particles.h).
     const unsigned int corrected_end = interface && interface->own_stress ? interface_begin : n;
     if (corrected)
@@ -532,7 +532,7 @@ namespace sphfem::sph
         // the force is the plain one; next to a free surface the pairs that are there carry
         // the stress the missing ones would have carried (the plain sum transmits too little
         // axial stress in the outer rows of a plate: a plate bends too softly).
-        const bool  corrected = second_order && !correction.empty();
+        const bool  corrected = second_order && parameters.corrected_forces;
         Matrix<dim> sigma_bar;
         if (corrected)
           {
@@ -654,6 +654,8 @@ namespace sphfem::sph
     const auto &       vol    = particles.volume;
     const unsigned int n_real = particles.n_real;
     const bool         own_stress = interface && interface->own_stress;
+    const bool         corrected_continuity =
+      parameters.corrected_continuity && parameters.reconstruction == Reconstruction::second_order;
     // Every particle sums its pairs' fluxes in pair order (see build_incidence()): f on the
     // i side, -f on the j side, and for the real particles the continuity equation and
     // L_i = 2 sum_j V_j (v*_ij - v_i) (x) e g (its trace is the continuity equation's
@@ -692,6 +694,33 @@ namespace sphfem::sph
               }
             const Vector<dim> &e = geometry[k].e;
             const double       g = geometry[k].g;
+            if (corrected_continuity)
+              {
+                // drho_s/dt = -rho_s tr(L_s B_s), L_s = 2 sum_j V_j g (v*_sj - v_s) (x) e_sj:
+                // the divergence of the contact velocities with the corrected kernel gradient
+                // B_s e g, exact for a linear velocity field. The plain sum is off by the
+                // kernel's moment on a lattice (1 - 1.2 % in 1D at eta 1.2 - 1.5), a relative
+                // error in the volume change that does not shrink with the spacing: on Sod the
+                // contact and the shock lagged 0.004 - 0.005 at every resolution. v*'s
+                // tangential part: the solid contact's, else the mean of the two particles'.
+                const Vector<dim> v_star =
+                  any_strength ? pair_velocity[k] :
+                                 Vector<dim>(pair_normal_velocity[k] * e +
+                                             0.5 * ((v[i] + v[j]) - ((v[i] + v[j]) * e) * e));
+                const Vector<dim> be = correction[s] * e;
+                if (i_side)
+                  density_rate -= 2.0 * rho[i] * vol[j] * g * ((v_star - v[i]) * be);
+                else
+                  density_rate += 2.0 * rho[j] * vol[i] * g * ((v_star - v[j]) * be);
+                if (any_strength)
+                  {
+                    if (i_side)
+                      l += (2.0 * vol[j] * g) * outer_product(pair_velocity[k] - v[i], e);
+                    else
+                      l -= (2.0 * vol[i] * g) * outer_product(pair_velocity[k] - v[j], e);
+                  }
+                continue;
+              }
             if (i_side)
               {
                 density_rate += 2.0 * rho[i] * vol[j] * (v[i] * e - pair_normal_velocity[k]) * g;

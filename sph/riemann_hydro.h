@@ -101,6 +101,8 @@ namespace sphfem::sph
     double         artificial_stress_exponent = 4.0; ///< n
     /// Pair forces with the kernel correction (second order only; see compute_pair_fluxes()).
     bool corrected_forces = false;
+    /// The continuity equation with the kernel correction (second order only; see gather_rates()).
+    bool corrected_continuity = false;
   };
 
   template <int dim>

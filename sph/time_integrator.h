@@ -228,17 +228,20 @@ namespace sphfem::sph
           const auto &model = hydro.strength_of(particles.material[i]);
           if (!model.is_plastic() || particles.failed[i])
             return;
+          // The particle's size for the crack-band regularization: its spacing h / eta.
+          const double size = particles.smoothing_length[i] / hydro.get_parameters().smoothing_factor;
           const auto u = materials::plastic_correction(model, particles.deviator[i],
                                                        particles.plastic_strain[i], strain_rate(i),
                                                        particles.temperature[i],
-                                                       particles.pressure[i], particles.density[i]);
+                                                       particles.pressure[i], particles.density[i],
+                                                       size);
           particles.deviator[i] = u.stress;
           if (!accumulate)
             return;
           particles.plastic_strain[i] += u.plastic_strain_increment;
           particles.temperature[i] += u.temperature_increment;
           particles.damage[i] = std::min(particles.damage[i] + u.damage_increment, 1.0);
-          if (materials::has_failed(model, particles.plastic_strain[i], particles.damage[i]))
+          if (materials::has_failed(model, particles.plastic_strain[i], particles.damage[i], size))
             {
               particles.failed[i]   = 1;
               particles.deviator[i] = materials::Deviator();

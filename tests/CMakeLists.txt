@@ -71,6 +71,13 @@ add_test(NAME SpeedVsError.SmokeReportWritesTableAndPlot
 set_tests_properties(SpeedVsError.SmokeReportWritesTableAndPlot PROPERTIES LABELS regression
   ENVIRONMENT DEAL_II_NUM_THREADS=1)
 
+# The convergence study (bench/convergence.py) at small size (tests/bench/convergence_smoke.sh).
+add_test(NAME Convergence.SmokeStudiesWriteTablesOrdersAndPlots
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/convergence_smoke.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:sphfem>
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(Convergence.SmokeStudiesWriteTablesOrdersAndPlots PROPERTIES LABELS regression
+  ENVIRONMENT DEAL_II_NUM_THREADS=1)
+
 sphfem_test(interface_layer_test coupling/interface_layer_test.cc MPI LIBRARIES sphfem_app)
 sphfem_test(hybrid_cases_test cases/hybrid_cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 sphfem_test(contact_test fem/contact_test.cc MPI LIBRARIES sphfem_fem)

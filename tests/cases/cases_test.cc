@@ -22,8 +22,11 @@ namespace
 
 TEST(Sod1D, ShippedSceneReachesTheTargetAndErrorFallsWithResolution)
 {
+  // Issue 24's targets: l1_density <= 0.0035 at 400 per unit length, and no saturation: still
+  // falling from 800 to 1600 with an order >= 0.7 (measured 0.0020 at 400, order 0.84; the
+  // uncorrected scheme stalled at 0.0034 with the contact and the shock 0.004 behind).
   std::vector<double> errors;
-  for (const int n : {100, 200, 400, 800})
+  for (const int n : {100, 200, 400, 800, 1600})
     {
       const std::string dx = std::to_string(1.0 / n);
       const auto        s  = run_case("sod/sod_1d.prm",
@@ -35,29 +38,32 @@ TEST(Sod1D, ShippedSceneReachesTheTargetAndErrorFallsWithResolution)
       EXPECT_LT(s.number("momentum_error"), 1e-10);
       if (n == 400)
         {
-          EXPECT_LE(s.number("l1_density"), 0.008);
-          EXPECT_NEAR(s.number("shock_position"), 0.85043, 0.01);
-          EXPECT_NEAR(s.number("contact_position"), 0.68549, 0.01);
+          EXPECT_LE(s.number("l1_density"), 0.0035);
+          EXPECT_NEAR(s.number("shock_position"), 0.85043, 0.001);
+          EXPECT_NEAR(s.number("contact_position"), 0.68549, 0.003);
         }
     }
   for (unsigned int k = 1; k < errors.size(); ++k)
     EXPECT_LT(errors[k], errors[k - 1]) << "l1_density did not fall from N = " << (100 << (k - 1));
+  EXPECT_GE(std::log2(errors[3] / errors[4]), 0.7) << "order from 800 to 1600";
 }
 
 TEST(Sod1D, ShippedSceneAsIs)
 {
   const auto s = run_case("sod/sod_1d.prm", {}, "sod_shipped");
   EXPECT_NEAR(s.number("n_particles"), 400, 0.5);
-  EXPECT_LE(s.number("l1_density"), 0.008);
-  EXPECT_LE(s.number("l1_velocity"), 0.02);
-  EXPECT_LE(s.number("l1_pressure"), 0.01);
+  EXPECT_LE(s.number("l1_density"), 0.0035);
+  EXPECT_LE(s.number("l1_velocity"), 0.005);
+  EXPECT_LE(s.number("l1_pressure"), 0.004);
 }
 
 TEST(Sod2D, QuasiOneDimensionalStripAgreesWithTheExactSolution)
 {
+  // With the kernel correction (issue 24): 0.0047 and 0.8504 measured (0.0069 and 0.8561
+  // without).
   const auto s = run_case("sod/sod_2d.prm", {"Output/Write snapshots=false"}, "sod2d");
-  EXPECT_LE(s.number("l1_density"), 0.01);
-  EXPECT_NEAR(s.number("shock_position"), 0.85043, 0.01);
+  EXPECT_LE(s.number("l1_density"), 0.005);
+  EXPECT_NEAR(s.number("shock_position"), 0.85043, 0.002);
   EXPECT_LT(s.number("energy_error"), 1e-10);
   EXPECT_LT(s.number("momentum_error"), 1e-10);
 }

@@ -113,8 +113,8 @@ TEST(PaperPenetration, JohnsonCookSteelPerforatesWithoutMushrooming)
 // elements eroded at D >= 1) perforates too, with the residual velocity within 10 % and the
 // hole radius within 15 % of the particles' at the same spacing (the founding paper's
 // comparison), its energy balance (eroded and contact energy booked) within 1 %, and the
-// pictures at the Fig. 1 times. Measured (10 um): SPH 410.1 m/s and 0.268 mm, FEM 442.7 m/s
-// (+7.9 %) and 0.249 mm (-7.1 %).
+// pictures at the Fig. 1 times. Measured (10 um, the crack band's `Failure length` 10 um in both):
+// SPH 408.7 m/s and 0.269 mm, FEM 440.9 m/s (+7.9 %) and 0.249 mm (-7.4 %).
 TEST(PaperPenetration, JohnsonCookFractureInSphAndFem)
 {
   const auto s = run_paper_case({"Materials/steel/Strength=johnson-cook", "Materials/steel/Failure=johnson-cook",

@@ -227,6 +227,37 @@ TEST(PlasticCorrection, HeatingAndDamageOfOneStep)
   EXPECT_NEAR(e.plastic_strain_increment, 0.0, 1e-300);
 }
 
+// The crack-band regularization: a point half the failure length in size fails at twice the
+// failure strain (its damage grows half as fast), one twice the size at half; sizes equal to the
+// length, unknown sizes (0) and a length of 0 leave the law as it is.
+TEST(PlasticCorrection, CrackBandScalesTheFailureStrainWithTheSize)
+{
+  StrengthModel model;
+  model.kind          = StrengthModel::Kind::perfectly_plastic;
+  model.shear_modulus = 80e9;
+  model.yield_stress  = 1e9;
+  model.failure       = StrengthModel::Failure::johnson_cook;
+  model.fracture      = {0.05, 3.44, -2.12, 0.002, 0.61, 1.0};
+  const Deviator trial = uniaxial(1.6e9);
+  const double   plain = plastic_correction(model, trial, 0.0, 1.0, 293.0, 1e9, 7900.0).damage_increment;
+  model.failure_length = 1e-5;
+  auto damage = [&](const double size) {
+    return plastic_correction(model, trial, 0.0, 1.0, 293.0, 1e9, 7900.0, size).damage_increment;
+  };
+  EXPECT_NEAR(damage(0.5e-5) / plain, 0.5, 1e-12);
+  EXPECT_NEAR(damage(2e-5) / plain, 2.0, 1e-12);
+  EXPECT_NEAR(damage(1e-5) / plain, 1.0, 1e-12);
+  EXPECT_NEAR(damage(0.0) / plain, 1.0, 1e-12);
+  model.failure        = StrengthModel::Failure::plastic_strain;
+  model.failure_strain = 0.3;
+  EXPECT_FALSE(has_failed(model, 0.59, 0.0, 0.5e-5));
+  EXPECT_TRUE(has_failed(model, 0.6, 0.0, 0.5e-5));
+  EXPECT_TRUE(has_failed(model, 0.15, 0.0, 2e-5));
+  EXPECT_FALSE(has_failed(model, 0.29, 0.0, 1e-5));
+  model.failure_length = 0.0;
+  EXPECT_TRUE(has_failed(model, 0.3, 0.0, 0.5e-5));
+}
+
 TEST(EquivalentStrainRate, UniaxialAndShear)
 {
   // Incompressible uniaxial extension d = (1, -1/2, -1/2): equivalent rate 1.

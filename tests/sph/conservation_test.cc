@@ -178,3 +178,68 @@ TEST(Conservation, ClosedBoxWithMirrorWalls)
   // only by the walls' impulse.
   run(sph::SchemeParameters(), sph::BoundaryType::wall);
 }
+
+TEST(Conservation, CorrectedForcesAndContinuity)
+{
+  // The kernel-corrected continuity changes only the density rate: mass, momentum and energy
+  // stay exact, for gas and solid, periodic and between walls.
+  sph::SchemeParameters s;
+  s.corrected_forces     = true;
+  s.corrected_continuity = true;
+  s.impedance            = sph::Impedance::shock;
+  run(s, sph::BoundaryType::periodic);
+  run(s, sph::BoundaryType::wall);
+  run_solid(sph::BoundaryType::periodic, s);
+}
+
+namespace
+{
+  /// The largest relative error of -drho/dt / rho against div v = tr A for the interior
+  /// particles of a jittered 2D lattice moving with v = A x (uniform density and pressure).
+  double divergence_error(const bool corrected)
+  {
+    const unsigned int n  = 24;
+    const double       dx = 1.0 / n;
+    std::mt19937       rng(3);
+    std::uniform_real_distribution<double> jitter(-0.15 * dx, 0.15 * dx);
+    const double a[2][2] = {{0.3, -0.2}, {0.5, -0.1}}; // div v = 0.2, with rotation and shear
+    sph::ParticleData<2> p;
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int j = 0; j < n; ++j)
+        {
+          const sph::Vector<2> x({(i + 0.5) * dx + jitter(rng), (j + 0.5) * dx + jitter(rng)});
+          const sph::Vector<2> v({a[0][0] * x[0] + a[0][1] * x[1], a[1][0] * x[0] + a[1][1] * x[1]});
+          p.add(x, v, dx * dx, 1.0, 2.5, 0, 0);
+        }
+    sph::Domain<2> domain;
+    domain.lower = sph::Vector<2>({-1.0, -1.0});
+    domain.upper = sph::Vector<2>({2.0, 2.0});
+    for (auto &t : domain.type)
+      t = {sph::BoundaryType::free, sph::BoundaryType::free};
+    sph::SchemeParameters scheme;
+    scheme.smoothing_factor     = 1.2;
+    scheme.corrected_continuity = corrected;
+    const std::vector<materials::EquationOfState> eos{materials::EquationOfState(materials::IdealGas{1.4})};
+    sph::RiemannHydro<2> hydro(scheme, eos, domain);
+    sph::Rates<2>        rates;
+    hydro.compute_rates(p, rates);
+    double error = 0.0;
+    for (unsigned int i = 0; i < p.n_real; ++i)
+      {
+        const auto &x = p.position[i];
+        if (std::min({x[0], x[1], 1.0 - x[0], 1.0 - x[1]}) < 4.0 * dx)
+          continue; // a full kernel support (2 h = 2.4 dx) inside the lattice
+        error = std::max(error, std::abs(-rates.density_rate[i] / p.density[i] / 0.2 - 1.0));
+      }
+    return error;
+  }
+} // namespace
+
+TEST(CorrectedContinuity, ExactDivergenceOfALinearVelocityField)
+{
+  // With B = M^-1 the continuity sum is exact for a linear field on any arrangement; the
+  // plain sum is off by the kernel moment (0.991 on the square lattice at eta 1.2) and by the
+  // jitter.
+  EXPECT_LT(divergence_error(true), 1e-10);
+  EXPECT_GT(divergence_error(false), 5e-3);
+}
