@@ -86,6 +86,7 @@ namespace
     state.SetItemsProcessed(state.iterations() * p.size());
   }
 
+  /// Args: the number of particles, and (optional) the Verlet list's skin in per cent of h.
   template <int dim, sph::Reconstruction order>
   void step(benchmark::State &state)
   {
@@ -94,14 +95,19 @@ namespace
     sph::SchemeParameters scheme;
     scheme.reconstruction = order;
     scheme.smoothing_factor = 1.5;
+    if (state.range(1) >= 0)
+      scheme.neighbour_skin = 0.01 * state.range(1);
     sph::RiemannHydro<dim>    hydro(scheme, gas, domain);
     sph::KickDriftKick<dim>   integrator(hydro, domain);
     integrator.initialize(p);
     const double dt = integrator.stable_time_step(p).dt;
     integrator.step(p, dt); // warm-up: the first step allocates the step's work arrays
+    const std::size_t searches = hydro.n_neighbour_searches();
     for (auto _ : state)
       integrator.step(p, dt);
     state.SetItemsProcessed(state.iterations() * p.size());
+    state.counters["steps_per_search"] =
+      double(state.iterations()) / std::max<double>(1.0, hydro.n_neighbour_searches() - searches);
   }
 } // namespace
 
@@ -110,7 +116,12 @@ BENCHMARK(neighbour_search<2>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillis
 BENCHMARK(rates<1, sph::Reconstruction::first_order>)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(rates<2, sph::Reconstruction::first_order>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(rates<2, sph::Reconstruction::second_order>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(step<1, sph::Reconstruction::second_order>)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(step<2, sph::Reconstruction::second_order>)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(step<1, sph::Reconstruction::second_order>)->Args({100000, -1})->Unit(benchmark::kMillisecond)->UseRealTime();
+// The full 2D step at 1e4 / 1e5 / 1e6 particles with the default skin (-1), and at 1e5 with a
+// search every step (skin 0) and other skins, for comparison.
+BENCHMARK(step<2, sph::Reconstruction::second_order>)
+  ->Args({10000, -1})->Args({100000, -1})->Args({1000000, -1})
+  ->Args({100000, 0})->Args({100000, 15})->Args({100000, 50})
+  ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

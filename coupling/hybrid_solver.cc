@@ -373,7 +373,7 @@ namespace sphfem::coupling
 
   std::string HybridSolver::checkpoint_format() const
   {
-    return "sphfem hybrid checkpoint 1";
+    return "sphfem hybrid checkpoint 2";
   }
 
   void HybridSolver::register_state(base::StateRegistry &r)

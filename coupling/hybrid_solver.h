@@ -61,7 +61,7 @@ namespace sphfem::coupling
     /// unstable_state.vtu (the particles) and unstable_mesh.vtu (the cells).
     std::vector<std::string> write_failed_state() const override;
 
-    /// "sphfem hybrid checkpoint 1".
+    /// "sphfem hybrid checkpoint 2".
     std::string checkpoint_format() const override;
     /// The particles, the FE engine, the interface's heat and stress, the accounts, records
     /// and snapshot indices.

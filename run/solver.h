@@ -91,7 +91,7 @@ namespace sphfem::run
     /// The failed state, under names no result has; returns their file names.
     virtual std::vector<std::string> write_failed_state() const = 0;
 
-    /// The `format` attribute of the solver's checkpoints ("sphfem SPH checkpoint 1").
+    /// The `format` attribute of the solver's checkpoints ("sphfem SPH checkpoint 2").
     virtual std::string checkpoint_format() const = 0;
     /// Adds everything a checkpoint must hold to continue bit for bit (called once, before
     /// start() or before the checkpoint is read).

@@ -28,7 +28,10 @@ namespace sphfem::sph
       {
         p.lower[d] = lower[d];
         if (type[d][0] == BoundaryType::periodic)
-          p.period[d] = upper[d] - lower[d];
+          {
+            p.period[d]         = upper[d] - lower[d];
+            p.inverse_period[d] = 1.0 / p.period[d];
+          }
       }
     return p;
   }
@@ -69,30 +72,46 @@ namespace sphfem::sph
         // One image for every non-empty subset of those walls (faces, edges, corners).
         for (unsigned int mask = near_mask; mask != 0; mask = (mask - 1) & near_mask)
           {
-            const unsigned int g       = particles.add_copy(i);
-            bool               clamped = false;
+            unsigned int upper_mask = 0;
+            bool         clamped    = false;
             for (unsigned int d = 0; d < dim; ++d)
               if (mask & (1u << d))
                 {
-                  const double wall        = side[d] == 0 ? domain.lower[d] : domain.upper[d];
-                  particles.position[g][d] = 2.0 * wall - particles.position[g][d];
-                  particles.velocity[g][d] = -particles.velocity[g][d];
+                  upper_mask |= static_cast<unsigned int>(side[d]) << d;
                   clamped = clamped || domain.type[d][side[d]] == BoundaryType::clamped;
                 }
-            if (clamped)
-              {
-                // No slip: the whole velocity reversed; the stress is continued evenly.
-                particles.velocity[g] = -particles.velocity[i];
-              }
-            else if constexpr (dim >= 2)
-              {
-                // A mirror in one of x, y flips the shear stress; in both, it keeps it.
-                if (((mask & 1u) != 0) != ((mask & 2u) != 0))
-                  particles.deviator[g].xy = -particles.deviator[g].xy;
-              }
             const bool axis_only =
               mask == 1u && side[0] == 0 && domain.type[0][0] == BoundaryType::axis;
-            ghost_images.push_back({i, mask, axis_only, clamped});
+            ghost_images.push_back({i, mask, axis_only, clamped, upper_mask});
+          }
+      }
+    return refresh(particles);
+  }
+
+  template <int dim>
+  unsigned int WallGhosts<dim>::refresh(ParticleData<dim> &particles) const
+  {
+    for (const GhostImage &image : ghost_images)
+      {
+        const unsigned int i = image.source;
+        const unsigned int g = particles.add_copy(i);
+        for (unsigned int d = 0; d < dim; ++d)
+          if (image.mirror_mask & (1u << d))
+            {
+              const double wall = (image.upper_mask & (1u << d)) ? domain.upper[d] : domain.lower[d];
+              particles.position[g][d] = 2.0 * wall - particles.position[g][d];
+              particles.velocity[g][d] = -particles.velocity[g][d];
+            }
+        if (image.clamped)
+          {
+            // No slip: the whole velocity reversed; the stress is continued evenly.
+            particles.velocity[g] = -particles.velocity[i];
+          }
+        else if constexpr (dim >= 2)
+          {
+            // A mirror in one of x, y flips the shear stress; in both, it keeps it.
+            if (((image.mirror_mask & 1u) != 0) != ((image.mirror_mask & 2u) != 0))
+              particles.deviator[g].xy = -particles.deviator[g].xy;
           }
       }
     return static_cast<unsigned int>(ghost_images.size());

@@ -61,6 +61,7 @@ namespace sphfem::sph
     unsigned int mirror_mask; ///< bit d set: reflected across a wall normal to direction d
     bool         axis_only;   ///< the image across the r-z axis alone (not a wall image)
     bool         clamped;     ///< across a clamped face: velocity reversed, stress unchanged
+    unsigned int upper_mask = 0; ///< bit d set: the wall normal to d is the upper face
   };
 
   template <int dim>
@@ -76,6 +77,9 @@ namespace sphfem::sph
      * included) and returns how many were made.
      */
     unsigned int create(ParticleData<dim> &particles, double range);
+    /// Appends the images of the last create() again, from the particles' present state (the
+    /// same sources and walls: a Verlet list keeps its ghosts until it is rebuilt).
+    unsigned int refresh(ParticleData<dim> &particles) const;
 
     /// The images made by the last create(), in order (ghost k is particle n_real + k).
     const std::vector<GhostImage> &images() const

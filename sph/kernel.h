@@ -45,6 +45,22 @@ namespace sphfem::sph
       return f / beta(h);
     }
 
+    /// dW/dr (<= 0) from r and 1/h (the pair loop's form: one division fewer than
+    /// derivative()).
+    static double derivative_from_inverse(const double r, const double inv_h)
+    {
+      const double q     = r * inv_h;
+      const double inner = -3.0 * q + 2.25 * q * q;
+      const double t     = std::max(2.0 - q, 0.0);
+      const double outer = -0.75 * t * t;
+      double       scale = inv_h * inv_h; // 1 / (beta(h) h) = inv_h^(dim + 1) / beta(1)
+      if constexpr (dim >= 2)
+        scale *= inv_h;
+      if constexpr (dim == 3)
+        scale *= inv_h;
+      return (q < 1.0 ? inner : outer) * scale * (1.0 / beta(1.0));
+    }
+
     /// dW/dr (<= 0). The gradient with respect to r_i is dW/dr (r_i - r_j)/r.
     static double derivative(const double r, const double h)
     {

@@ -15,7 +15,8 @@ namespace sphfem::sph
                                  const unsigned int              n,
                                  const double                    support_factor,
                                  const Periodicity<dim> &        periodicity,
-                                 std::vector<Pair> &             pairs)
+                                 std::vector<Pair> &             pairs,
+                                 const double                    skin)
   {
     if (n == 0)
       {
@@ -23,7 +24,7 @@ namespace sphfem::sph
         return;
       }
     const double h_max = *std::max_element(h.begin(), h.begin() + n);
-    const double width = support_factor * h_max; // >= every pair's interaction radius
+    const double width = support_factor * h_max + skin; // >= every pair's interaction radius
 
     // Grid over the particles' bounding box (or the period in periodic directions).
     std::array<double, dim> lo, cell;
@@ -166,7 +167,7 @@ namespace sphfem::sph
                   for (unsigned int b = first; b < cell_start[nc + 1]; ++b)
                     {
                       // Contiguous, cell-sorted copies: the inner loop streams through memory.
-                      const double      radius = half_support * (ha + h_sorted[b]);
+                      const double      radius = half_support * (ha + h_sorted[b]) + skin;
                       const Vector<dim> r      = periodic ? periodicity.separation(xa, x_sorted[b]) :
                                                             Vector<dim>(x_sorted[b] - xa);
                       const double      r2     = r.norm_square();

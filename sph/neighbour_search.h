@@ -2,8 +2,8 @@
 /**
  * @file sph/neighbour_search.h
  * Cell-linked-list neighbour search, O(N). Particles are binned into cells at least as wide as
- * the largest interaction radius 2 max(h); every unordered pair (i, j) with
- * |r_ij| < 2 h_ij, h_ij = (h_i + h_j)/2, is reported exactly once. Periodic directions use the
+ * the largest interaction radius 2 max(h) + skin; every unordered pair (i, j) with
+ * |r_ij| < 2 h_ij + skin, h_ij = (h_i + h_j)/2, is reported exactly once. Periodic directions use the
  * minimum image, so a periodic pair is a single pair and its forces are exactly antisymmetric.
  */
 #include <sph/particles.h>
@@ -25,6 +25,7 @@ namespace sphfem::sph
   {
     std::array<double, dim> lower{};
     std::array<double, dim> period{};
+    std::array<double, dim> inverse_period{}; ///< 1 / period (0 where not periodic)
 
     /// The minimum-image separation x_j - x_i.
     Vector<dim> separation(const Vector<dim> &xi, const Vector<dim> &xj) const
@@ -32,7 +33,7 @@ namespace sphfem::sph
       Vector<dim> r = xj - xi;
       for (unsigned int d = 0; d < dim; ++d)
         if (period[d] > 0.0)
-          r[d] -= period[d] * std::nearbyint(r[d] / period[d]);
+          r[d] -= period[d] * std::nearbyint(r[d] * inverse_period[d]);
       return r;
     }
   };
@@ -42,16 +43,19 @@ namespace sphfem::sph
   {
   public:
     /**
-     * Finds all pairs among the first n particles. The kernel support is support_factor * h_ij.
-     * Throws std::runtime_error if a periodic period is shorter than two interaction radii (a
-     * particle would then interact with two images of one neighbour).
+     * Finds all pairs among the first n particles closer than support_factor * h_ij + skin (the
+     * kernel support, and with skin > 0 the candidates of a Verlet list: the pairs that can come
+     * into the support before any particle has moved skin / 2). Throws std::runtime_error if a
+     * periodic period is shorter than two interaction radii (a particle would then interact
+     * with two images of one neighbour).
      */
     void find_pairs(const std::vector<Vector<dim>> &x,
                     const std::vector<double> &     h,
                     unsigned int                    n,
                     double                          support_factor,
                     const Periodicity<dim> &        periodicity,
-                    std::vector<Pair> &             pairs);
+                    std::vector<Pair> &             pairs,
+                    double                          skin = 0.0);
 
     /// The cell-sorted order of the last search (for reordering particles for locality).
     const std::vector<unsigned int> &sorted_order() const

@@ -59,6 +59,13 @@ namespace sphfem::sph
           "not shrink with the spacing (cases/sod/sod_1d.prm). Mass, momentum and energy stay "
           "conserved as without; default false.",
           Bool());
+    r.add("Neighbour skin", neighbour_skin,
+          "The Verlet list's skin in units of the largest smoothing length (-), >= 0: a "
+          "neighbour search finds the pairs closer than 2 h_ij + skin, and its list serves the "
+          "evaluations until a pair could have come into the kernel support from beyond it "
+          "(twice the largest displacement plus twice the largest growth of h reach the skin). "
+          "The results do not depend on it beyond round-off; 0: a search every evaluation.",
+          non_negative);
   }
 
   sph::SchemeParameters SchemeEntries::to_scheme() const
@@ -78,6 +85,7 @@ namespace sphfem::sph
     s.artificial_stress_exponent = artificial_stress_exponent;
     s.corrected_forces           = corrected_forces;
     s.corrected_continuity       = corrected_continuity;
+    s.neighbour_skin             = neighbour_skin;
     return s;
   }
 

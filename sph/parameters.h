@@ -29,6 +29,7 @@ namespace sphfem::sph
     double       artificial_stress_exponent = 4.0;
     bool         corrected_forces           = false;
     bool         corrected_continuity       = false;
+    double       neighbour_skin             = 0.3;
 
     void             declare(base::ParameterRegistry &registry);
     SchemeParameters to_scheme() const;

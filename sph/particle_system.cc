@@ -347,6 +347,12 @@ namespace sphfem::sph
     r.add("rates/hoop_strain_rate", rates.hoop_strain_rate);
     add_vector<dim>(r, "rates/wall_force", rates.wall_force);
     add_vector<dim>(r, "rates/axis_force", rates.axis_force);
+    // The neighbour list (sph/riemann_hydro.h): searched again where it was searched.
+    r.add<unsigned int>(
+      "neighbours/exists", [this]() { return hydro.neighbour_list_exists() ? 1u : 0u; },
+      [this](const unsigned int v) { hydro.neighbour_list_exists() = v != 0; });
+    add_flattened(r, "neighbours/reference_position", hydro.neighbour_reference_position());
+    r.add("neighbours/reference_smoothing_length", hydro.neighbour_reference_smoothing_length());
     r.after_reading([this]() {
       if (particles.n_real != n_of_scene)
         throw std::runtime_error("the checkpoint has " + std::to_string(particles.n_real) +
@@ -355,6 +361,7 @@ namespace sphfem::sph
           particles.density.size() != particles.n_real || saved.rates.force.size() != particles.n_real)
         throw std::runtime_error("inconsistent array sizes");
       integrator.restore(saved);
+      hydro.restore_neighbour_list(particles);
     });
   }
 

@@ -101,7 +101,18 @@ namespace sphfem::sph
     double h_max = 0.0;
     for (unsigned int i = 0; i < particles.n_real; ++i)
       h_max = std::max(h_max, particles.smoothing_length[i]);
-    ghosts.create(particles, CubicSpline<dim>::support * h_max);
+    const double       support     = CubicSpline<dim>::support;
+    const unsigned int n_interface = interface ? interface->size() : 0;
+    const bool         search      = !neighbour_list_valid(particles, n_interface);
+    if (search)
+      {
+        skin_length = skin_for(h_max);
+        // Images of every particle that can come within the support of a wall before the
+        // next search.
+        ghosts.create(particles, support * h_max + skin_length);
+      }
+    else
+      ghosts.refresh(particles);
     interface_begin = particles.size();
     if (interface)
       for (unsigned int k = 0; k < interface->size(); ++k)
@@ -112,30 +123,61 @@ namespace sphfem::sph
                                  interface->material[k], interface->body[k]);
 
     const unsigned int n = particles.size();
-    cells.find_pairs(particles.position, particles.smoothing_length, n, CubicSpline<dim>::support,
-                     periodicity, pairs);
+    if (search)
+      {
+        cells.find_pairs(particles.position, particles.smoothing_length, n, support, periodicity,
+                         pairs, skin_length);
+        build_incidence(n);
+        list_valid       = true;
+        list_n_real      = particles.n_real;
+        list_n_interface = n_interface;
+        reference_position.assign(particles.position.begin(), particles.position.begin() + particles.n_real);
+        reference_h.assign(particles.smoothing_length.begin(),
+                           particles.smoothing_length.begin() + particles.n_real);
+        for (unsigned int k = 0; k < n_interface; ++k)
+          {
+            reference_position.push_back(interface->position[k]);
+            reference_h.push_back(interface->smoothing_length[k]);
+          }
+        ++n_searches;
+      }
 
     geometry.resize(pairs.size());
+    pair_active.resize(pairs.size());
     {
-      const auto &x = particles.position;
-      const auto &h = particles.smoothing_length;
+      // Position and smoothing length packed per particle: one cache line a particle.
+      site.resize(n);
+      base::parallel_for(n, [&](const unsigned int s) {
+          site[s] = {particles.position[s], particles.smoothing_length[s]};
+        }, 4096);
       base::parallel_for(pairs.size(), [&](const std::size_t k) {
-          const unsigned int i = pairs[k].i, j = pairs[k].j;
-          const Vector<dim>  r = periodicity.separation(x[i], x[j]);
-          const double       d = r.norm();
-          geometry[k]          = {r / d, d, -CubicSpline<dim>::derivative(d, 0.5 * (h[i] + h[j]))};
+          const Site &       si = site[pairs[k].i], &sj = site[pairs[k].j];
+          const Vector<dim>  r  = periodicity.separation(si.x, sj.x);
+          const double       d  = r.norm();
+          // g = 0 beyond the support (the kernel's derivative vanishes there) and for two
+          // particles on one point (no direction).
+          const double       inv_d = d > 0.0 ? 1.0 / d : 0.0;
+          const double       g =
+            d > 0.0 ? -CubicSpline<dim>::derivative_from_inverse(d, 2.0 / (si.h + sj.h)) : 0.0;
+          geometry[k]    = {inv_d * r, d, g};
+          pair_active[k] = g > 0.0;
         }, 2048);
     }
-    build_incidence(n);
+    select_active_pairs();
 
     // Per-particle factors of the solid contact and of the tensile remedy (ghosts included).
     if (any_strength)
       {
-        shear_impedance.assign(n, 0.0);
+        // Packed per particle (as PairNode): the deviator, its gradients (compute_gradients())
+        // and the shear impedance.
+        solid_node.resize(n);
         base::parallel_for(n, [&](const unsigned int i) {
-            const auto &model = strength[particles.material[i]];
-            if (model.has_strength() && !particles.failed[i])
-              shear_impedance[i] = std::sqrt(particles.density[i] * model.shear_modulus);
+            const auto &model   = strength[particles.material[i]];
+            SolidNode & sn      = solid_node[i];
+            sn.s                = particles.deviator[i];
+            sn.gs               = DeviatorGradient();
+            sn.shear_impedance  = model.has_strength() && !particles.failed[i] ?
+                                    std::sqrt(particles.density[i] * model.shear_modulus) : 0.0;
           });
       }
     if (parameters.artificial_stress > 0.0)
@@ -161,13 +203,19 @@ namespace sphfem::sph
     if (any_strength)
       rates.velocity_gradient.assign(n, Matrix<dim>());
 
+    pack_nodes(particles);
     if (parameters.reconstruction == Reconstruction::second_order)
       {
         compute_gradients(particles);
-        compute_pair_fluxes<true>(particles);
+        if (any_strength)
+          compute_pair_fluxes<true, true>(particles);
+        else
+          compute_pair_fluxes<true, false>(particles);
       }
+    else if (any_strength)
+      compute_pair_fluxes<false, true>(particles);
     else
-      compute_pair_fluxes<false>(particles);
+      compute_pair_fluxes<false, false>(particles);
     gather_rates(particles, rates);
 
     // The velocity gradient of the Jaumann rate with the kernel correction L M^-1, so that a
@@ -229,9 +277,9 @@ namespace sphfem::sph
               interface->velocity_gradient.clear();
           }
         std::size_t n = 0;
-        for (const auto &pair : pairs)
-          n += (pair.i < particles.n_real) != (pair.j < particles.n_real) &&
-               std::max(pair.i, pair.j) >= interface_begin;
+        for (std::size_t k = 0; k < pairs.size(); ++k)
+          n += (pairs[k].i < particles.n_real) != (pairs[k].j < particles.n_real) &&
+               std::max(pairs[k].i, pairs[k].j) >= interface_begin && geometry[k].g > 0.0;
         interface->n_pairs = n;
       }
 
@@ -250,11 +298,123 @@ namespace sphfem::sph
   }
 
   template <int dim>
+  bool RiemannHydro<dim>::neighbour_list_valid(const ParticleData<dim> &particles,
+                                               const unsigned int       n_interface) const
+  {
+    if (!list_valid || skin_length <= 0.0 || particles.n_real != list_n_real ||
+        n_interface != list_n_interface || particles.size() != particles.n_real)
+      return false;
+    // The particles' displacements dx since the search and the growth of their supports
+    // (maxima: the same for any number of threads). Two particles' distance has changed by at
+    // most |dx_i - dx_j|, which is bounded by 2 max |dx| and by the diagonal of the box that
+    // holds all dx (a body that moves as a whole keeps its list).
+    struct Motion
+    {
+      double      dx2 = 0.0, dh = 0.0;
+      Vector<dim> lo, hi;
+      Motion()
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            lo[d] = std::numeric_limits<double>::max();
+            hi[d] = -std::numeric_limits<double>::max();
+          }
+      }
+    };
+    const unsigned int n_real = particles.n_real;
+    const Motion       motion = base::blocked_reduce(
+      n_real + n_interface, 4096, Motion(),
+      [&](const std::size_t begin, const std::size_t end, Motion &m) {
+        for (std::size_t i = begin; i < end; ++i)
+          {
+            const bool         real = i < n_real;
+            const Vector<dim> &x    = real ? particles.position[i] : interface->position[i - n_real];
+            const double       h = real ? particles.smoothing_length[i] : interface->smoothing_length[i - n_real];
+            const Vector<dim>  dx = periodicity.separation(reference_position[i], x);
+            m.dx2 = std::max(m.dx2, dx.norm_square());
+            m.dh  = std::max(m.dh, h - reference_h[i]);
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                m.lo[d] = std::min(m.lo[d], dx[d]);
+                m.hi[d] = std::max(m.hi[d], dx[d]);
+              }
+          }
+      },
+      [](Motion &total, const Motion &m) {
+        total.dx2 = std::max(total.dx2, m.dx2);
+        total.dh  = std::max(total.dh, m.dh);
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            total.lo[d] = std::min(total.lo[d], m.lo[d]);
+            total.hi[d] = std::max(total.hi[d], m.hi[d]);
+          }
+      });
+    const double approach = std::min(2.0 * std::sqrt(motion.dx2), (motion.hi - motion.lo).norm());
+    return approach + CubicSpline<dim>::support * motion.dh < skin_length;
+  }
+
+  template <int dim>
+  double RiemannHydro<dim>::skin_for(const double h_max) const
+  {
+    double skin = parameters.neighbour_skin * h_max;
+    for (unsigned int d = 0; d < dim; ++d)
+      if (periodicity.period[d] > 0.0)
+        skin = std::min(skin, std::max(0.0, 0.49 * periodicity.period[d] - CubicSpline<dim>::support * h_max));
+    return skin;
+  }
+
+  template <int dim>
+  void RiemannHydro<dim>::restore_neighbour_list(const ParticleData<dim> &particles)
+  {
+    if (!list_valid)
+      return;
+    const unsigned int n_real = particles.n_real;
+    AssertThrow(reference_position.size() == reference_h.size() && reference_h.size() >= n_real,
+                dealii::ExcMessage("the checkpoint's neighbour list does not fit its particles"));
+    // The particles as they were at the search: their positions and smoothing lengths then.
+    ParticleData<dim> at_search = particles;
+    double            h_max     = 0.0;
+    for (unsigned int i = 0; i < n_real; ++i)
+      {
+        at_search.position[i]         = reference_position[i];
+        at_search.smoothing_length[i] = reference_h[i];
+        h_max                         = std::max(h_max, reference_h[i]);
+      }
+    skin_length = skin_for(h_max);
+    ghosts.create(at_search, CubicSpline<dim>::support * h_max + skin_length);
+    for (std::size_t k = n_real; k < reference_position.size(); ++k)
+      at_search.add_prescribed(reference_position[k], Vector<dim>(), 1.0, 0.0, 0.0, 0.0, reference_h[k],
+                               materials::Deviator(), 0, 0);
+    cells.find_pairs(at_search.position, at_search.smoothing_length, at_search.size(),
+                     CubicSpline<dim>::support, periodicity, pairs, skin_length);
+    build_incidence(at_search.size());
+    list_n_real      = n_real;
+    list_n_interface = static_cast<unsigned int>(reference_position.size() - n_real);
+  }
+
+  template <int dim>
   void RiemannHydro<dim>::build_incidence(const unsigned int n)
   {
-    // For every particle the pairs it belongs to, in pair order: entry 2 k for the i side of
-    // pair k, 2 k + 1 for the j side. A particle's sums over its pairs run in this order, the
-    // order of the pair list, which is the same for any number of threads.
+    // Every pair i < j, the list sorted by i (a counting sort: within one i in the search's
+    // order), so that the pair loop takes a particle's pairs one after the other.
+    cursor.assign(n + 1, 0);
+    for (auto &pair : pairs)
+      {
+        if (pair.i > pair.j)
+          std::swap(pair.i, pair.j);
+        ++cursor[pair.i + 1];
+      }
+    for (unsigned int i = 0; i < n; ++i)
+      cursor[i + 1] += cursor[i];
+    {
+      std::vector<Pair> sorted(pairs.size());
+      for (const auto &pair : pairs)
+        sorted[cursor[pair.i]++] = pair;
+      pairs.swap(sorted);
+    }
+    // For every particle the pairs it belongs to, in pair order. A particle's sums over its
+    // pairs run in this order, the order of the pair list, which is the same for any number
+    // of threads.
     incidence_start.assign(n + 1, 0);
     for (const auto &pair : pairs)
       {
@@ -264,12 +424,28 @@ namespace sphfem::sph
     for (unsigned int i = 0; i < n; ++i)
       incidence_start[i + 1] += incidence_start[i];
     incidence.resize(2 * pairs.size());
+    active_incidence.resize(2 * pairs.size());
+    n_active.assign(n, 0);
     cursor.assign(incidence_start.begin(), incidence_start.end() - 1);
     for (std::size_t k = 0; k < pairs.size(); ++k)
       {
-        incidence[cursor[pairs[k].i]++] = 2 * k;
-        incidence[cursor[pairs[k].j]++] = 2 * k + 1;
+        incidence[cursor[pairs[k].i]++] = {static_cast<unsigned int>(k), pairs[k].j};
+        incidence[cursor[pairs[k].j]++] = {static_cast<unsigned int>(k), pairs[k].i};
       }
+  }
+
+  template <int dim>
+  void RiemannHydro<dim>::select_active_pairs()
+  {
+    base::parallel_for(n_active.size(), [&](const unsigned int s) {
+        unsigned int c = incidence_start[s];
+        for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
+          {
+            active_incidence[c] = incidence[a];
+            c += pair_active[incidence[a].k];
+          }
+        n_active[s] = c - incidence_start[s];
+      }, 2048);
   }
 
   template <int dim>
@@ -279,10 +455,10 @@ namespace sphfem::sph
     const bool own_stress = interface && interface->own_stress;
     base::parallel_for(particles.size(), [&](const unsigned int s) {
         Matrix<dim> m;
-        for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
+        for (unsigned int a = incidence_start[s]; a < incidence_start[s] + n_active[s]; ++a)
           {
-            const std::size_t  k     = incidence[a] >> 1;
-            const unsigned int other = (incidence[a] & 1) ? pairs[k].i : pairs[k].j;
+            const unsigned int k     = active_incidence[a].k;
+            const unsigned int other = active_incidence[a].other;
             if (own_stress && s >= interface_begin && other >= particles.n_real && other < interface_begin)
               continue; // as compute_gradients()
             const Matrix<dim>  ee =
@@ -308,19 +484,34 @@ namespace sphfem::sph
   }
 
   template <int dim>
+  void RiemannHydro<dim>::pack_nodes(const ParticleData<dim> &particles)
+  {
+    // What the pair loops read of a particle, packed (one or two cache lines instead of one
+    // from each of a dozen arrays); the gradients are added by compute_gradients().
+    node.resize(particles.size());
+    base::parallel_for(particles.size(), [&](const unsigned int s) {
+        PairNode &n = node[s];
+        n.v         = particles.velocity[s];
+        n.p         = particles.pressure[s];
+        n.c         = particles.sound_speed[s];
+        n.rho       = particles.density[s];
+        n.vol       = particles.volume[s];
+        n.grad_p    = Vector<dim>();
+        n.grad_v    = Matrix<dim>();
+        n.material  = particles.material[s];
+        n.body      = particles.body[s];
+        n.failed    = particles.failed[s];
+      }, 4096);
+  }
+
+  template <int dim>
   void RiemannHydro<dim>::compute_gradients(const ParticleData<dim> &particles)
   {
     const unsigned int n = particles.size();
-    grad_p.resize(n);
-    grad_v.resize(n);
-    if (any_strength)
-      grad_s.resize(n);
     moment.resize(n);
 
     // Gathered per particle over its pairs (in pair order), so particles are independent; the
     // kernel-gradient moment M in the same pass.
-    const auto &v = particles.velocity;
-    const auto &p = particles.pressure;
     // Interface particles with their own stress leave out their pairs with ghosts (which
     // carry no force): their sums see the layer's particles and the real ones only.
     const bool own_stress = interface && interface->own_stress;
@@ -329,37 +520,36 @@ namespace sphfem::sph
         Matrix<dim>      gv, m;
         DeviatorGradient gs;
         const bool       skip_ghosts = own_stress && s >= interface_begin;
-        for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
+        for (unsigned int a = incidence_start[s]; a < incidence_start[s] + n_active[s]; ++a)
           {
-            const std::size_t  k = incidence[a] >> 1;
-            const unsigned int i = pairs[k].i, j = pairs[k].j;
-            if (skip_ghosts)
-              {
-                const unsigned int other = (incidence[a] & 1) ? i : j;
-                if (other >= particles.n_real && other < interface_begin)
-                  continue;
-              }
-            const double       vo = particles.volume[(incidence[a] & 1) ? i : j];
+            const unsigned int k = active_incidence[a].k, other = active_incidence[a].other;
+            const unsigned int i = std::min(s, other), j = std::max(s, other);
+            if (skip_ghosts && other >= particles.n_real && other < interface_begin)
+              continue;
+            const PairNode &   no = node[other];
+            const double       vo = no.vol;
             const Vector<dim>  gw = geometry[k].g * geometry[k].e; // grad_i W_ij = -grad_j W_ij
             // The moment M (as compute_moments() sums it).
             m += vo * (dealii::outer_product(geometry[k].e, geometry[k].e) * (geometry[k].d * geometry[k].g));
 
-            const double dp = p[j] - p[i];
+            // The differences as the pair (i < j) sees them: p_j - p_i on both sides.
+            const PairNode &ns = node[s];
+            const double    dp = s == i ? no.p - ns.p : ns.p - no.p;
             gp += (vo * dp) * gw;
-            gv += vo * dealii::outer_product(v[j] - v[i], gw);
+            gv += vo * dealii::outer_product(s == i ? Vector<dim>(no.v - ns.v) : Vector<dim>(ns.v - no.v), gw);
             if (any_strength)
               {
-                const auto &si = particles.deviator[i], &sj = particles.deviator[j];
+                const auto &si = solid_node[i].s, &sj = solid_node[j].s;
                 gs.xx += (vo * (sj.xx - si.xx)) * gw;
                 gs.yy += (vo * (sj.yy - si.yy)) * gw;
                 gs.xy += (vo * (sj.xy - si.xy)) * gw;
               }
           }
-        moment[s] = m;
-        grad_p[s] = gp;
-        grad_v[s] = gv;
+        moment[s]      = m;
+        node[s].grad_p = gp;
+        node[s].grad_v = gv;
         if (any_strength)
-          grad_s[s] = gs;
+          solid_node[s].gs = gs;
       });
 
     // Real and interface particles get kernel-corrected gradients (an interface particle's
@@ -384,13 +574,14 @@ namespace sphfem::sph
           correction[i] = dealii::invert(moment[i]);
         if (invert_moment(i, inv))
           {
-            grad_p[i] = inv * grad_p[i];
-            grad_v[i] = grad_v[i] * inv;
+            node[i].grad_p = inv * node[i].grad_p;
+            node[i].grad_v = node[i].grad_v * inv;
             if (any_strength)
               {
-                grad_s[i].xx = inv * grad_s[i].xx;
-                grad_s[i].yy = inv * grad_s[i].yy;
-                grad_s[i].xy = inv * grad_s[i].xy;
+                DeviatorGradient &gs = solid_node[i].gs;
+                gs.xx                = inv * gs.xx;
+                gs.yy                = inv * gs.yy;
+                gs.xy                = inv * gs.xy;
               }
           }
       });
@@ -399,35 +590,34 @@ namespace sphfem::sph
     for (unsigned int k = 0; k < images.size(); ++k)
       {
         const unsigned int g = particles.n_real + k;
-        grad_p[g]            = WallGhosts<dim>::mirror(grad_p[images[k].source], images[k].mirror_mask);
-        grad_v[g]            = WallGhosts<dim>::mirror_velocity_gradient(grad_v[images[k].source], images[k]);
+        node[g].grad_p = WallGhosts<dim>::mirror(node[images[k].source].grad_p, images[k].mirror_mask);
+        node[g].grad_v = WallGhosts<dim>::mirror_velocity_gradient(node[images[k].source].grad_v, images[k]);
         if (corrected)
           correction[g] = WallGhosts<dim>::mirror(correction[images[k].source], images[k].mirror_mask);
         if (any_strength)
           {
             const unsigned int mask = images[k].mirror_mask;
-            const auto &       src  = grad_s[images[k].source];
-            grad_s[g].xx            = WallGhosts<dim>::mirror(src.xx, mask);
-            grad_s[g].yy            = WallGhosts<dim>::mirror(src.yy, mask);
+            const auto &       src  = solid_node[images[k].source].gs;
+            DeviatorGradient & dst  = solid_node[g].gs;
+            dst.xx                  = WallGhosts<dim>::mirror(src.xx, mask);
+            dst.yy                  = WallGhosts<dim>::mirror(src.yy, mask);
             // S_xy flips sign under a mirror in one of x, y (as the ghost's S_xy does; a
             // clamped image keeps it).
             const bool flip = dim >= 2 && !images[k].clamped && (((mask & 1u) != 0) != ((mask & 2u) != 0));
-            grad_s[g].xy    = (flip ? -1.0 : 1.0) * WallGhosts<dim>::mirror(src.xy, mask);
+            dst.xy          = (flip ? -1.0 : 1.0) * WallGhosts<dim>::mirror(src.xy, mask);
           }
       }
   }
 
   template <int dim>
-  template <bool second_order>
+  template <bool second_order, bool with_strength>
   void RiemannHydro<dim>::compute_pair_fluxes(const ParticleData<dim> &particles)
   {
-    const auto &x   = particles.position;
-    const auto &v   = particles.velocity;
-    const auto &p   = particles.pressure;
-    const auto &c   = particles.sound_speed;
-    const auto &rho = particles.density;
-    const auto &vol = particles.volume;
-    const auto &h   = particles.smoothing_length;
+    // A compile-time copy of the member (it is true exactly when with_strength is): the
+    // fluid loop carries none of the solids' code.
+    constexpr bool any_strength = with_strength;
+    const auto &x = particles.position;
+    const auto &h = particles.smoothing_length;
 
     const bool   shock_impedance = parameters.impedance == Impedance::shock;
     const bool   low_dissipation = parameters.dissipation == Dissipation::low;
@@ -442,36 +632,40 @@ namespace sphfem::sph
     // Pairs of two interface particles carry force when these keep a stress of their own.
     const bool own_stress = interface && interface->own_stress;
 
-    pair_force.resize(pairs.size());
-    pair_power.resize(pairs.size());
-    pair_normal_velocity.resize(pairs.size());
+    const bool corrected_continuity = second_order && parameters.corrected_continuity;
+    pair_flux.resize(pairs.size());
     if (any_strength)
       pair_velocity.resize(pairs.size());
-    base::parallel_for(pairs.size(), [&](const std::size_t k) {
+    base::parallel_for(pairs.size(), [&](const std::size_t k) __attribute__((always_inline)) {
         const unsigned int i = pairs[k].i, j = pairs[k].j;
         // Only pairs with a real particle carry force (ghost-ghost, ghost-interface and,
         // unless the interface particles keep their own stress, interface-interface pairs do
         // not).
-        if (i >= n_real && j >= n_real && !(own_stress && i >= interface_begin && j >= interface_begin))
+        if (geometry[k].g == 0.0 ||
+            (i >= n_real && j >= n_real && !(own_stress && i >= interface_begin && j >= interface_begin)))
           {
-            pair_force[k]           = Vector<dim>();
-            pair_power[k]           = 0.0;
-            pair_normal_velocity[k] = 0.0;
+            pair_flux[k] = {Vector<dim>(), 0.0, 0.0, 0.0};
             if (any_strength)
               pair_velocity[k] = Vector<dim>();
             return;
           }
-        const Vector<dim> &e = geometry[k].e;
-        const double       g = geometry[k].g;
+        const PairNode &   ni = node[i], &nj = node[j];
+        const Vector<dim> &e  = geometry[k].e;
+        const double       g  = geometry[k].g;
         const Vector<dim>  r = geometry[k].d * e; // r_j - r_i
 
-        const double ui = v[i] * e, uj = v[j] * e;
-        double       ul = ui, ur = uj, pl = p[i], pr = p[j];
-        materials::Deviator dev_l = particles.deviator[i], dev_r = particles.deviator[j];
-        Vector<dim>         vel_l = v[i], vel_r = v[j]; // for the tangential problem
+        const double ui = ni.v * e, uj = nj.v * e;
+        double       ul = ui, ur = uj, pl = ni.p, pr = nj.p;
+        materials::Deviator dev_l, dev_r;
+        if (any_strength)
+          {
+            dev_l = solid_node[i].s;
+            dev_r = solid_node[j].s;
+          }
+        Vector<dim>         vel_l = ni.v, vel_r = nj.v; // for the tangential problem
         if constexpr (second_order)
           {
-            const bool strong = shock_switch > 0.0 && (ui - uj) > shock_switch * std::min(c[i], c[j]);
+            const bool strong = shock_switch > 0.0 && (ui - uj) > shock_switch * std::min(ni.c, nj.c);
             if (!strong && any_strength)
               {
                 // The deviator, too, is reconstructed to the contact (component by component);
@@ -485,29 +679,30 @@ namespace sphfem::sph
                   left += 0.5 * (use_minmod ? minmod(si, d) : van_leer(si, d));
                   right -= 0.5 * (use_minmod ? minmod(sj, d) : van_leer(sj, d));
                 };
-                reconstruct(dev_l.xx, dev_r.xx, grad_s[i].xx, grad_s[j].xx);
+                const DeviatorGradient &gsi = solid_node[i].gs, &gsj = solid_node[j].gs;
+                reconstruct(dev_l.xx, dev_r.xx, gsi.xx, gsj.xx);
                 // The velocity vector too: at first order the tangential velocity jump
                 // Z_s (w_j - w_i) / 2 is a shear viscosity of order h (it halved, not divided
                 // by eight, when the spacing was halved).
-                const Vector<dim> gvi = grad_v[i] * r, gvj = grad_v[j] * r;
+                const Vector<dim> gvi = ni.grad_v * r, gvj = nj.grad_v * r;
                 for (unsigned int c = 0; c < dim; ++c)
                   {
-                    const double d = v[j][c] - v[i][c];
+                    const double d = nj.v[c] - ni.v[c];
                     vel_l[c] += 0.5 * (use_minmod ? minmod(gvi[c], d) : van_leer(gvi[c], d));
                     vel_r[c] -= 0.5 * (use_minmod ? minmod(gvj[c], d) : van_leer(gvj[c], d));
                   }
                 if constexpr (dim >= 2)
                   {
-                    reconstruct(dev_l.yy, dev_r.yy, grad_s[i].yy, grad_s[j].yy);
-                    reconstruct(dev_l.xy, dev_r.xy, grad_s[i].xy, grad_s[j].xy);
+                    reconstruct(dev_l.yy, dev_r.yy, gsi.yy, gsj.yy);
+                    reconstruct(dev_l.xy, dev_r.xy, gsi.xy, gsj.xy);
                   }
               }
             if (!strong)
               {
-                const double dp  = p[j] - p[i];
+                const double dp  = nj.p - ni.p;
                 const double du  = uj - ui;
-                const double spi = grad_p[i] * r, spj = grad_p[j] * r;
-                const double sui = e * (grad_v[i] * r), suj = e * (grad_v[j] * r);
+                const double spi = ni.grad_p * r, spj = nj.grad_p * r;
+                const double sui = e * (ni.grad_v * r), suj = e * (nj.grad_v * r);
                 if (use_minmod)
                   {
                     pl += 0.5 * minmod(spi, dp);
@@ -569,18 +764,18 @@ namespace sphfem::sph
         ContactSolution star;
         if (shock_impedance)
           {
-            star = shock_contact(ul, pl, rho[i], c[i], shock_laws[particles.material[i]], ur, pr,
-                                 rho[j], c[j], shock_laws[particles.material[j]],
+            star = shock_contact(ul, pl, ni.rho, ni.c, shock_laws[ni.material], ur, pr,
+                                 nj.rho, nj.c, shock_laws[nj.material],
                                  parameters.shock_passes, zi, zj);
           }
         else
           {
-            zi   = rho[i] * c[i];
-            zj   = rho[j] * c[j];
+            zi   = ni.rho * ni.c;
+            zj   = nj.rho * nj.c;
             star = acoustic_contact(ul, pl, zi, ur, pr, zj);
           }
         if (low_dissipation)
-          star.pressure = low_dissipation_pressure(ul, pl, zi, ur, pr, zj, 0.5 * (c[i] + c[j]));
+          star.pressure = low_dissipation_pressure(ul, pl, zi, ur, pr, zj, 0.5 * (ni.c + nj.c));
         if (remedy)
           {
             const double h_ij = 0.5 * (h[i] + h[j]);
@@ -590,9 +785,9 @@ namespace sphfem::sph
           }
 
         // Different bodies, or a failed particle: compression only, no shear.
-        const unsigned int bi = particles.body[i], bj = particles.body[j];
+        const unsigned int bi = ni.body, bj = nj.body;
         const bool unbonded = (bi != bj && (bond_group.empty() || bond_group[bi] != bond_group[bj])) ||
-                              particles.failed[i] || particles.failed[j];
+                              ni.failed || nj.failed;
         if (unbonded && star.pressure < 0.0)
           star.pressure = 0.0;
 
@@ -601,7 +796,7 @@ namespace sphfem::sph
         if (any_strength)
           {
             const Vector<dim> wi = vel_l - (vel_l * e) * e, wj = vel_r - (vel_r * e) * e;
-            const double      zsi = shear_impedance[i], zsj = shear_impedance[j];
+            const double      zsi = solid_node[i].shear_impedance, zsj = solid_node[j].shear_impedance;
             if (!unbonded && zsi + zsj > 0.0)
               {
                 const double inv = 1.0 / (zsi + zsj);
@@ -612,7 +807,7 @@ namespace sphfem::sph
               v_star += 0.5 * (wi + wj);
           }
 
-        double weight = 2.0 * vol[i] * vol[j] * g;
+        double weight = 2.0 * ni.vol * nj.vol * g;
         if (rz)
           weight *= 0.5 * (x[i][0] + x[j][0]); // the contact radius r*, signed across the axis
         if (corrected && !unbonded)
@@ -633,29 +828,46 @@ namespace sphfem::sph
         // across a clamped face it is taken at the clamp's velocity, zero: a rigid clamp does no
         // work.
         const unsigned int other = std::max(i, j);
-        pair_force[k]            = f;
+        PairFlux &         out   = pair_flux[k];
+        out.force                = f;
         if (other >= interface_begin)
-          pair_power[k] = own_stress ? f * v_star : f * interface->work_velocity[other - interface_begin];
+          out.power = own_stress ? f * v_star : f * interface->work_velocity[other - interface_begin];
         else if (other >= n_real && images[other - n_real].clamped)
-          pair_power[k] = 0.0;
+          out.power = 0.0;
         else
-          pair_power[k] = f * v_star;
-        pair_normal_velocity[k] = star.velocity;
+          out.power = f * v_star;
         if (any_strength)
           pair_velocity[k] = v_star;
+
+        // The continuity equation's terms of both sides (summed by gather_rates()).
+        if (corrected_continuity)
+          {
+            // drho_s/dt = -rho_s tr(L_s B_s), L_s = 2 sum_j V_j g (v*_sj - v_s) (x) e_sj:
+            // the divergence of the contact velocities with the corrected kernel gradient
+            // B_s e g, exact for a linear velocity field. The plain sum is off by the kernel's
+            // moment on a lattice (1 - 1.2 % in 1D at eta 1.2 - 1.5), a relative error in the
+            // volume change that does not shrink with the spacing: on Sod the contact and the
+            // shock lagged 0.004 - 0.005 at every resolution. v*'s tangential part: the solid
+            // contact's, else the mean of the two particles'.
+            const Vector<dim> vs =
+              any_strength ? v_star :
+                             Vector<dim>(star.velocity * e + 0.5 * ((ni.v + nj.v) - ((ni.v + nj.v) * e) * e));
+            out.density_rate_i = -2.0 * ni.rho * nj.vol * g * ((vs - ni.v) * (correction[i] * e));
+            out.density_rate_j = 2.0 * nj.rho * ni.vol * g * ((vs - nj.v) * (correction[j] * e));
+          }
+        else
+          {
+            out.density_rate_i = 2.0 * ni.rho * nj.vol * (ui - star.velocity) * g;
+            out.density_rate_j = 2.0 * nj.rho * ni.vol * (star.velocity - uj) * g;
+          }
       }, 1024);
   }
 
   template <int dim>
   void RiemannHydro<dim>::gather_rates(const ParticleData<dim> &particles, Rates<dim> &rates) const
   {
-    const auto &       v      = particles.velocity;
-    const auto &       rho    = particles.density;
-    const auto &       vol    = particles.volume;
     const unsigned int n_real = particles.n_real;
     const bool         own_stress = interface && interface->own_stress;
-    const bool         corrected_continuity =
-      parameters.corrected_continuity && parameters.reconstruction == Reconstruction::second_order;
     // Every particle sums its pairs' fluxes in pair order (see build_incidence()): f on the
     // i side, -f on the j side, and for the real particles the continuity equation and
     // L_i = 2 sum_j V_j (v*_ij - v_i) (x) e g (its trace is the continuity equation's
@@ -667,72 +879,31 @@ namespace sphfem::sph
         // Real particles, and interface particles that keep their own stress, take the
         // continuity and velocity-gradient sums.
         const bool  real = s < n_real || (own_stress && s >= interface_begin);
-        for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
+        for (unsigned int a = incidence_start[s]; a < incidence_start[s] + n_active[s]; ++a)
           {
-            const std::size_t k      = incidence[a] >> 1;
-            const bool        i_side = (incidence[a] & 1) == 0;
+            const unsigned int k = active_incidence[a].k, other = active_incidence[a].other;
+            const PairFlux &   pf     = pair_flux[k];
+            const bool         i_side = other > s;
             if (i_side)
               {
-                force += pair_force[k];
-                work += pair_power[k];
+                force += pf.force;
+                work += pf.power;
+                density_rate += pf.density_rate_i;
               }
             else
               {
-                force -= pair_force[k];
-                work -= pair_power[k];
+                force -= pf.force;
+                work -= pf.power;
+                density_rate += pf.density_rate_j;
               }
-            if (!real)
+            // An interface particle with its own stress: not its pairs with ghosts (see
+            // compute_gradients(); their fluxes are zero).
+            if (!any_strength || !real || (s >= interface_begin && other >= n_real && other < interface_begin))
               continue;
-            const unsigned int i = pairs[k].i, j = pairs[k].j;
-            if (s >= interface_begin)
-              {
-                // An interface particle with its own stress: not its pairs with ghosts (see
-                // compute_gradients()).
-                const unsigned int other = i_side ? j : i;
-                if (other >= n_real && other < interface_begin)
-                  continue;
-              }
             const Vector<dim> &e = geometry[k].e;
             const double       g = geometry[k].g;
-            if (corrected_continuity)
-              {
-                // drho_s/dt = -rho_s tr(L_s B_s), L_s = 2 sum_j V_j g (v*_sj - v_s) (x) e_sj:
-                // the divergence of the contact velocities with the corrected kernel gradient
-                // B_s e g, exact for a linear velocity field. The plain sum is off by the
-                // kernel's moment on a lattice (1 - 1.2 % in 1D at eta 1.2 - 1.5), a relative
-                // error in the volume change that does not shrink with the spacing: on Sod the
-                // contact and the shock lagged 0.004 - 0.005 at every resolution. v*'s
-                // tangential part: the solid contact's, else the mean of the two particles'.
-                const Vector<dim> v_star =
-                  any_strength ? pair_velocity[k] :
-                                 Vector<dim>(pair_normal_velocity[k] * e +
-                                             0.5 * ((v[i] + v[j]) - ((v[i] + v[j]) * e) * e));
-                const Vector<dim> be = correction[s] * e;
-                if (i_side)
-                  density_rate -= 2.0 * rho[i] * vol[j] * g * ((v_star - v[i]) * be);
-                else
-                  density_rate += 2.0 * rho[j] * vol[i] * g * ((v_star - v[j]) * be);
-                if (any_strength)
-                  {
-                    if (i_side)
-                      l += (2.0 * vol[j] * g) * outer_product(pair_velocity[k] - v[i], e);
-                    else
-                      l -= (2.0 * vol[i] * g) * outer_product(pair_velocity[k] - v[j], e);
-                  }
-                continue;
-              }
-            if (i_side)
-              {
-                density_rate += 2.0 * rho[i] * vol[j] * (v[i] * e - pair_normal_velocity[k]) * g;
-                if (any_strength)
-                  l += (2.0 * vol[j] * g) * outer_product(pair_velocity[k] - v[i], e);
-              }
-            else
-              {
-                density_rate += 2.0 * rho[j] * vol[i] * (pair_normal_velocity[k] - v[j] * e) * g;
-                if (any_strength)
-                  l -= (2.0 * vol[i] * g) * outer_product(pair_velocity[k] - v[j], e);
-              }
+            const double       w = i_side ? 2.0 * node[other].vol * g : -2.0 * node[other].vol * g;
+            l += w * outer_product(pair_velocity[k] - node[s].v, e);
           }
         rates.force[s] = force;
         rates.work[s]  = work;

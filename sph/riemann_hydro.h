@@ -103,6 +103,11 @@ namespace sphfem::sph
     bool corrected_forces = false;
     /// The continuity equation with the kernel correction (second order only; see gather_rates()).
     bool corrected_continuity = false;
+    /// The Verlet list's skin, in units of the largest smoothing length: the pair list of a
+    /// search holds the pairs closer than 2 h_ij + skin and serves every evaluation until two
+    /// particles can have come into each other's support (see compute_rates()); 0: a search
+    /// every evaluation.
+    double neighbour_skin = 0.3;
   };
 
   template <int dim>
@@ -195,10 +200,45 @@ namespace sphfem::sph
       return order;
     }
 
+    /// The interacting pairs of the last evaluation (the Verlet list's candidates within the
+    /// kernel support).
     std::size_t n_pairs() const
     {
-      return pairs.size();
+      std::size_t n = 0;
+      for (const auto &g : geometry)
+        n += g.g > 0.0;
+      return n;
     }
+    /// How many neighbour searches the evaluations have made (one per Verlet list).
+    std::size_t n_neighbour_searches() const
+    {
+      return n_searches;
+    }
+    /// The next evaluation searches anew (after the particles were renumbered).
+    void reset_neighbour_list()
+    {
+      list_valid = false;
+    }
+    /**
+     * The Verlet list's state for a checkpoint: whether there is one, and the positions and
+     * smoothing lengths of the real particles, then the interface particles, at its search.
+     * After reading them back, restore_neighbour_list() searches again at those positions: the
+     * same list, so a continued run is the uninterrupted one bit for bit.
+     */
+    bool &neighbour_list_exists()
+    {
+      return list_valid;
+    }
+    std::vector<Vector<dim>> &neighbour_reference_position()
+    {
+      return reference_position;
+    }
+    std::vector<double> &neighbour_reference_smoothing_length()
+    {
+      return reference_h;
+    }
+    /// Rebuilds the list from its checkpointed state for the (ghost-free) particles.
+    void restore_neighbour_list(const ParticleData<dim> &particles);
     /// The smallest distance of two real particles in the last evaluation (a measure of the
     /// clumping the tensile instability causes).
     double min_pair_distance(const unsigned int n_real) const
@@ -215,15 +255,29 @@ namespace sphfem::sph
     }
 
   private:
+    /// Whether the pair list of the last search still holds every pair within the support: no
+    /// particle has moved, nor its support grown, enough to bring a pair from beyond the list's
+    /// radius 2 h_ij + skin into the support (2 max |dx| + 2 max dh < skin).
+    bool neighbour_list_valid(const ParticleData<dim> &particles, unsigned int n_interface) const;
+    /// The skin of a list searched with the largest smoothing length h_max: the scheme's, or
+    /// less where a periodic period is shorter than two interaction radii with it.
+    double skin_for(double h_max) const;
+    /// The particles' PairNode records (without gradients).
+    void pack_nodes(const ParticleData<dim> &particles);
     void compute_gradients(const ParticleData<dim> &particles);
     /// M_i = sum_j V_j g d e (x) e, the kernel-gradient moment (the identity for exact sums).
     void compute_moments(const ParticleData<dim> &particles);
     /// M_i^-1, or (dim / tr M) I where M is near singular; false where particle i is alone.
     bool invert_moment(unsigned int i, Matrix<dim> &inverse) const;
-    /// The per-particle lists of pairs (incidence_start, incidence) for n particles.
+    /// Orients every pair of a search i < j and sorts the list by i (in the search's order
+    /// within one i), then makes the per-particle lists of pairs (incidence_start, incidence)
+    /// for n particles.
     void build_incidence(unsigned int n);
-    /// The contact solution of every pair: its force, power and contact velocities.
-    template <bool second_order>
+    /// Per particle its pairs within the support (active_incidence, n_active).
+    void select_active_pairs();
+    /// The contact solution of every pair: its force, power and contact velocities (with
+    /// with_strength == any_strength).
+    template <bool second_order, bool with_strength>
     void compute_pair_fluxes(const ParticleData<dim> &particles);
     /// Every particle's rates from its pairs' fluxes.
     void gather_rates(const ParticleData<dim> &particles, Rates<dim> &rates) const;
@@ -237,8 +291,17 @@ namespace sphfem::sph
     Periodicity<dim>                        periodicity;
     WallGhosts<dim>                         ghosts;
     CellList<dim>                           cells;
+    /// The Verlet list: the pairs of the last search (within 2 h_ij + skin), the skin it was
+    /// made with, and the real and interface particles' positions and smoothing lengths then.
     std::vector<Pair>                       pairs;
-    /// Per pair: unit vector e, distance d, g = -dW/dr(d, h_ij), computed once per evaluation.
+    double                                  skin_length = 0.0;
+    bool                                    list_valid  = false;
+    unsigned int                            list_n_real = 0, list_n_interface = 0;
+    std::vector<Vector<dim>>                reference_position;
+    std::vector<double>                     reference_h;
+    std::size_t                             n_searches = 0;
+    /// Per pair: unit vector e, distance d, g = -dW/dr(d, h_ij), computed once per evaluation
+    /// (g = 0 for a candidate outside the support: its contributions vanish exactly).
     struct PairGeometry
     {
       Vector<dim> e;
@@ -246,17 +309,45 @@ namespace sphfem::sph
       double      g;
     };
     std::vector<PairGeometry> geometry;
+    std::vector<unsigned char> pair_active; ///< per pair: g > 0 (a compact copy for the lists)
+    struct Site
+    {
+      Vector<dim> x;
+      double      h;
+    };
+    std::vector<Site> site; ///< per particle: position and smoothing length
     /// Per particle s: its pairs incidence[incidence_start[s] .. incidence_start[s + 1]), in
-    /// pair order, as 2 k (the i side of pair k) or 2 k + 1 (the j side).
-    std::vector<unsigned int> incidence_start, cursor;
-    std::vector<std::size_t>  incidence;
-    /// Per pair: the force on i (f_ij = 2 V_i V_j g t*), the contact power, U* and (solids) v*.
-    std::vector<Vector<dim>> pair_force;
-    std::vector<double>      pair_power;
-    std::vector<double>      pair_normal_velocity;
+    /// pair order, as the pair k and the other particle (s is the pair's i side where
+    /// other > s: a search orients every pair i < j); the first n_active[s] of them, in the
+    /// same order, are the pairs within the support at this evaluation.
+    struct Incidence
+    {
+      unsigned int k, other;
+    };
+    std::vector<unsigned int> incidence_start, cursor, n_active;
+    std::vector<Incidence>    incidence, active_incidence;
+    /// Per pair, what the particles' sums take: the force on i (f_ij = 2 V_i V_j g t*), the
+    /// contact power, and each side's term of the continuity equation.
+    struct PairFlux
+    {
+      Vector<dim> force;
+      double      power;
+      double      density_rate_i, density_rate_j;
+    };
+    std::vector<PairFlux> pair_flux;
+    /// Per particle, what the pair loop reads of it (compute_pair_fluxes()).
+    struct PairNode
+    {
+      Vector<dim>   v;
+      double        p, c, rho, vol;
+      Vector<dim>   grad_p; ///< (second order) the kernel-corrected pressure gradient
+      Matrix<dim>   grad_v; ///< grad_v[a][b] = d v_a / d x_b
+      unsigned int  material, body;
+      unsigned char failed;
+    };
+    std::vector<PairNode> node;
+    /// Per pair (solids): the contact velocity v*.
     std::vector<Vector<dim>> pair_velocity;
-    std::vector<Vector<dim>>                grad_p;
-    std::vector<Matrix<dim>>                grad_v; ///< grad_v[a][b] = d v_a / d x_b
     std::vector<Matrix<dim>>                moment; ///< kernel-gradient correction matrix
     /// Per particle B_i = M_i^-1 (I where it cannot be inverted), for the corrected forces.
     std::vector<Matrix<dim>> correction;
@@ -265,9 +356,16 @@ namespace sphfem::sph
     {
       Vector<dim> xx, yy, xy;
     };
-    std::vector<DeviatorGradient> grad_s;
+    /// Per particle (solids), what the pair loops read: the deviator, its gradients, and the
+    /// shear impedance Z_s = sqrt(rho G) (0 if fluid or failed).
+    struct SolidNode
+    {
+      materials::Deviator s;
+      DeviatorGradient    gs;
+      double              shear_impedance;
+    };
+    std::vector<SolidNode> solid_node;
     std::vector<double> artificial;     ///< R_i of the tensile-instability remedy
-    std::vector<double> shear_impedance; ///< Z_s,i = sqrt(rho_i G), 0 if fluid or failed
     InterfaceParticles<dim> *interface       = nullptr;
     std::vector<unsigned int> bond_group;
     unsigned int             interface_begin = 0; ///< index of the first interface particle

@@ -148,7 +148,7 @@ namespace sphfem::sph
   template <int dim>
   std::string Solver<dim>::checkpoint_format() const
   {
-    return "sphfem SPH checkpoint 1";
+    return "sphfem SPH checkpoint 2"; // 2: with the neighbour list's search positions
   }
 
   template <int dim>
@@ -187,6 +187,8 @@ namespace sphfem::sph
     const double      steps = double(p.n_real) * timings.n_steps;
     summary.set("n_particles", p.n_real);
     summary.set("n_pairs", static_cast<double>(hydro.n_pairs()));
+    // Verlet lists made by this process (a continued run counts from its restart).
+    summary.set("n_neighbour_searches", static_cast<double>(hydro.n_neighbour_searches()));
     const double d_min = hydro.min_pair_distance(p.n_real);
     summary.set("min_pair_distance", std::isfinite(d_min) ? d_min : 0.0);
     summary.set("min_pair_distance_per_spacing",

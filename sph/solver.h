@@ -47,7 +47,7 @@ namespace sphfem::sph
     /// unstable_state.vtu: the particles.
     std::vector<std::string> write_failed_state() const override;
 
-    /// "sphfem SPH checkpoint 1".
+    /// "sphfem SPH checkpoint 2".
     std::string checkpoint_format() const override;
     /// The particles, the integrator, the initial totals, the records and the snapshot index.
     void register_state(base::StateRegistry &registry) override;

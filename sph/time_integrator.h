@@ -136,6 +136,7 @@ namespace sphfem::sph
       if (order.size() != particles.n_real)
         return;
       particles.permute(order);
+      hydro.reset_neighbour_list(); // its pairs name the particles by their old numbers
       sph::permute(rates.force, order);
       sph::permute(rates.work, order);
       sph::permute(rates.density_rate, order);

@@ -27,7 +27,10 @@ namespace
     Periodicity<dim> per;
     if (periodic)
       for (unsigned int d = 0; d < dim; ++d)
-        per.period[d] = 1.0;
+        {
+          per.period[d]         = 1.0;
+          per.inverse_period[d] = 1.0;
+        }
     std::vector<Pair> found;
     CellList<dim>     cells;
     cells.find_pairs(x, h, n, 2.0, per, found);
