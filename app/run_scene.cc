@@ -15,8 +15,6 @@ namespace sphfem::app
     const bool mpi = dealii::Utilities::MPI::job_supports_mpi();
     if (scene.mode != "sph" && !mpi)
       throw std::runtime_error("a FEM or hybrid run needs MPI initialised (MPI_InitFinalize)");
-    if (scene.mode == "sph" && mpi && dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
-      throw std::runtime_error("SPH runs on one MPI rank (the particle code is serial so far)");
     if (scene.mode == "fem" && fem::uses_solid(scene, scene.fem))
       return std::make_unique<fem::SolidSolver>(scene, scene.fem, records);
     if (scene.mode == "fem")

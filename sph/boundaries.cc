@@ -47,12 +47,13 @@ namespace sphfem::sph
   }
 
   template <int dim>
-  unsigned int WallGhosts<dim>::create(ParticleData<dim> &particles, const double range)
+  unsigned int WallGhosts<dim>::create(ParticleData<dim> &particles, const double range,
+                                       const unsigned int n_sources)
   {
     ghost_images.clear();
     if (!domain.has_walls())
       return 0;
-    const unsigned int n = particles.n_real;
+    const unsigned int n = n_sources > 0 ? n_sources : particles.n_real;
     for (unsigned int i = 0; i < n; ++i)
       {
         // Walls within range of this particle: at most one per direction.
@@ -152,9 +153,9 @@ namespace sphfem::sph
   }
 
   template <int dim>
-  Vector<dim> WallGhosts<dim>::enforce(ParticleData<dim> &particles) const
+  std::vector<base::ExactSum> WallGhosts<dim>::enforce(ParticleData<dim> &particles) const
   {
-    Vector<dim> momentum;
+    std::vector<base::ExactSum> momentum(dim);
     for (unsigned int i = 0; i < particles.n_real; ++i)
       for (unsigned int d = 0; d < dim; ++d)
         {

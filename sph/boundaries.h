@@ -18,6 +18,7 @@
  *              stresses answer their neighbours' motion and the block yields like a soft body,
  *              the oscillating plate's period came out 22 % long with one.)
  */
+#include <base/exact_sum.h>
 #include <sph/neighbour_search.h>
 #include <sph/particles.h>
 
@@ -73,10 +74,11 @@ namespace sphfem::sph
     {}
 
     /**
-     * Appends mirror images of every real particle closer than `range` to a wall (corner images
-     * included) and returns how many were made.
+     * Appends mirror images of every particle of [0, n_sources) closer than `range` to a wall
+     * (corner images included) and returns how many were made; n_sources = 0: the real ones
+     * (on MPI the physics passes the real and the halo particles).
      */
-    unsigned int create(ParticleData<dim> &particles, double range);
+    unsigned int create(ParticleData<dim> &particles, double range, unsigned int n_sources = 0);
     /// Appends the images of the last create() again, from the particles' present state (the
     /// same sources and walls: a Verlet list keeps its ghosts until it is rebuilt).
     unsigned int refresh(ParticleData<dim> &particles) const;
@@ -96,8 +98,9 @@ namespace sphfem::sph
     static Matrix<dim> mirror_velocity_gradient(const Matrix<dim> &a, const GhostImage &image);
 
     /// Keeps real particles inside the walls: a particle that crossed one is reflected back.
-    /// Returns the momentum this gave the particles (part of the walls' impulse).
-    Vector<dim> enforce(ParticleData<dim> &particles) const;
+    /// Returns the momentum this gave the particles (part of the walls' impulse), per
+    /// direction as an exact sum.
+    std::vector<base::ExactSum> enforce(ParticleData<dim> &particles) const;
     /// Wraps positions into the periodic box.
     void wrap(ParticleData<dim> &particles) const;
 

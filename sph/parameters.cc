@@ -1,4 +1,5 @@
 #include <base/patterns.h>
+#include <scene/bodies.h>
 #include <sph/parameters.h>
 
 #include <deal.II/base/mpi.h>
@@ -66,6 +67,12 @@ namespace sphfem::sph
           "(twice the largest displacement plus twice the largest growth of h reach the skin). "
           "The results do not depend on it beyond round-off; 0: a search every evaluation.",
           non_negative);
+    r.add("Rebalance threshold", rebalance_threshold,
+          "On MPI (mpirun -np N): the particles are partitioned again (recursive coordinate "
+          "bisection by count) when the largest rank holds more than (1 + this) times the mean "
+          "number of particles, checked every 25 steps (-), >= 0. The results do not depend on "
+          "the partition; default 0.1.",
+          non_negative);
   }
 
   sph::SchemeParameters SchemeEntries::to_scheme() const
@@ -123,12 +130,26 @@ namespace sphfem::sph
 
   void check_one_rank(const scene::Scene &scene, const base::SceneFile &file)
   {
-    if (dealii::Utilities::MPI::job_supports_mpi() &&
-        dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
-      file.fail("Mode", "Mode = " + scene.mode + " runs on one MPI rank (the particles are not "
-                        "distributed yet), not on " +
-                          std::to_string(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)) +
-                          ": run it without mpirun (threads: --threads N)");
+    if (!dealii::Utilities::MPI::job_supports_mpi())
+      return;
+    const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+    if (n_ranks == 1)
+      return;
+    if (scene.mode == "sph")
+      {
+        // Every rank needs particles (the partition is checked again on the particles).
+        double n_points = 0;
+        for (unsigned int b = 0; b < scene.bodies.size(); ++b)
+          n_points += scene::lattice_box_points(scene, b);
+        if (n_points < n_ranks)
+          file.fail("Mode", "Mode = sph on " + std::to_string(n_ranks) + " MPI ranks: the scene has at most " +
+                              std::to_string(static_cast<long>(n_points)) +
+                              " particles, and every rank needs some: use fewer ranks");
+        return;
+      }
+    file.fail("Mode", "Mode = " + scene.mode + " runs on one MPI rank (its particles are not "
+                      "distributed yet), not on " + std::to_string(n_ranks) +
+                      ": run it without mpirun (threads: --threads N)");
   }
 
   void Parameters::check_settings(const scene::Scene &scene, const base::SceneFile &file) const

@@ -30,6 +30,9 @@ namespace sphfem::sph
     bool         corrected_forces           = false;
     bool         corrected_continuity       = false;
     double       neighbour_skin             = 0.3;
+    /// On MPI: the partition is made again when the largest rank holds more than
+    /// (1 + this) times the mean number of particles.
+    double       rebalance_threshold        = 0.1;
 
     void             declare(base::ParameterRegistry &registry);
     SchemeParameters to_scheme() const;
@@ -49,7 +52,8 @@ namespace sphfem::sph
 
   /// Whether the lattice points of body `body` that become particles lie inside the domain box
   /// (every face, free ones too; fails naming the body's corner otherwise).
-  /// Refuses Mode = sph / hybrid on more than one MPI rank (FILE:LINE of 'Mode').
+  /// Refuses Mode = hybrid on more than one MPI rank, and Mode = sph on more ranks than the
+  /// scene has particles (FILE:LINE of 'Mode').
   void check_one_rank(const scene::Scene &scene, const base::SceneFile &file);
 
   void check_inside_domain(const scene::Scene &scene, const base::SceneFile &file,

@@ -1,6 +1,8 @@
 #include <sph/kernel.h>
 #include <sph/particle_system.h>
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -127,6 +129,42 @@ namespace sphfem::sph
       registry.add<std::vector<double>>(
         name, [&v]() { return flatten(v); }, [&v](const std::vector<double> &x) { unflatten(x, v); });
     }
+    /// The real particles' indices in id order (the order of the records' sums: the same
+    /// figures whatever the particles' numbering).
+    template <int dim>
+    std::vector<unsigned int> id_order(const ParticleData<dim> &p)
+    {
+      std::vector<unsigned int> order(p.n_real);
+      std::iota(order.begin(), order.end(), 0u);
+      std::sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) { return p.id[a] < p.id[b]; });
+      return order;
+    }
+
+    /// Per particle for a checkpoint: its search position and smoothing length (zeros without a
+    /// neighbour list), then its rates (KickDriftKick::rows_of()).
+    template <int dim>
+    std::vector<double> checkpoint_rows(const Rates<dim> &r, const unsigned int n, const bool has_reference,
+                                        const std::vector<Vector<dim>> &x, const std::vector<double> &h)
+    {
+      const unsigned int  n_rates = KickDriftKick<dim>::row_width(r);
+      const unsigned int  width   = dim + 1 + n_rates;
+      const auto          rates   = KickDriftKick<dim>::rows_of(r, n);
+      std::vector<double> rows(std::size_t(n) * width, 0.0);
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          double *row = rows.data() + std::size_t(i) * width;
+          if (has_reference)
+            {
+              for (unsigned int d = 0; d < dim; ++d)
+                row[d] = x[i][d];
+              row[dim] = h[i];
+            }
+          std::copy(rates.begin() + std::size_t(i) * n_rates, rates.begin() + std::size_t(i + 1) * n_rates,
+                    row + dim + 1);
+        }
+      return rows;
+    }
+
     /// Registers one tensor.
     template <int dim>
     void add_vector(base::StateRegistry &registry, const std::string &name, Vector<dim> &x)
@@ -196,6 +234,61 @@ namespace sphfem::sph
           }
       }
     n_of_scene = particles.n_real;
+
+    // On MPI every rank keeps its share (the hybrid's SPH zone stays on one rank).
+    if (!keep && dealii::Utilities::MPI::job_supports_mpi() &&
+        dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+      {
+        mpi = std::make_unique<ParticleDistribution<dim>>(MPI_COMM_WORLD, domain,
+                                                          parameters.scheme.rebalance_threshold);
+        std::vector<double> none;
+        try
+          {
+            mpi->distribute(particles, none, 0);
+          }
+        catch (const std::runtime_error &e)
+          {
+            // Every rank fails alike (the partition is collective): bad input, one line.
+            throw base::InputError(scene.scene_file + ": Mode: Mode = sph on " +
+                                   std::to_string(mpi->n_ranks()) +
+                                   " MPI ranks: the particles cannot be partitioned: " + e.what());
+          }
+        hydro.set_distribution(mpi.get());
+      }
+  }
+
+  template <int dim>
+  const ParticleData<dim> &ParticleSystem<dim>::all_particles() const
+  {
+    // In id order on one rank too: the analyses' sums come out the same on any number.
+    if (!mpi)
+      {
+        gathered = particles;
+        gathered.permute(id_order(particles));
+        return gathered;
+      }
+    std::vector<double> none;
+    gathered = mpi->gather(particles, {}, 0, none);
+    return gathered;
+  }
+
+  template <int dim>
+  std::array<double, 5> ParticleSystem<dim>::shepard(const Vector<dim> &x) const
+  {
+    std::array<double, 5> out{{0, 0, 0, 0, 0}};
+    if constexpr (dim == 2)
+      {
+        std::vector<base::ExactSum> sums = shepard_sums(particles, x);
+        if (mpi)
+          mpi->sum(sums);
+        const double w = sums[5].value();
+        if (w > 0.0)
+          for (unsigned int k = 0; k < 5; ++k)
+            out[k] = sums[k].value() / w;
+      }
+    else
+      (void)x;
+    return out;
   }
 
   template <int dim>
@@ -228,37 +321,48 @@ namespace sphfem::sph
             std::ostringstream s;
             s << "particle " << p.id[i] << " (body '" << scene.bodies[p.body[i]].name
               << "') at x = (" << p.position[i] << ") has " << what;
-            return s.str();
+            return mpi ? mpi->first(s.str(), true) : s.str();
           }
       }
-    return "";
+    return mpi ? mpi->first("", false) : "";
   }
 
   template <int dim>
   void ParticleSystem<dim>::inject_nan()
   {
-    particles.density[particles.n_real / 2] = std::nan("");
+    if (!mpi || mpi->this_rank() == 0)
+      particles.density[particles.n_real / 2] = std::nan("");
   }
 
   template <int dim>
   Totals<dim> ParticleSystem<dim>::totals() const
   {
-    const auto &p = particles;
-    Totals<dim> t;
+    // Exact sums: the same totals for any numbering of the particles and number of ranks.
+    const auto &               p = particles;
+    std::vector<base::ExactSum> sums(3 + dim); // mass, energy, momentum scale, momentum
     for (unsigned int i = 0; i < p.n_real; ++i)
       {
-        t.mass += p.mass[i];
-        t.energy += p.mass[i] * (p.internal_energy[i] + 0.5 * p.velocity[i].norm_square());
-        t.momentum += p.mass[i] * p.velocity[i];
-        t.momentum_scale += p.mass[i] * p.velocity[i].norm();
+        sums[0] += p.mass[i];
+        sums[1] += p.mass[i] * (p.internal_energy[i] + 0.5 * p.velocity[i].norm_square());
+        sums[2] += p.mass[i] * p.velocity[i].norm();
+        for (unsigned int d = 0; d < dim; ++d)
+          sums[3 + d] += p.mass[i] * p.velocity[i][d];
       }
+    if (mpi)
+      mpi->sum(sums);
+    Totals<dim> t;
+    t.mass           = sums[0].value();
+    t.energy         = sums[1].value();
+    t.momentum_scale = sums[2].value();
+    for (unsigned int d = 0; d < dim; ++d)
+      t.momentum[d] = sums[3 + d].value();
     return t;
   }
 
   template <int dim>
   std::string ParticleSystem<dim>::snapshot_text() const
   {
-    const auto &        p = particles;
+    const auto &        p = all_particles();
     const unsigned int  n = p.n_real;
     std::vector<double> xyz(3 * n, 0.0);
     base::PointField    rho{"density", 1, {}}, pres{"pressure", 1, {}}, e{"internal_energy", 1, {}},
@@ -293,7 +397,7 @@ namespace sphfem::sph
   template <int dim>
   analysis::Profile ParticleSystem<dim>::profile() const
   {
-    const auto &      p = particles;
+    const auto &      p = all_particles();
     analysis::Profile profile;
     profile.bin_width = dim == 1 ? 0.0 : 2.0 * scene.max_spacing();
     for (unsigned int i = 0; i < p.n_real; ++i)
@@ -311,7 +415,9 @@ namespace sphfem::sph
   template <int dim>
   void ParticleSystem<dim>::register_state(base::StateRegistry &r)
   {
-    auto &p = particles;
+    // The checkpoint holds a copy of all particles in id order (gather_for_checkpoint()), so
+    // that a run continues on any number of ranks and in any numbering.
+    auto &p = stored;
     r.add("particles/n_real", p.n_real);
     add_flattened(r, "particles/position", p.position);
     add_flattened(r, "particles/velocity", p.velocity);
@@ -334,7 +440,7 @@ namespace sphfem::sph
     r.add("particles/volume", p.volume);
 
     // The integrator's state: its rates, impulses and step count.
-    r.before_writing([this]() { saved = integrator.state(); });
+    r.before_writing([this]() { gather_for_checkpoint(); });
     auto &rates = saved.rates;
     r.add("integrator_steps", saved.n_steps);
     add_vector<dim>(r, "wall_impulse", saved.wall_impulse);
@@ -351,28 +457,117 @@ namespace sphfem::sph
     r.add<unsigned int>(
       "neighbours/exists", [this]() { return hydro.neighbour_list_exists() ? 1u : 0u; },
       [this](const unsigned int v) { hydro.neighbour_list_exists() = v != 0; });
-    add_flattened(r, "neighbours/reference_position", hydro.neighbour_reference_position());
-    r.add("neighbours/reference_smoothing_length", hydro.neighbour_reference_smoothing_length());
-    r.after_reading([this]() {
-      if (particles.n_real != n_of_scene)
-        throw std::runtime_error("the checkpoint has " + std::to_string(particles.n_real) +
-                                 " particles, the scene " + std::to_string(n_of_scene));
-      if (particles.position.size() != particles.n_real ||
-          particles.density.size() != particles.n_real || saved.rates.force.size() != particles.n_real)
-        throw std::runtime_error("inconsistent array sizes");
-      integrator.restore(saved);
-      hydro.restore_neighbour_list(particles);
-    });
+    add_flattened(r, "neighbours/reference_position", stored_reference_position);
+    r.add("neighbours/reference_smoothing_length", stored_reference_h);
+    r.after_reading([this]() { scatter_from_checkpoint(); });
+  }
+
+  template <int dim>
+  void ParticleSystem<dim>::gather_for_checkpoint()
+  {
+    saved                  = integrator.state();
+    const unsigned int n   = particles.n_real;
+    const auto &       ref = hydro.neighbour_reference_position();
+    const auto &       rh  = hydro.neighbour_reference_smoothing_length();
+    const bool         has_reference = hydro.neighbour_list_exists();
+    AssertThrow(!has_reference || (ref.size() >= n && rh.size() >= n), dealii::ExcInternalError());
+    const unsigned int  width = dim + 1 + KickDriftKick<dim>::row_width(saved.rates);
+    std::vector<double> rows  = checkpoint_rows(saved.rates, n, has_reference, ref, rh);
+    std::vector<double> sorted_rows;
+    if (mpi)
+      stored = mpi->gather(particles, rows, width, sorted_rows);
+    else
+      {
+        const auto order = id_order(particles);
+        stored           = particles;
+        stored.permute(order);
+        sorted_rows.resize(rows.size());
+        for (unsigned int k = 0; k < n; ++k)
+          std::copy(rows.begin() + std::size_t(order[k]) * width,
+                    rows.begin() + std::size_t(order[k] + 1) * width,
+                    sorted_rows.begin() + std::size_t(k) * width);
+      }
+    const unsigned int n_all = stored.n_real;
+    stored_reference_position.assign(n_all, Vector<dim>());
+    stored_reference_h.assign(n_all, 0.0);
+    for (unsigned int i = 0; i < n_all; ++i)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          stored_reference_position[i][d] = sorted_rows[std::size_t(i) * width + d];
+        stored_reference_h[i] = sorted_rows[std::size_t(i) * width + dim];
+      }
+    if (!has_reference)
+      {
+        stored_reference_position.clear();
+        stored_reference_h.clear();
+      }
+    else
+      // The interface particles' (the hybrid's, on one rank) after the real ones.
+      for (std::size_t k = n; k < ref.size(); ++k)
+        {
+          stored_reference_position.push_back(ref[k]);
+          stored_reference_h.push_back(rh[k]);
+        }
+    KickDriftKick<dim>::from_rows(saved.rates, sorted_rows, width, dim + 1);
+  }
+
+  template <int dim>
+  void ParticleSystem<dim>::scatter_from_checkpoint()
+  {
+    const unsigned int n = stored.n_real;
+    if (n != n_of_scene)
+      throw std::runtime_error("the checkpoint has " + std::to_string(n) + " particles, the scene " +
+                               std::to_string(n_of_scene));
+    if (stored.position.size() != n || stored.density.size() != n || stored.id.size() != n ||
+        saved.rates.force.size() != n || saved.rates.work.size() != n ||
+        saved.rates.density_rate.size() != n || saved.rates.energy_rate.size() != n ||
+        (!saved.rates.velocity_gradient.empty() && saved.rates.velocity_gradient.size() != n) ||
+        (!saved.rates.hoop_strain_rate.empty() && saved.rates.hoop_strain_rate.size() != n))
+      throw std::runtime_error("inconsistent array sizes");
+    const bool has_reference = hydro.neighbour_list_exists();
+    if (has_reference && (stored_reference_position.size() < n ||
+                          stored_reference_h.size() != stored_reference_position.size()))
+      throw std::runtime_error("inconsistent array sizes of the neighbour list");
+    const unsigned int  width = dim + 1 + KickDriftKick<dim>::row_width(saved.rates);
+    std::vector<double> rows =
+      checkpoint_rows(saved.rates, n, has_reference, stored_reference_position, stored_reference_h);
+    stored.n_real = n;
+    if (mpi)
+      mpi->distribute(stored, rows, width);
+    particles = std::move(stored);
+    stored    = ParticleData<dim>();
+    KickDriftKick<dim>::from_rows(saved.rates, rows, width, dim + 1);
+    auto &ref = hydro.neighbour_reference_position();
+    auto &rh  = hydro.neighbour_reference_smoothing_length();
+    ref.clear();
+    rh.clear();
+    if (has_reference)
+      {
+        for (unsigned int i = 0; i < particles.n_real; ++i)
+          {
+            Vector<dim> x;
+            for (unsigned int d = 0; d < dim; ++d)
+              x[d] = rows[std::size_t(i) * width + d];
+            ref.push_back(x);
+            rh.push_back(rows[std::size_t(i) * width + dim]);
+          }
+        for (std::size_t k = n; k < stored_reference_position.size(); ++k)
+          {
+            ref.push_back(stored_reference_position[k]);
+            rh.push_back(stored_reference_h[k]);
+          }
+      }
+    stored_reference_position.clear();
+    stored_reference_h.clear();
+    integrator.restore(saved);
+    hydro.restore_neighbour_list(particles);
   }
 
   template <int dim>
   void ParticleSystem<dim>::add_to_checksum(base::Checksum &hash) const
   {
-    const auto &              p = particles;
-    std::vector<unsigned int> order(p.n_real);
-    std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) { return p.id[a] < p.id[b]; });
-    for (const unsigned int i : order)
+    const auto &p = all_particles();
+    for (const unsigned int i : id_order(p))
       {
         for (unsigned int d = 0; d < dim; ++d)
           {
@@ -401,25 +596,32 @@ namespace sphfem::sph
     return sample;
   }
 
-  std::array<double, 5> shepard_sample(const ParticleData<2> &p, const Vector<2> &x)
+  std::vector<base::ExactSum> shepard_sums(const ParticleData<2> &p, const Vector<2> &x)
   {
-    std::array<double, 5> out{{0, 0, 0, 0, 0}};
-    double                w_sum = 0.0;
+    std::vector<base::ExactSum> sums(6);
     for (unsigned int i = 0; i < p.n_real; ++i)
       {
         const double w = CubicSpline<2>::value((p.position[i] - x).norm(), p.smoothing_length[i]);
         if (w <= 0.0)
           continue;
-        w_sum += w;
-        out[0] += w * p.velocity[i][0];
-        out[1] += w * p.velocity[i][1];
-        out[2] += w * (p.deviator[i].xx - p.pressure[i]);
-        out[3] += w * (p.deviator[i].yy - p.pressure[i]);
-        out[4] += w * p.deviator[i].xy;
+        sums[5] += w;
+        sums[0] += w * p.velocity[i][0];
+        sums[1] += w * p.velocity[i][1];
+        sums[2] += w * (p.deviator[i].xx - p.pressure[i]);
+        sums[3] += w * (p.deviator[i].yy - p.pressure[i]);
+        sums[4] += w * p.deviator[i].xy;
       }
-    if (w_sum > 0.0)
-      for (double &v : out)
-        v /= w_sum;
+    return sums;
+  }
+
+  std::array<double, 5> shepard_sample(const ParticleData<2> &p, const Vector<2> &x)
+  {
+    const std::vector<base::ExactSum> sums = shepard_sums(p, x);
+    std::array<double, 5>             out{{0, 0, 0, 0, 0}};
+    const double                      w    = sums[5].value();
+    if (w > 0.0)
+      for (unsigned int k = 0; k < 5; ++k)
+        out[k] = sums[k].value() / w;
     return out;
   }
 

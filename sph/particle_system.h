@@ -11,18 +11,24 @@
  * body's 'Position noise' (a fixed seed per body), with the body's density, pressure (the
  * internal energy from the EOS) and velocity (or 'Velocity function' in 2D); masses are per
  * unit length / area (plane) or per radian (r-z: rho r spacing^2).
+ *
+ * On MPI (more than one rank; pure SPH) every rank makes the scene's particles and keeps its
+ * share (sph/distribution.h); the records' figures are then global (sums, extrema, the
+ * gathered particles in id order).
  */
 #include <analysis/record.h>
 #include <base/checksum.h>
 #include <base/output.h>
 #include <base/state_registry.h>
 #include <scene/scene.h>
+#include <sph/distribution.h>
 #include <sph/parameters.h>
 #include <sph/riemann_hydro.h>
 #include <sph/time_integrator.h>
 
 #include <array>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -71,16 +77,50 @@ namespace sphfem::sph
     void inject_nan();
 
     Totals<dim> totals() const;
-    /// The particles as a VTU snapshot (density, pressure, velocity, deviator, ...).
+    /// The particles as a VTU snapshot (density, pressure, velocity, deviator, ...): on MPI
+    /// all of them (collective).
     std::string snapshot_text() const;
+    /// All real particles: this rank's, or on MPI every rank's in id order (collective).
+    const ParticleData<dim> &all_particles() const;
+    /// The Shepard average around x over all ranks (2D; see shepard_sample()).
+    std::array<double, 5> shepard(const Vector<dim> &x) const;
+    /// The particle distribution on MPI, or nullptr.
+    const ParticleDistribution<dim> *distribution() const
+    {
+      return mpi.get();
+    }
+    /// The number of MPI ranks the particles are distributed over (1 without).
+    unsigned int n_ranks() const
+    {
+      return mpi ? mpi->n_ranks() : 1;
+    }
+    /// The sum of x over the ranks.
+    double global_sum(double x) const
+    {
+      return mpi ? mpi->sum(x) : x;
+    }
+    void global_sum(std::vector<double> &x) const
+    {
+      if (mpi)
+        mpi->sum(x);
+    }
+    double global_max(double x) const
+    {
+      return mpi ? mpi->max(x) : x;
+    }
+    double global_min(double x) const
+    {
+      return mpi ? mpi->min(x) : x;
+    }
     /// The x profile the case analyses read.
     analysis::Profile profile() const;
 
     /// The particles and the integrator's state into a checkpoint (groups particles/ and
-    /// rates/); a checkpoint with another number of particles is refused.
+    /// rates/), in id order: a run continues on any number of ranks; a checkpoint with another
+    /// number of particles is refused.
     void register_state(base::StateRegistry &registry);
     /// The particle state in id order (positions, velocities, density, energy, stress and
-    /// history variables): equal states, equal checksums.
+    /// history variables): equal states, equal checksums, on any number of ranks.
     void add_to_checksum(base::Checksum &hash) const;
 
     const ParticleData<dim> &data() const
@@ -97,6 +137,12 @@ namespace sphfem::sph
     }
 
   private:
+    /// The checkpoint's copy (stored) of all particles in id order with the integrator's
+    /// state and the neighbour list's search positions (collective).
+    void gather_for_checkpoint();
+    /// This rank's share of the copy read from a checkpoint.
+    void scatter_from_checkpoint();
+
     const scene::Scene &                    scene;
     std::vector<materials::EquationOfState> equations_of_state;
     std::vector<materials::StrengthModel>   strength;
@@ -106,6 +152,13 @@ namespace sphfem::sph
     ParticleData<dim>                       particles;
     unsigned int                            n_of_scene; ///< the particles the scene makes
     typename KickDriftKick<dim>::State      saved;      ///< the integrator's, for checkpoints
+    std::unique_ptr<ParticleDistribution<dim>> mpi;     ///< on more than one rank
+    /// The checkpoint's particles (id order) and neighbour-list search positions and
+    /// smoothing lengths (real particles, in id order, then interface particles).
+    ParticleData<dim>        stored;
+    std::vector<Vector<dim>> stored_reference_position;
+    std::vector<double>      stored_reference_h;
+    mutable ParticleData<dim> gathered; ///< all_particles() on MPI
   };
 
   /// The real particles as the penetration analysis reads them (2D r-z).
@@ -116,4 +169,6 @@ namespace sphfem::sph
    * components (xx, yy, xy) = -p + S. Zero where no particle is within reach.
    */
   std::array<double, 5> shepard_sample(const ParticleData<2> &particles, const Vector<2> &x);
+  /// The sums of that average: the weighted velocity and stress components, then the weights.
+  std::vector<base::ExactSum> shepard_sums(const ParticleData<2> &particles, const Vector<2> &x);
 } // namespace sphfem::sph

@@ -2,8 +2,9 @@
 /**
  * @file sph/particles.h
  * Particle storage as a structure of arrays. Real particles occupy [0, n_real); ghost particles
- * (mirror images across walls) are appended behind them for the duration of one rate evaluation
- * and removed again by remove_ghosts(). Storage, neighbour search and physics are separate layers:
+ * (on MPI first the halo, copies of other ranks' particles; then mirror images across walls; then
+ * interface particles) are appended behind them for the duration of one rate evaluation and
+ * removed again by remove_ghosts(). Storage, neighbour search and physics are separate layers:
  * this file knows nothing of either.
  */
 #include <materials/strength.h>

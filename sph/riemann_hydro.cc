@@ -101,15 +101,30 @@ namespace sphfem::sph
     double h_max = 0.0;
     for (unsigned int i = 0; i < particles.n_real; ++i)
       h_max = std::max(h_max, particles.smoothing_length[i]);
+    if (distribution)
+      h_max = distribution->max(h_max);
     const double       support     = CubicSpline<dim>::support;
     const unsigned int n_interface = interface ? interface->size() : 0;
     const bool         search      = !neighbour_list_valid(particles, n_interface);
     if (search)
+      skin_length = skin_for(h_max);
+    // On MPI the other ranks' particles within reach (a new halo at a search, else the same
+    // particles' present state): twice the list's radius, so that the gradients of a halo
+    // particle next to an owned one come out of a complete support (sph/distribution.h).
+    owned_end = particles.n_real;
+    if (distribution)
       {
-        skin_length = skin_for(h_max);
+        if (search)
+          distribution->build_halo(particles, 2.0 * (support * h_max + skin_length));
+        else
+          distribution->update_halo(particles);
+      }
+    physical_end = particles.size();
+    if (search)
+      {
         // Images of every particle that can come within the support of a wall before the
         // next search.
-        ghosts.create(particles, support * h_max + skin_length);
+        ghosts.create(particles, support * h_max + skin_length, physical_end);
       }
     else
       ghosts.refresh(particles);
@@ -127,7 +142,7 @@ namespace sphfem::sph
       {
         cells.find_pairs(particles.position, particles.smoothing_length, n, support, periodicity,
                          pairs, skin_length);
-        build_incidence(n);
+        build_incidence(particles);
         list_valid       = true;
         list_n_real      = particles.n_real;
         list_n_interface = n_interface;
@@ -227,7 +242,7 @@ namespace sphfem::sph
           compute_moments(particles);
         const bool own_stress = interface && interface->own_stress;
         base::parallel_for(particles.size(), [&](const unsigned int i) {
-            if (i >= particles.n_real && (!own_stress || i < interface_begin))
+            if (i >= physical_end && (!own_stress || i < interface_begin))
               return; // ghosts, and interface particles without a stress of their own
             Matrix<dim> inv;
             if (invert_moment(i, inv))
@@ -278,7 +293,7 @@ namespace sphfem::sph
           }
         std::size_t n = 0;
         for (std::size_t k = 0; k < pairs.size(); ++k)
-          n += (pairs[k].i < particles.n_real) != (pairs[k].j < particles.n_real) &&
+          n += (pairs[k].i < physical_end) != (pairs[k].j < physical_end) &&
                std::max(pairs[k].i, pairs[k].j) >= interface_begin && geometry[k].g > 0.0;
         interface->n_pairs = n;
       }
@@ -301,8 +316,11 @@ namespace sphfem::sph
   bool RiemannHydro<dim>::neighbour_list_valid(const ParticleData<dim> &particles,
                                                const unsigned int       n_interface) const
   {
-    if (!list_valid || skin_length <= 0.0 || particles.n_real != list_n_real ||
-        n_interface != list_n_interface || particles.size() != particles.n_real)
+    bool changed = !list_valid || skin_length <= 0.0 || particles.n_real != list_n_real ||
+                   n_interface != list_n_interface || particles.size() != particles.n_real;
+    if (distribution)
+      changed = distribution->any(changed);
+    if (changed)
       return false;
     // The particles' displacements dx since the search and the growth of their supports
     // (maxima: the same for any number of threads). Two particles' distance has changed by at
@@ -349,8 +367,21 @@ namespace sphfem::sph
             total.hi[d] = std::max(total.hi[d], m.hi[d]);
           }
       });
-    const double approach = std::min(2.0 * std::sqrt(motion.dx2), (motion.hi - motion.lo).norm());
-    return approach + CubicSpline<dim>::support * motion.dh < skin_length;
+    double dx = std::sqrt(motion.dx2), dh = motion.dh;
+    Vector<dim> lo = motion.lo, hi = motion.hi;
+    if (distribution)
+      {
+        // The maxima and minima of all ranks (exact: the decision of one rank).
+        dx = distribution->max(dx);
+        dh = distribution->max(dh);
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            lo[d] = distribution->min(lo[d]);
+            hi[d] = distribution->max(hi[d]);
+          }
+      }
+    const double approach = std::min(2.0 * dx, (hi - lo).norm());
+    return approach + CubicSpline<dim>::support * dh < skin_length;
   }
 
   template <int dim>
@@ -380,41 +411,59 @@ namespace sphfem::sph
         at_search.smoothing_length[i] = reference_h[i];
         h_max                         = std::max(h_max, reference_h[i]);
       }
+    if (distribution)
+      h_max = distribution->max(h_max);
     skin_length = skin_for(h_max);
-    ghosts.create(at_search, CubicSpline<dim>::support * h_max + skin_length);
+    owned_end   = n_real;
+    if (distribution)
+      distribution->build_halo(at_search, 2.0 * (CubicSpline<dim>::support * h_max + skin_length));
+    physical_end = at_search.size();
+    ghosts.create(at_search, CubicSpline<dim>::support * h_max + skin_length, physical_end);
     for (std::size_t k = n_real; k < reference_position.size(); ++k)
       at_search.add_prescribed(reference_position[k], Vector<dim>(), 1.0, 0.0, 0.0, 0.0, reference_h[k],
                                materials::Deviator(), 0, 0);
     cells.find_pairs(at_search.position, at_search.smoothing_length, at_search.size(),
                      CubicSpline<dim>::support, periodicity, pairs, skin_length);
-    build_incidence(at_search.size());
+    build_incidence(at_search);
     list_n_real      = n_real;
     list_n_interface = static_cast<unsigned int>(reference_position.size() - n_real);
   }
 
   template <int dim>
-  void RiemannHydro<dim>::build_incidence(const unsigned int n)
+  void RiemannHydro<dim>::build_incidence(const ParticleData<dim> &particles)
   {
-    // Every pair i < j, the list sorted by i (a counting sort: within one i in the search's
-    // order), so that the pair loop takes a particle's pairs one after the other.
+    // Every particle's key (see the file's documentation): a real particle's id, a wall
+    // image's (1, source id, walls), an interface particle's (2, index). A pair is oriented
+    // key_i < key_j and a particle's pairs are summed in the order of the other particles'
+    // keys: the same bits on any number of threads or ranks and for any numbering.
+    const unsigned int n = particles.size();
+    key.resize(n);
+    for (unsigned int s = 0; s < physical_end; ++s)
+      key[s] = particles.id[s];
+    const auto &images = ghosts.images();
+    for (unsigned int k = 0; k < images.size(); ++k)
+      key[physical_end + k] = (std::uint64_t(1) << 62) | (std::uint64_t(particles.id[images[k].source]) << 8) |
+                              (std::uint64_t(images[k].upper_mask) << 4) | images[k].mirror_mask;
+    for (unsigned int s = physical_end + images.size(); s < n; ++s)
+      key[s] = (std::uint64_t(2) << 62) | (s - physical_end - images.size());
+
+    // The list sorted by the lower index (a counting sort), for the pair loop's locality.
     cursor.assign(n + 1, 0);
     for (auto &pair : pairs)
       {
-        if (pair.i > pair.j)
+        if (key[pair.i] > key[pair.j])
           std::swap(pair.i, pair.j);
-        ++cursor[pair.i + 1];
+        ++cursor[std::min(pair.i, pair.j) + 1];
       }
     for (unsigned int i = 0; i < n; ++i)
       cursor[i + 1] += cursor[i];
     {
       std::vector<Pair> sorted(pairs.size());
       for (const auto &pair : pairs)
-        sorted[cursor[pair.i]++] = pair;
+        sorted[cursor[std::min(pair.i, pair.j)]++] = pair;
       pairs.swap(sorted);
     }
-    // For every particle the pairs it belongs to, in pair order. A particle's sums over its
-    // pairs run in this order, the order of the pair list, which is the same for any number
-    // of threads.
+    // For every particle the pairs it belongs to, in the order of the other particles' keys.
     incidence_start.assign(n + 1, 0);
     for (const auto &pair : pairs)
       {
@@ -429,9 +478,14 @@ namespace sphfem::sph
     cursor.assign(incidence_start.begin(), incidence_start.end() - 1);
     for (std::size_t k = 0; k < pairs.size(); ++k)
       {
-        incidence[cursor[pairs[k].i]++] = {static_cast<unsigned int>(k), pairs[k].j};
-        incidence[cursor[pairs[k].j]++] = {static_cast<unsigned int>(k), pairs[k].i};
+        const unsigned int kk = static_cast<unsigned int>(k);
+        incidence[cursor[pairs[k].i]++] = {kk | 0x80000000u, pairs[k].j};
+        incidence[cursor[pairs[k].j]++] = {kk, pairs[k].i};
       }
+    base::parallel_for(n, [&](const unsigned int s) {
+        std::sort(incidence.begin() + incidence_start[s], incidence.begin() + incidence_start[s + 1],
+                  [&](const Incidence &a, const Incidence &b) { return key[a.other] < key[b.other]; });
+      }, 1024);
   }
 
   template <int dim>
@@ -442,7 +496,7 @@ namespace sphfem::sph
         for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
           {
             active_incidence[c] = incidence[a];
-            c += pair_active[incidence[a].k];
+            c += pair_active[incidence[a].k()];
           }
         n_active[s] = c - incidence_start[s];
       }, 2048);
@@ -457,9 +511,9 @@ namespace sphfem::sph
         Matrix<dim> m;
         for (unsigned int a = incidence_start[s]; a < incidence_start[s] + n_active[s]; ++a)
           {
-            const unsigned int k     = active_incidence[a].k;
+            const unsigned int k     = active_incidence[a].k();
             const unsigned int other = active_incidence[a].other;
-            if (own_stress && s >= interface_begin && other >= particles.n_real && other < interface_begin)
+            if (own_stress && s >= interface_begin && other >= physical_end && other < interface_begin)
               continue; // as compute_gradients()
             const Matrix<dim>  ee =
               dealii::outer_product(geometry[k].e, geometry[k].e) * (geometry[k].d * geometry[k].g);
@@ -522,9 +576,10 @@ namespace sphfem::sph
         const bool       skip_ghosts = own_stress && s >= interface_begin;
         for (unsigned int a = incidence_start[s]; a < incidence_start[s] + n_active[s]; ++a)
           {
-            const unsigned int k = active_incidence[a].k, other = active_incidence[a].other;
-            const unsigned int i = std::min(s, other), j = std::max(s, other);
-            if (skip_ghosts && other >= particles.n_real && other < interface_begin)
+            const unsigned int k = active_incidence[a].k(), other = active_incidence[a].other;
+            const bool         s_is_i = active_incidence[a].i_side();
+            const unsigned int i = s_is_i ? s : other, j = s_is_i ? other : s;
+            if (skip_ghosts && other >= physical_end && other < interface_begin)
               continue;
             const PairNode &   no = node[other];
             const double       vo = no.vol;
@@ -534,9 +589,9 @@ namespace sphfem::sph
 
             // The differences as the pair (i < j) sees them: p_j - p_i on both sides.
             const PairNode &ns = node[s];
-            const double    dp = s == i ? no.p - ns.p : ns.p - no.p;
+            const double    dp = s_is_i ? no.p - ns.p : ns.p - no.p;
             gp += (vo * dp) * gw;
-            gv += vo * dealii::outer_product(s == i ? Vector<dim>(no.v - ns.v) : Vector<dim>(ns.v - no.v), gw);
+            gv += vo * dealii::outer_product(s_is_i ? Vector<dim>(no.v - ns.v) : Vector<dim>(ns.v - no.v), gw);
             if (any_strength)
               {
                 const auto &si = solid_node[i].s, &sj = solid_node[j].s;
@@ -565,7 +620,7 @@ namespace sphfem::sph
     else
       correction.clear();
     base::parallel_for(n, [&](const unsigned int i) {
-        if (i >= particles.n_real && i < interface_begin)
+        if (i >= physical_end && i < interface_begin)
           return; // wall ghosts: mirrored below
         Matrix<dim> inv;
         const double trace = dealii::trace(moment[i]);
@@ -589,7 +644,7 @@ namespace sphfem::sph
     const auto &images = ghosts.images();
     for (unsigned int k = 0; k < images.size(); ++k)
       {
-        const unsigned int g = particles.n_real + k;
+        const unsigned int g = physical_end + k;
         node[g].grad_p = WallGhosts<dim>::mirror(node[images[k].source].grad_p, images[k].mirror_mask);
         node[g].grad_v = WallGhosts<dim>::mirror_velocity_gradient(node[images[k].source].grad_v, images[k]);
         if (corrected)
@@ -626,7 +681,9 @@ namespace sphfem::sph
     const bool   remedy          = parameters.artificial_stress > 0.0;
     const double eta             = parameters.smoothing_factor;
     const double shock_switch    = parameters.shock_switch;
-    const unsigned int n_real    = particles.n_real;
+    // Real here: owned and halo particles (the halo's fluxes are not used, but its pairs
+    // with owned particles are exactly those of their owner).
+    const unsigned int n_real    = physical_end;
     const unsigned int interface_begin = this->interface_begin;
     const auto &       images          = ghosts.images();
     // Pairs of two interface particles carry force when these keep a stress of their own.
@@ -827,7 +884,7 @@ namespace sphfem::sph
         // internal energy) of their own: then at v*, as between real particles. With the image
         // across a clamped face it is taken at the clamp's velocity, zero: a rigid clamp does no
         // work.
-        const unsigned int other = std::max(i, j);
+        const unsigned int other = j; // the pair's image or interface particle, if any (keys)
         PairFlux &         out   = pair_flux[k];
         out.force                = f;
         if (other >= interface_begin)
@@ -866,7 +923,7 @@ namespace sphfem::sph
   template <int dim>
   void RiemannHydro<dim>::gather_rates(const ParticleData<dim> &particles, Rates<dim> &rates) const
   {
-    const unsigned int n_real = particles.n_real;
+    const unsigned int n_real = physical_end; // owned and halo
     const bool         own_stress = interface && interface->own_stress;
     // Every particle sums its pairs' fluxes in pair order (see build_incidence()): f on the
     // i side, -f on the j side, and for the real particles the continuity equation and
@@ -881,9 +938,9 @@ namespace sphfem::sph
         const bool  real = s < n_real || (own_stress && s >= interface_begin);
         for (unsigned int a = incidence_start[s]; a < incidence_start[s] + n_active[s]; ++a)
           {
-            const unsigned int k = active_incidence[a].k, other = active_incidence[a].other;
+            const unsigned int k = active_incidence[a].k(), other = active_incidence[a].other;
             const PairFlux &   pf     = pair_flux[k];
-            const bool         i_side = other > s;
+            const bool         i_side = active_incidence[a].i_side();
             if (i_side)
               {
                 force += pf.force;
@@ -916,22 +973,37 @@ namespace sphfem::sph
       }, 512);
 
     // The walls' (mirror images') force on the particles is what the images feel, reversed;
-    // the axis images' likewise.
-    const auto &images = ghosts.images();
+    // the axis images' likewise. On MPI every rank takes the images of its own particles.
+    // Exact sums, so that the impulses do not depend on the numbering or the ranks.
+    const auto &                images = ghosts.images();
+    std::vector<base::ExactSum> total(2 * dim); // wall, axis
     for (unsigned int k = 0; k < images.size(); ++k)
-      (images[k].axis_only ? rates.axis_force : rates.wall_force) -= rates.force[n_real + k];
+      if (images[k].source < owned_end)
+        for (unsigned int d = 0; d < dim; ++d)
+          total[(images[k].axis_only ? dim : 0) + d] += -rates.force[n_real + k][d];
+    if (distribution)
+      distribution->sum(total);
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        rates.wall_force[d] = total[d].value();
+        rates.axis_force[d] = total[dim + d].value();
+      }
   }
 
   template <int dim>
   TimeStep RiemannHydro<dim>::stable_time_step(const ParticleData<dim> &particles,
                                                const Rates<dim> &       rates) const
   {
-    // The smallest of each limit and the first particle that sets it (a blocked reduction:
-    // the same particle for any number of threads).
+    // The smallest of each limit and the particle that sets it, the one of smallest id
+    // among equals (the same particle for any number of threads or ranks, any numbering).
     struct Limits
     {
       double       dt_cfl = std::numeric_limits<double>::max(), dt_rho = dt_cfl;
       unsigned int i_cfl = 0, i_rho = 0;
+    };
+    const auto &id = particles.id;
+    auto better = [&](const double dt, const unsigned int i, const double best, const unsigned int i_best) {
+      return dt < best || (dt == best && id[i] < id[i_best]);
     };
     const Limits limits = base::blocked_reduce(
       particles.n_real, 4096, Limits(),
@@ -940,39 +1012,51 @@ namespace sphfem::sph
           {
             const double signal = particles.sound_speed[i] + particles.velocity[i].norm();
             const double dt = parameters.cfl * particles.smoothing_length[i] / std::max(signal, 1e-300);
-            if (dt < l.dt_cfl)
+            if (better(dt, i, l.dt_cfl, l.i_cfl))
               {
                 l.dt_cfl = dt;
                 l.i_cfl  = i;
               }
             const double rate = std::abs(rates.density_rate[i]) / particles.density[i];
-            if (rate > 0.0 && parameters.density_change / rate < l.dt_rho)
+            if (rate > 0.0 && better(parameters.density_change / rate, i, l.dt_rho, l.i_rho))
               {
                 l.dt_rho = parameters.density_change / rate;
                 l.i_rho  = i;
               }
           }
       },
-      [](Limits &total, const Limits &l) {
-        if (l.dt_cfl < total.dt_cfl)
+      [&](Limits &total, const Limits &l) {
+        if (better(l.dt_cfl, l.i_cfl, total.dt_cfl, total.i_cfl))
           {
             total.dt_cfl = l.dt_cfl;
             total.i_cfl  = l.i_cfl;
           }
-        if (l.dt_rho < total.dt_rho)
+        if (better(l.dt_rho, l.i_rho, total.dt_rho, total.i_rho))
           {
             total.dt_rho = l.dt_rho;
             total.i_rho  = l.i_rho;
           }
       });
-    const double       dt_cfl = limits.dt_cfl, dt_rho = limits.dt_rho;
-    const unsigned int i_cfl = limits.i_cfl, i_rho = limits.i_rho;
+    double       dt_cfl = limits.dt_cfl, dt_rho = limits.dt_rho;
+    const bool   have   = particles.n_real > 0;
+    if (distribution)
+      {
+        dt_cfl = distribution->min(dt_cfl);
+        dt_rho = distribution->min(dt_rho);
+      }
     const bool         cfl = dt_cfl <= dt_rho;
-    const unsigned int i   = cfl ? i_cfl : i_rho;
+    const unsigned int i   = cfl ? limits.i_cfl : limits.i_rho;
+    const double       dt  = cfl ? dt_cfl : dt_rho;
     std::ostringstream reason;
-    reason << (cfl ? "CFL (c + |v|)" : "density change") << " at particle " << particles.id[i]
-           << " x = (" << particles.position[i] << ")";
-    return {cfl ? dt_cfl : dt_rho, reason.str()};
+    if (have)
+      reason << (cfl ? "CFL (c + |v|)" : "density change") << " at particle " << particles.id[i]
+             << " x = (" << particles.position[i] << ")";
+    if (!distribution)
+      return {dt, reason.str()};
+    // The rank whose particle of smallest id sets the step tells why.
+    const bool   mine   = have && (cfl ? limits.dt_cfl : limits.dt_rho) == dt;
+    const double id_min = distribution->min(mine ? double(particles.id[i]) : std::numeric_limits<double>::max());
+    return {dt, distribution->first(reason.str(), mine && double(particles.id[i]) == id_min)};
   }
 
   template class RiemannHydro<1>;

@@ -45,6 +45,13 @@
  * axis as accurate as inside. z-momentum is conserved except for the (small) flux the axis
  * images carry, which the rates report as `axis_force`.
  *
+ * Order. Every particle of an evaluation has a key: a real particle (owned, or on MPI a halo
+ * copy of another rank's) its id, a wall image (1, its source's id, its walls), an interface
+ * particle (2, its index). Every pair is oriented key_i < key_j and every particle sums its
+ * pairs in the order of the other particles' keys, so the rates are the same bits however the
+ * particles are numbered (renumbered for locality, read from a checkpoint, distributed over
+ * ranks: sph/distribution.h) and on any number of threads.
+ *
  * Tensile instability remedy (Monaghan 2000; Gray, Monaghan & Swift 2001), off by default: an
  * artificial pressure (R_i + R_j) (W(d, h)/W(h/eta, h))^n is added to p*, R_i = eps max(sigma_1, 0)
  * with sigma_1 the largest principal stress, so that particles under tension repel at short
@@ -53,11 +60,13 @@
 #include <base/time_step.h>
 #include <materials/eos.h>
 #include <sph/boundaries.h>
+#include <sph/distribution.h>
 #include <sph/interface_particles.h>
 #include <sph/neighbour_search.h>
 #include <sph/particles.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -160,6 +169,20 @@ namespace sphfem::sph
       interface = layer;
     }
 
+    /**
+     * The particles on MPI (sph/distribution.h), or nullptr (one rank). Every evaluation then
+     * appends the halo (the other ranks' particles within reach, refreshed) behind the real
+     * particles, and the time step, the neighbour list's decisions and h_max are global.
+     */
+    void set_distribution(ParticleDistribution<dim> *d)
+    {
+      distribution = d;
+    }
+    ParticleDistribution<dim> *get_distribution() const
+    {
+      return distribution;
+    }
+
     /// The bond group of every body (index: body): particles of different groups touch in
     /// compression only. Default: every body its own group.
     void set_bond_groups(const std::vector<unsigned int> &groups)
@@ -201,12 +224,13 @@ namespace sphfem::sph
     }
 
     /// The interacting pairs of the last evaluation (the Verlet list's candidates within the
-    /// kernel support).
+    /// kernel support) whose first particle (in id order) is a real one of this rank: every
+    /// pair once over the ranks; the pairs among wall images are not counted.
     std::size_t n_pairs() const
     {
       std::size_t n = 0;
-      for (const auto &g : geometry)
-        n += g.g > 0.0;
+      for (std::size_t k = 0; k < pairs.size(); ++k)
+        n += geometry[k].g > 0.0 && pairs[k].i < owned_end;
       return n;
     }
     /// How many neighbour searches the evaluations have made (one per Verlet list).
@@ -241,11 +265,12 @@ namespace sphfem::sph
     void restore_neighbour_list(const ParticleData<dim> &particles);
     /// The smallest distance of two real particles in the last evaluation (a measure of the
     /// clumping the tensile instability causes).
-    double min_pair_distance(const unsigned int n_real) const
+    double min_pair_distance() const
     {
       double d = std::numeric_limits<double>::infinity();
       for (std::size_t k = 0; k < pairs.size(); ++k)
-        if (pairs[k].i < n_real && pairs[k].j < n_real)
+        if (pairs[k].i < physical_end && pairs[k].j < physical_end &&
+            std::min(pairs[k].i, pairs[k].j) < owned_end)
           d = std::min(d, geometry[k].d);
       return d;
     }
@@ -269,10 +294,10 @@ namespace sphfem::sph
     void compute_moments(const ParticleData<dim> &particles);
     /// M_i^-1, or (dim / tr M) I where M is near singular; false where particle i is alone.
     bool invert_moment(unsigned int i, Matrix<dim> &inverse) const;
-    /// Orients every pair of a search i < j and sorts the list by i (in the search's order
-    /// within one i), then makes the per-particle lists of pairs (incidence_start, incidence)
-    /// for n particles.
-    void build_incidence(unsigned int n);
+    /// Orients every pair of a search by the particles' keys (key_i < key_j) and sorts the
+    /// list by i, then makes the per-particle lists of pairs (incidence_start, incidence) for
+    /// n particles, each in the order of the other particles' keys.
+    void build_incidence(const ParticleData<dim> &particles);
     /// Per particle its pairs within the support (active_incidence, n_active).
     void select_active_pairs();
     /// The contact solution of every pair: its force, power and contact velocities (with
@@ -317,14 +342,23 @@ namespace sphfem::sph
     };
     std::vector<Site> site; ///< per particle: position and smoothing length
     /// Per particle s: its pairs incidence[incidence_start[s] .. incidence_start[s + 1]), in
-    /// pair order, as the pair k and the other particle (s is the pair's i side where
-    /// other > s: a search orients every pair i < j); the first n_active[s] of them, in the
-    /// same order, are the pairs within the support at this evaluation.
+    /// the order of the other particles' keys, as the pair k, the side s takes in it and the
+    /// other particle; the first n_active[s] of them, in the same order, are the pairs within
+    /// the support at this evaluation.
     struct Incidence
     {
-      unsigned int k, other;
+      unsigned int k_side, other; ///< the pair k, and (top bit) whether s is its i side
+      unsigned int k() const
+      {
+        return k_side & 0x7fffffffu;
+      }
+      bool i_side() const
+      {
+        return (k_side >> 31) != 0;
+      }
     };
     std::vector<unsigned int> incidence_start, cursor, n_active;
+    std::vector<std::uint64_t> key; ///< per particle of the last search (build_incidence())
     std::vector<Incidence>    incidence, active_incidence;
     /// Per pair, what the particles' sums take: the force on i (f_ij = 2 V_i V_j g t*), the
     /// contact power, and each side's term of the continuity equation.
@@ -367,6 +401,10 @@ namespace sphfem::sph
     std::vector<SolidNode> solid_node;
     std::vector<double> artificial;     ///< R_i of the tensile-instability remedy
     InterfaceParticles<dim> *interface       = nullptr;
+    ParticleDistribution<dim> *distribution  = nullptr;
+    /// The particles of the last evaluation: owned [0, owned_end), real (owned and halo)
+    /// [0, physical_end), then the wall images, then the interface particles.
+    unsigned int owned_end = 0, physical_end = 0;
     std::vector<unsigned int> bond_group;
     unsigned int             interface_begin = 0; ///< index of the first interface particle
   };

@@ -1,6 +1,8 @@
 #include <base/parallel.h>
 #include <sph/solver.h>
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -67,6 +69,10 @@ namespace sphfem::sph
   template <int dim>
   double Solver<dim>::energy_error() const
   {
+    // On MPI the value of the last history row: the progress line asks on the first rank
+    // only, and the totals are collective.
+    if (system.distribution())
+      return history.empty() ? 0.0 : history[history.size() - n_history_columns + 5];
     return std::abs(system.totals().energy - initial.energy) / std::abs(initial.energy);
   }
 
@@ -75,15 +81,26 @@ namespace sphfem::sph
   {
     const auto &                  p = system.data();
     const unsigned int            n_bodies = scene.bodies.size();
-    double                        kinetic = 0, internal = 0;
-    std::vector<double>           mass(n_bodies, 0.0);
-    std::vector<Vector<dim>>      momentum(n_bodies);
+    // Exact sums (the same for any numbering and number of ranks).
+    std::vector<base::ExactSum> sums(2 + n_bodies * (1 + dim)); // kinetic, internal, masses, momenta
     for (unsigned int i = 0; i < p.n_real; ++i)
       {
-        kinetic += 0.5 * p.mass[i] * p.velocity[i].norm_square();
-        internal += p.mass[i] * p.internal_energy[i];
-        mass[p.body[i]] += p.mass[i];
-        momentum[p.body[i]] += p.mass[i] * p.velocity[i];
+        sums[0] += 0.5 * p.mass[i] * p.velocity[i].norm_square();
+        sums[1] += p.mass[i] * p.internal_energy[i];
+        sums[2 + p.body[i]] += p.mass[i];
+        for (unsigned int d = 0; d < dim; ++d)
+          sums[2 + n_bodies + dim * p.body[i] + d] += p.mass[i] * p.velocity[i][d];
+      }
+    if (const auto *mpi = system.distribution())
+      mpi->sum(sums);
+    const double             kinetic = sums[0].value(), internal = sums[1].value();
+    std::vector<double>      mass(n_bodies);
+    std::vector<Vector<dim>> momentum(n_bodies);
+    for (unsigned int b = 0; b < n_bodies; ++b)
+      {
+        mass[b] = sums[2 + b].value();
+        for (unsigned int d = 0; d < dim; ++d)
+          momentum[b][d] = sums[2 + n_bodies + dim * b + d].value();
       }
     history.insert(history.end(),
                    {t, static_cast<double>(step), kinetic, internal, kinetic + internal,
@@ -104,7 +121,7 @@ namespace sphfem::sph
         for (unsigned int g = 0; g < gauges.samples.size(); ++g)
           {
             const auto &x = records.gauge_points[g];
-            const auto  a = shepard_sample(system.data(), Vector<2>({x[0], x[1]}));
+            const auto  a = system.shepard(Vector<dim>({x[0], x[1]}));
             gauges.samples[g].insert(gauges.samples[g].end(), a.begin(), a.end());
           }
       }
@@ -115,12 +132,22 @@ namespace sphfem::sph
   template <int dim>
   void Solver<dim>::write_snapshot(const double t, const bool)
   {
-    snapshots.write(t, system.snapshot_text());
+    const std::string text = system.snapshot_text(); // collective on MPI
+    if (is_root())
+      snapshots.write(t, text);
+  }
+
+  template <int dim>
+  bool Solver<dim>::is_root() const
+  {
+    return !system.distribution() || system.distribution()->this_rank() == 0;
   }
 
   template <int dim>
   void Solver<dim>::write_records() const
   {
+    if (!is_root())
+      return;
     std::ostringstream csv;
     csv << "time,step,kinetic_energy,internal_energy,total_energy,energy_error";
     for (const auto &b : scene.bodies)
@@ -141,7 +168,9 @@ namespace sphfem::sph
   template <int dim>
   std::vector<std::string> Solver<dim>::write_failed_state() const
   {
-    base::write_file_atomically(records.directory + "/unstable_state.vtu", system.snapshot_text());
+    const std::string text = system.snapshot_text(); // collective on MPI
+    if (is_root())
+      base::write_file_atomically(records.directory + "/unstable_state.vtu", text);
     return {"unstable_state.vtu"};
   }
 
@@ -184,22 +213,40 @@ namespace sphfem::sph
     const auto &      p     = system.data();
     const auto &      hydro = system.physics();
     const Totals<dim> final = system.totals();
-    const double      steps = double(p.n_real) * timings.n_steps;
-    summary.set("n_particles", p.n_real);
-    summary.set("n_pairs", static_cast<double>(hydro.n_pairs()));
+    const double      n_particles = system.global_sum(p.n_real);
+    const double      steps = n_particles * timings.n_steps;
+    const unsigned int n_ranks = system.n_ranks();
+    summary.set("n_particles", n_particles);
+    summary.set("n_pairs", system.global_sum(static_cast<double>(hydro.n_pairs())));
     // Verlet lists made by this process (a continued run counts from its restart).
     summary.set("n_neighbour_searches", static_cast<double>(hydro.n_neighbour_searches()));
-    const double d_min = hydro.min_pair_distance(p.n_real);
+    const double d_min = system.global_min(hydro.min_pair_distance());
     summary.set("min_pair_distance", std::isfinite(d_min) ? d_min : 0.0);
     summary.set("min_pair_distance_per_spacing",
                 std::isfinite(d_min) ? d_min / scene.min_spacing() : 0.0);
     summary.set("n_threads", base::n_threads());
+    summary.set("n_ranks", n_ranks);
     summary.set("particle_steps_per_s", steps / timings.wall);
-    summary.set("particle_steps_per_s_per_core", steps / timings.wall / base::n_threads());
+    summary.set("particle_steps_per_s_per_core", steps / timings.wall / (base::n_threads() * n_ranks));
+    if (const auto *mpi = system.distribution())
+      {
+        // What the distribution costs: the halo (the last evaluation's; largest rank and
+        // all ranks), its bytes per evaluation, the migrations and new partitions.
+        const auto &stats = mpi->statistics();
+        summary.set("n_halo_particles", system.global_sum(double(mpi->n_halo())));
+        summary.set("max_halo_particles_per_rank", system.global_max(double(mpi->n_halo())));
+        summary.set("halo_bytes_per_evaluation", system.global_sum(stats.halo_bytes));
+        summary.set("max_particles_per_rank", system.global_max(double(p.n_real)));
+        summary.set("min_particles_per_rank", system.global_min(double(p.n_real)));
+        summary.set("n_migrated_particles", static_cast<double>(stats.n_migrated));
+        summary.set("n_repartitions", static_cast<double>(stats.n_repartitions));
+        summary.set("largest_load_imbalance", stats.largest_imbalance);
+      }
     summary.set("mass_error", std::abs(final.mass - initial.mass) / initial.mass);
     // In r-z only the axial momentum is conserved; the axis images' axial impulse counts as
     // error (it is the flux the discretisation lets through r = 0).
-    Vector<dim> change = final.momentum - initial.momentum - system.time_integrator().wall_impulse();
+    const Vector<dim> impulse = system.time_integrator().wall_impulse(); // all ranks' (the rates')
+    Vector<dim> change = final.momentum - initial.momentum - impulse;
     if (dim == 2 && scene.axisymmetric())
       change[0] = 0.0;
     summary.set("momentum_error", change.norm() / std::max({initial.momentum_scale,
@@ -214,6 +261,9 @@ namespace sphfem::sph
             max_plastic_strain = std::max(max_plastic_strain, p.plastic_strain[i]);
             max_temperature    = std::max(max_temperature, p.temperature[i]);
           }
+        n_failed           = system.global_sum(n_failed);
+        max_plastic_strain = system.global_max(max_plastic_strain);
+        max_temperature    = system.global_max(max_temperature);
         summary.set("n_failed", n_failed);
         summary.set("max_plastic_strain", max_plastic_strain);
         summary.set("max_temperature", max_temperature);
@@ -226,7 +276,7 @@ namespace sphfem::sph
     analysis::Record record;
     record.profile = system.profile();
     if constexpr (dim == 2)
-      record.particles = penetration_sample(system.data());
+      record.particles = penetration_sample(system.all_particles());
     if (!gauges.samples.empty())
       record.gauges = gauges;
     return record;

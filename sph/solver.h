@@ -7,7 +7,9 @@
  * mean velocity), in 2D the gauges (gauges.csv, gauge_velocity.csv: the particles' Shepard
  * average at each 'Analysis/Gauge points' every step), and the snapshot series particles.pvd.
  * Its summary figures: particles, pairs, the closest pair, the rates, and the errors of mass,
- * momentum (less the walls' impulse; the axial part only in r-z) and total energy.
+ * momentum (less the walls' impulse; the axial part only in r-z) and total energy. On MPI
+ * (mpirun -np N) the particles are distributed (sph/distribution.h), the figures are global,
+ * the first rank writes the files, and the summary adds the halo's and the migration's counts.
  */
 #include <run/solver.h>
 #include <sph/particle_system.h>
@@ -60,6 +62,8 @@ namespace sphfem::sph
     analysis::Record record() const override;
 
   private:
+    /// Whether this rank writes the files (the first; on one rank always).
+    bool is_root() const;
     /// A row of history.csv at time t after `step` steps.
     void add_history_row(double t, unsigned int step);
     void sample_gauges(double t);

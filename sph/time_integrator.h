@@ -54,7 +54,14 @@ namespace sphfem::sph
       kick(particles, 0.5 * dt);
       base::parallel_for(n, [&](const unsigned int i) { particles.position[i] += dt * particles.velocity[i]; }, 4096);
       hold(particles);
-      impulse += boundaries.enforce(particles);
+      {
+        // The walls' reflections: their momentum (exact sums, over the ranks on MPI).
+        std::vector<base::ExactSum> reflected = boundaries.enforce(particles);
+        if (hydro.get_distribution())
+          hydro.get_distribution()->sum(reflected);
+        for (unsigned int d = 0; d < dim; ++d)
+          impulse[d] += reflected[d].value();
+      }
       boundaries.wrap(particles);
 
       // Predict v, rho, e to the end of the step for the evaluation; keep the half-step values.
@@ -90,7 +97,66 @@ namespace sphfem::sph
       // neighbour search, which keeps neighbours close in memory. Done here, at the end of the
       // step, the state between steps is complete: particles, rates, impulses and the count.
       if (++n_steps % reorder_interval == 0)
-        reorder(particles, hydro.cell_order(n));
+        {
+          reorder(particles, hydro.cell_order(n));
+          // On MPI the particles that left their rank's region move to their owner now.
+          if (hydro.get_distribution())
+            migrate(particles);
+        }
+    }
+
+    /// The per-particle rates as rows (for a migration or a checkpoint), and back.
+    static unsigned int row_width(const Rates<dim> &r)
+    {
+      return dim + 3 + (r.velocity_gradient.empty() ? 0 : dim * dim) + (r.hoop_strain_rate.empty() ? 0 : 1);
+    }
+    static std::vector<double> rows_of(const Rates<dim> &r, const unsigned int n)
+    {
+      std::vector<double> rows;
+      rows.reserve(std::size_t(n) * row_width(r));
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          for (unsigned int d = 0; d < dim; ++d)
+            rows.push_back(r.force[i][d]);
+          rows.insert(rows.end(), {r.work[i], r.density_rate[i], r.energy_rate[i]});
+          if (!r.velocity_gradient.empty())
+            for (unsigned int a = 0; a < dim; ++a)
+              for (unsigned int b = 0; b < dim; ++b)
+                rows.push_back(r.velocity_gradient[i][a][b]);
+          if (!r.hoop_strain_rate.empty())
+            rows.push_back(r.hoop_strain_rate[i]);
+        }
+      return rows;
+    }
+    /// Fills r's per-particle arrays from rows of `width` numbers starting at `offset` (the
+    /// width says which arrays there are: row_width()).
+    static void from_rows(Rates<dim> &r, const std::vector<double> &rows, const unsigned int width,
+                          const unsigned int offset = 0)
+    {
+      const std::size_t  n     = width > 0 ? rows.size() / width : 0;
+      const unsigned int extra = width - offset - dim - 3;
+      const bool gradient = extra >= dim * dim, hoop = extra == dim * dim + 1 || (dim > 1 && extra == 1);
+      r.force.resize(n);
+      r.work.resize(n);
+      r.density_rate.resize(n);
+      r.energy_rate.resize(n);
+      r.velocity_gradient.resize(gradient ? n : 0);
+      r.hoop_strain_rate.resize(hoop ? n : 0);
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          const double *x = rows.data() + i * width + offset;
+          for (unsigned int d = 0; d < dim; ++d)
+            r.force[i][d] = *x++;
+          r.work[i]         = *x++;
+          r.density_rate[i] = *x++;
+          r.energy_rate[i]  = *x++;
+          if (gradient)
+            for (unsigned int a = 0; a < dim; ++a)
+              for (unsigned int b = 0; b < dim; ++b)
+                r.velocity_gradient[i][a][b] = *x++;
+          if (hoop)
+            r.hoop_strain_rate[i] = *x++;
+        }
     }
 
     /// What the integrator carries between steps besides the particles (for a restart).
@@ -130,6 +196,16 @@ namespace sphfem::sph
     }
 
   private:
+    /// The particles that left their rank's region go to their owner with their rates.
+    void migrate(ParticleData<dim> &particles)
+    {
+      const unsigned int  width = row_width(rates);
+      std::vector<double> rows  = rows_of(rates, particles.n_real);
+      hydro.get_distribution()->migrate(particles, rows, width);
+      from_rows(rates, rows, width);
+      hydro.reset_neighbour_list();
+    }
+
     /// Sorts particles (and the rates that belong to them) into the order `order`.
     void reorder(ParticleData<dim> &particles, const std::vector<unsigned int> &order)
     {

@@ -54,6 +54,7 @@ sphfem_test(loop_test run/loop_test.cc LABELS regression)
 add_dependencies(loop_test sphfem)
 sphfem_test(checkpoint_test run/checkpoint_test.cc LIBRARIES sphfem_run)
 sphfem_test(state_registry_test base/state_registry_test.cc LIBRARIES sphfem_base)
+sphfem_test(exact_sum_test base/exact_sum_test.cc LIBRARIES sphfem_base)
 sphfem_test(cases_test cases/cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 sphfem_test(penetration_test cases/penetration_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 
@@ -63,6 +64,17 @@ sphfem_test(solid_element_test fem/solid_element_test.cc LIBRARIES sphfem_materi
 sphfem_test(mpi_test fem/mpi_test.cc LABELS mpi)
 add_dependencies(mpi_test sphfem)
 sphfem_test(fem_cases_test cases/fem_cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
+# Particles on MPI: whole runs under mpirun (it starts them itself, as mpi_test), and the
+# distribution's own checks in one process per rank, on 1, 2 and 3 ranks.
+sphfem_test(distribution_test sph/distribution_test.cc LABELS mpi)
+add_dependencies(distribution_test sphfem)
+sphfem_test(partition_test sph/partition_test.cc MPI LIBRARIES sphfem_sph LABELS mpi)
+foreach(n 2 3)
+  add_test(NAME ParticleDistribution.On${n}Ranks
+    COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${n} $<TARGET_FILE:partition_test>)
+  set_tests_properties(ParticleDistribution.On${n}Ranks PROPERTIES LABELS mpi
+    ENVIRONMENT "DEAL_II_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endforeach()
 
 # The speed-against-error report (bench/speed_vs_error.py) in its smoke size: it must write the
 # table with one row per run and a PNG plot of the expected size.
@@ -95,5 +107,5 @@ sphfem_test(long_cases_test cases/long_cases_test.cc MPI LIBRARIES sphfem_app LA
 # 17 minutes more to build with the sanitizers on 2 cores: they do not fit CI's 30 minutes.
 set(SPHFEM_SANITIZE_TESTS kernel_test neighbour_search_test verlet_list_test riemann_contact_test boundaries_test
     axisymmetric_test solid_waves_test eos_test strength_test riemann_exact_test scene_test
-    checkpoint_test state_registry_test solid_element_test)
+    checkpoint_test state_registry_test solid_element_test exact_sum_test)
 add_custom_target(sanitize_tests DEPENDS ${SPHFEM_SANITIZE_TESTS})

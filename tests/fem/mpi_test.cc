@@ -176,14 +176,14 @@ TEST(Mpi, SolidRestartOnTwoRanksEndsBitForBitIdentical)
                               "the solid's state was written on 2 rank(s), not 1");
 }
 
-// The particle modes run on one rank so far: under mpirun -np 2 they stop with one line naming
-// the scene's Mode entry, exit status 2, before anything is written (they exited 1 before, the
-// hybrid after writing into the output folder).
-TEST(Mpi, SphAndHybridOnTwoRanksAreRefusedBeforeAnythingIsWritten)
+// The hybrid runs on one rank so far (pure SPH is distributed: tests/sph/distribution_test.cc):
+// under mpirun -np 2 it stops with one line naming the scene's Mode entry, exit status 2,
+// before anything is written.
+TEST(Mpi, HybridOnTwoRanksIsRefusedBeforeAnythingIsWritten)
 {
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-  for (const std::string mode : {"sph", "hybrid"})
+  for (const std::string mode : {"hybrid"})
     {
       const std::string dir = "/tmp/sphfem_mpi_test_refused_" + mode;
       std::filesystem::remove_all(dir);

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Particles on MPI: the particle step of bench/scenes/gas_2d.prm (1e6 particles as shipped) on
+# 1 rank x 1 thread, 2 ranks x 1 thread and 1 rank x 2 threads, alternating, ROUNDS rounds
+# (default 3), the rate of the step loop (particles x steps / loop wall time, setup excluded)
+# and its median ratio to 1 x 1; then the halo (ghost) counts and bytes per evaluation on 1, 2
+# and 3 ranks (3 oversubscribes a 2-core machine: its counts, not its speed). Markdown tables.
+#
+#   bash bench/mpi_speedup.sh [BUILD_DIR] [SPACING] [ROUNDS]    (default: build 0.001 3)
+set -euo pipefail
+build="${1:-build}"
+spacing="${2:-0.001}"
+rounds="${3:-3}"
+root="$(cd "$(dirname "$0")/.." && pwd)"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# run TAG RANKS THREADS: one run into $tmp/TAG_round.
+run() {
+  mpirun --oversubscribe -np "$2" "$build/bin/sphfem" "$root/bench/scenes/gas_2d.prm" --quiet \
+    --threads "$3" --set "Bodies/gas/Spacing=$spacing" --output "$tmp/$1_$round" > "$tmp/log" 2>&1 ||
+    { cat "$tmp/log" >&2; exit 1; }
+}
+for round in $(seq 1 "$rounds"); do
+  run 1x1 1 1
+  run 2x1 2 1
+  run 1x2 1 2
+done
+round=1
+run 3x1 3 1
+
+/usr/bin/python3 - "$tmp" "$rounds" <<'PY'
+import json, statistics, sys
+tmp, rounds = sys.argv[1], int(sys.argv[2])
+def summary(tag, r):
+    return json.load(open("%s/%s_%d/summary.json" % (tmp, tag, r)))
+def rate(s):
+    return s["n_particles"] * s["n_steps"] / s["step_loop_wall_time_s"]
+s0 = summary("1x1", 1)
+print("%d particles, %d steps (the step loop's rate; medians of %d alternating rounds)\n"
+      % (s0["n_particles"], s0["n_steps"], rounds))
+print("| ranks x threads | particle-steps/s | per core | speed-up over 1 x 1 (median of rounds) |")
+print("|---|---|---|---|")
+for tag, cores in (("1x1", 1), ("2x1", 2), ("1x2", 2)):
+    rates = [rate(summary(tag, r)) for r in range(1, rounds + 1)]
+    ratios = [rate(summary(tag, r)) / rate(summary("1x1", r)) for r in range(1, rounds + 1)]
+    print("| %s | %.3g | %.3g | %.2f (%.2f-%.2f) |" % (tag.replace("x", " x "), statistics.median(rates),
+          statistics.median(rates) / cores, statistics.median(ratios), min(ratios), max(ratios)))
+print("\n| ranks | halo particles (all ranks) | largest halo of a rank | halo / particles | bytes sent per evaluation (all ranks) | per particle of the halo |")
+print("|---|---|---|---|---|---|")
+for tag, ranks in (("1x1", 1), ("2x1", 2), ("3x1", 3)):
+    s = summary(tag, 1)
+    halo = s.get("n_halo_particles", 0)
+    sent = s.get("halo_bytes_per_evaluation", 0)
+    print("| %d | %d | %d | %.4f | %.3g | %s |" % (ranks, halo, s.get("max_halo_particles_per_rank", 0),
+          halo / s["n_particles"], sent, "%d" % (sent / halo) if halo else "-"))
+PY
