@@ -42,10 +42,12 @@ namespace sphfem::testing_support
     return run_command(environment + " " + std::string(SPHFEM_BINARY) + " " + arguments + " 2>&1");
   }
 
-  /// Runs the binary with `arguments`, output to `log`, and sends it SIGTERM after `seconds`;
-  /// returns its exit status (-1 if it did not exit normally).
+  /// Runs the binary with `arguments`, output to `log`, and sends it SIGTERM `seconds` after
+  /// the file `started` has appeared (a run's used_parameters.prm: the end of its set-up, whose
+  /// length varies between machines far more than a step's); returns its exit status (-1 if it
+  /// did not exit normally).
   inline int run_sphfem_and_terminate(const std::string &arguments, const std::string &log,
-                                      const int seconds)
+                                      const int seconds, const std::filesystem::path &started)
   {
     const pid_t pid = fork();
     if (pid < 0)
@@ -56,9 +58,15 @@ namespace sphfem::testing_support
         execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char *>(nullptr));
         _exit(127);
       }
+    int raw = 0;
+    for (int n = 0; n < 1200 && !std::filesystem::exists(started); ++n)
+      {
+        if (waitpid(pid, &raw, WNOHANG) == pid) // ended before its set-up was done
+          return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
     std::this_thread::sleep_for(std::chrono::seconds(seconds));
     kill(pid, SIGTERM);
-    int raw = 0;
     waitpid(pid, &raw, 0);
     return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   }

@@ -199,11 +199,11 @@ TEST(Signals, SigtermWritesACheckpointToContinueFrom)
 {
   const fs::path dir = fresh("sigterm");
   fs::create_directories(dir);
-  // The full-resolution scene (about 7 s to 1.5 us); SIGTERM after 2 s.
+  // The full-resolution scene (about 6 s to 1.5 us after its set-up); SIGTERM 1 s after it.
   const std::string slow = " --quiet --set 'Time/End time=1.5e-6' --set 'Output/Picture times='"
                            " --set 'Output/Write snapshots=false'";
   const int status = sphfem::testing_support::run_sphfem_and_terminate(
-    scene + slow + " --output " + dir.string(), (dir / "log.txt").string(), 2);
+    scene + slow + " --output " + dir.string(), (dir / "log.txt").string(), 1, dir / "used_parameters.prm");
   EXPECT_EQ(status, 143) << read_file(dir / "log.txt");
   EXPECT_NE(read_file(dir / "log.txt").find("stopped by SIGTERM"), std::string::npos) << read_file(dir / "log.txt");
   ASSERT_TRUE(fs::exists(dir / "checkpoint_interrupted.h5"));

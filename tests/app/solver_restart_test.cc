@@ -193,10 +193,10 @@ TEST(Signals, SigtermStopsAHybridRunWithACheckpointToContinueFrom)
 {
   const fs::path dir = fresh("sigterm");
   fs::create_directories(dir);
-  // The shipped resolution (0.1 mm, about 6 s to 12 us); SIGTERM after 2 s.
+  // The shipped resolution (0.1 mm, about 6 s to 12 us after its set-up); SIGTERM 1 s after it.
   const std::string scene = cases + "plane_wave/hybrid.prm --quiet --set 'Output/Write snapshots=false'";
   const int status = sphfem::testing_support::run_sphfem_and_terminate(
-    scene + " --output " + dir.string(), (dir / "log.txt").string(), 2);
+    scene + " --output " + dir.string(), (dir / "log.txt").string(), 1, dir / "used_parameters.prm");
   EXPECT_EQ(status, 143) << read_file(dir / "log.txt");
   EXPECT_NE(read_file(dir / "log.txt").find("stopped by SIGTERM"), std::string::npos) << read_file(dir / "log.txt");
   ASSERT_TRUE(fs::exists(dir / "checkpoint_interrupted.h5"));

@@ -45,18 +45,22 @@ namespace
      cases + "paper_penetration/sph.prm --set 'Bodies/plate/Spacing=2e-5' --set "
              "'Bodies/projectile/Spacing=2e-5' --set 'Materials/steel/Strength=johnson-cook' --set "
              "'Materials/steel/Failure=johnson-cook' --set 'Time/End time=1e-6' --set 'Output/Picture times='",
-     cases + "paper_penetration/sph.prm --set 'Time/End time=1.5e-6' --set 'Output/Picture times='",
+     // about 10 s after its set-up here (2 cores), long enough for SIGTERM 1 s after it on a
+     // machine several times faster
+     cases + "paper_penetration/sph.prm --set 'Time/End time=2e-6' --set 'Output/Picture times='",
      "0.2e-6, 0.5e-6", "0.3e-6", "unstable_state.vtu"},
     {"fem", cases + "bar_wall/fem.prm",
-     cases + "plane_wave/fem.prm --set 'Bodies/strip/Spacing=0.000035'", "0, 5e-6", "8e-6",
-     "unstable_state.vtu"},
+     cases + "plane_wave/fem.prm --set 'Bodies/strip/Spacing=0.000025'", // about 9 s
+     "0, 5e-6", "8e-6", "unstable_state.vtu"},
     {"hybrid",
      cases + "plane_wave/hybrid.prm --set 'Bodies/strip/Spacing=0.0002' --set 'Time/End time=6e-6'",
-     cases + "plane_wave/hybrid.prm", "2e-6, 4e-6", "2e-6", "unstable_state.vtu and unstable_mesh.vtu"},
+     cases + "plane_wave/hybrid.prm --set 'Bodies/strip/Spacing=0.00008'", // about 10 s
+     "2e-6, 4e-6", "2e-6", "unstable_state.vtu and unstable_mesh.vtu"},
     {"fem-solid",
      cases + "taylor_copper/fem.prm --set 'Bodies/bar/Spacing=0.0004' --set 'Time/End time=10e-6'",
-     // a quarter of the bar's impact: about 10 s, long enough for SIGTERM at 2 s
-     cases + "taylor_copper/fem.prm --set 'Time/End time=20e-6'", "2e-6, 6e-6", "3e-6",
+     // half of the bar's impact: about 9 s after its set-up here (the 20 us of before ran
+     // out before the signal on a faster CI machine)
+     cases + "taylor_copper/fem.prm --set 'Time/End time=40e-6'", "2e-6, 6e-6", "3e-6",
      "unstable_state.vtu"},
   };
 
@@ -79,13 +83,18 @@ namespace
   }
 
   /// Runs `arguments` on a pseudo-terminal (util-linux script), stdout and stderr together;
-  /// with `seconds` > 0 the run gets SIGTERM after that many seconds.
+  /// with `seconds` > 0 the run gets SIGTERM that many seconds after it has written its
+  /// parameters (the end of its set-up, whose length varies between machines far more than a
+  /// step's), so that the signal meets the step loop on a fast machine as on a slow one.
   Result run_on_terminal(const std::string &arguments, const fs::path &dir, const int seconds = 0)
   {
-    std::ofstream(dir / "run.sh") << std::string(SPHFEM_BINARY) << " " << arguments
-                                  << (seconds > 0 ? " &\npid=$!\nsleep " + std::to_string(seconds) +
-                                                      "\nkill -TERM $pid\nwait $pid\n" :
-                                                    "\n");
+    const std::string started = (dir / "used_parameters.prm").string();
+    std::ofstream(dir / "run.sh")
+      << std::string(SPHFEM_BINARY) << " " << arguments
+      << (seconds > 0 ? " &\npid=$!\nn=0\nwhile [ ! -e '" + started +
+                          "' ] && [ $n -lt 1200 ]; do sleep 0.05; n=$((n+1)); done\nsleep " +
+                          std::to_string(seconds) + "\nkill -TERM $pid\nwait $pid\n" :
+                        "\n");
     return run_command("script -qfec 'sh " + (dir / "run.sh").string() + "' /dev/null");
   }
 } // namespace
@@ -121,7 +130,7 @@ TEST(RunLoop, SigtermStopsWithACheckpointInEveryMode)
       const std::string scene =
         mode.slow_scene + " --set 'Output/Write snapshots=false' --set 'Output/Progress interval=0.01'";
       const fs::path dir = fresh(mode.name + "_sigterm");
-      const Result   r   = run_on_terminal(scene + " --output " + dir.string(), dir, 2);
+      const Result   r   = run_on_terminal(scene + " --output " + dir.string(), dir, 1);
       EXPECT_EQ(r.status, 143) << mode.name << ": " << r.output;
       // The progress line (refreshed in place) was ended before the message.
       EXPECT_NE(r.output.find("\033[K"), std::string::npos) << mode.name << ": no progress line";
