@@ -33,7 +33,7 @@ namespace
     "Runs the scene and writes used_parameters.prm, git_revision.txt, particles.pvd + .vtu\n"
     "snapshots, history.csv, HDF5 checkpoints and summary.json to DIR (default\n"
     "output/<scene name>). --restart continues a run from one of its checkpoints (same\n"
-    "scene; End time and Output entries may differ; FEM: the same number of MPI ranks).\n"
+    "scene; End time and Output entries may differ; on any number of MPI ranks).\n"
     "--inject-nan puts a NaN into the state\n"
     "after STEP (to see the instability guard at work). --threads N: threads per MPI rank\n"
     "(default: the cores, shared among the ranks of a node, or DEAL_II_NUM_THREADS); the\n"

@@ -138,11 +138,11 @@ namespace sphfem::coupling
     , particles(scene, sph_parameters, [&parameters](const scene::Point3 &x) { return parameters.in_zone(x); })
     , fe_step(engine->stable_time_step())
     , initial_sph_energy(particles.totals().energy)
+    , n_particles(static_cast<unsigned int>(particles.global_sum(double(particles.data().n_real))))
+    , root(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
     , particle_series(records.directory, "particles")
     , mesh_series(records.directory, "mesh")
   {
-    AssertThrow(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1,
-                dealii::ExcMessage("a hybrid run is serial (one MPI rank)"));
     try
       {
         interface = std::make_unique<InterfaceLayer>(
@@ -181,9 +181,10 @@ namespace sphfem::coupling
   std::string HybridSolver::describe() const
   {
     std::ostringstream s;
-    s << "hybrid: " << particles.data().n_real << " SPH particles, " << interface->size()
+    s << "hybrid: " << n_particles << " SPH particles, " << interface->size()
       << " interface particles, " << engine->n_cells() << " cells, " << engine->n_dofs()
-      << " DoFs; FE dt = " << fe_step.dt << " (" << fe_step.reason << ")";
+      << " DoFs, " << particles.n_ranks() << " rank(s); FE dt = " << fe_step.dt << " ("
+      << fe_step.reason << ")";
     return s.str();
   }
 
@@ -282,7 +283,9 @@ namespace sphfem::coupling
               }
           }
       }
-    max_in_fem = std::max(max_in_fem, n_in_fem);
+    max_penetration = particles.global_max(max_penetration);
+    n_in_fem        = static_cast<unsigned int>(particles.global_sum(double(n_in_fem)));
+    max_in_fem      = std::max(max_in_fem, n_in_fem);
   }
 
   void HybridSolver::sample_gauges(const double t)
@@ -304,7 +307,7 @@ namespace sphfem::coupling
           }
         else
           {
-            const auto a = sph::shepard_sample(particles.data(), sph::Vector<2>(g.x));
+            const auto a = particles.shepard(sph::Vector<2>(g.x)); // collective on MPI
             v[0] = a[0];
             v[1] = a[1];
             s[0] = a[2];
@@ -333,10 +336,16 @@ namespace sphfem::coupling
 
   void HybridSolver::write_snapshot(const double t, const bool)
   {
-    mesh_series.write(t, fem::mesh_text(*engine));
+    // Collective: the particles and cells gathered on the first rank, which writes them; the
+    // FE's pieces written by every rank (fem.pvd).
+    const std::string mesh = fem::mesh_text(*engine), points = particles.snapshot_text();
+    const std::string fem_file = engine->write_snapshot(records.directory, "fem");
+    if (!root)
+      return; // the records of the series are the first rank's (its checkpoints)
+    fem_files.push_back(fem_file);
     part_times.push_back(t);
-    particle_files.push_back(particle_series.write(t, particles.snapshot_text()));
-    fem_files.push_back(engine->write_snapshot(records.directory, "fem"));
+    mesh_series.write(t, mesh);
+    particle_files.push_back(particle_series.write(t, points));
     // hybrid.pvd: the particles (part 0) and the elements (part 1) of each time as one data set.
     auto name = [](const std::string &file) { return std::filesystem::path(file).filename().string(); };
     std::vector<base::CollectionEntry> parts;
@@ -350,6 +359,8 @@ namespace sphfem::coupling
 
   void HybridSolver::write_records() const
   {
+    if (!root)
+      return;
     analysis::write_gauges(records.directory, gauge_series);
     std::ostringstream csv;
     csv << std::setprecision(12)
@@ -366,14 +377,18 @@ namespace sphfem::coupling
 
   std::vector<std::string> HybridSolver::write_failed_state() const
   {
-    base::write_file_atomically(records.directory + "/unstable_state.vtu", particles.snapshot_text());
-    base::write_file_atomically(records.directory + "/unstable_mesh.vtu", fem::mesh_text(*engine));
+    const std::string points = particles.snapshot_text(), mesh = fem::mesh_text(*engine); // collective
+    if (root)
+      {
+        base::write_file_atomically(records.directory + "/unstable_state.vtu", points);
+        base::write_file_atomically(records.directory + "/unstable_mesh.vtu", mesh);
+      }
     return {"unstable_state.vtu", "unstable_mesh.vtu"};
   }
 
   std::string HybridSolver::checkpoint_format() const
   {
-    return "sphfem hybrid checkpoint 2";
+    return "sphfem hybrid checkpoint 3"; // 3: the FE DoFs in a canonical order
   }
 
   void HybridSolver::register_state(base::StateRegistry &r)
@@ -420,8 +435,10 @@ namespace sphfem::coupling
 
   void HybridSolver::add_figures(base::Summary &summary, const run::Timings &timings) const
   {
-    const unsigned int n_real  = particles.data().n_real;
+    const unsigned int n_real  = n_particles;
     const unsigned int n_cores = base::n_threads() * engine->n_ranks();
+    summary.set("n_ranks", engine->n_ranks());
+    particles.add_distribution_figures(summary);
     const double       scale   = std::max(energy_scale, 1e-300);
     summary.set("n_particles", n_real);
     summary.set("n_interface_particles", interface->size());
@@ -444,7 +461,7 @@ namespace sphfem::coupling
   {
     analysis::Record record;
     record.gauges    = gauge_series;
-    record.particles = sph::penetration_sample(particles.data());
+    record.particles = sph::penetration_sample(particles.all_particles()); // collective on MPI
     return record;
   }
 } // namespace sphfem::coupling

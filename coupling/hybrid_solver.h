@@ -61,7 +61,7 @@ namespace sphfem::coupling
     /// unstable_state.vtu (the particles) and unstable_mesh.vtu (the cells).
     std::vector<std::string> write_failed_state() const override;
 
-    /// "sphfem hybrid checkpoint 2".
+    /// "sphfem hybrid checkpoint 3".
     std::string checkpoint_format() const override;
     /// The particles, the FE engine, the interface's heat and stress, the accounts, records
     /// and snapshot indices.
@@ -102,6 +102,8 @@ namespace sphfem::coupling
     std::unique_ptr<InterfaceLayer>              interface;
     const base::TimeStep                         fe_step;
     const double                                 initial_sph_energy;
+    const unsigned int                           n_particles; ///< over all ranks
+    const bool                                   root;        ///< the rank that writes
     std::vector<Gauge>                           gauges;
     analysis::GaugeSeries                        gauge_series;
 

@@ -11,7 +11,7 @@
 
 namespace sphfem::coupling
 {
-  InterfaceLayer::InterfaceLayer(const fem::PointCoupling &fem,
+  InterfaceLayer::InterfaceLayer(fem::PointCoupling &fem,
                                  const std::vector<Site> & sites,
                                  const StressSource        source,
                                  const bool                axisymmetric)

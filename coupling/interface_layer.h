@@ -111,9 +111,10 @@ namespace sphfem::coupling
       own             ///< a stress state of their own, advanced with the SPH rates
     };
 
-    /// Locates every site in the mesh (std::runtime_error naming a site outside it). In r-z
+    /// Locates every site in the mesh (std::runtime_error naming a site outside it; collective
+    /// on MPI, where every rank holds the whole layer). In r-z
     /// (`axisymmetric`) x[0] is the radius (the hoop strain rate of an own stress).
-    InterfaceLayer(const fem::PointCoupling &fem, const std::vector<Site> &sites,
+    InterfaceLayer(fem::PointCoupling &fem, const std::vector<Site> &sites,
                    StressSource source = StressSource::finite_element, bool axisymmetric = false);
 
     /// The particles the SPH package sees (hand them to sph::RiemannHydro::set_interface()).

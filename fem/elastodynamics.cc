@@ -1,5 +1,6 @@
 #include <base/output.h>
 #include <base/parallel.h>
+#include <fem/dof_order.h>
 #include <fem/elastodynamics.h>
 
 #include <deal.II/base/mpi.h>
@@ -15,7 +16,6 @@
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
-#include <algorithm>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -164,6 +164,7 @@ namespace sphfem::fem
       MultithreadInfo::set_thread_limit(threads);
     }
     layout_sums();
+    setup_state_order();
   }
 
   ExplicitElastodynamics::~ExplicitElastodynamics()
@@ -463,6 +464,7 @@ namespace sphfem::fem
       velocity.local_element(l) = v(support_point[l], body[l])[component[l]];
     for (const unsigned int l : constrained)
       velocity.local_element(l) = 0.0;
+    refresh_coupled_values();
   }
 
   void ExplicitElastodynamics::set_displacement(const std::function<Vector2(const Point<2> &)> &u)
@@ -470,6 +472,7 @@ namespace sphfem::fem
     for (unsigned int l = 0; l < n_owned; ++l)
       displacement.local_element(l) = u(support_point[l])[component[l]];
     displacement.update_ghost_values();
+    refresh_coupled_values();
   }
 
   TimeStep ExplicitElastodynamics::stable_time_step() const
@@ -731,49 +734,109 @@ namespace sphfem::fem
     last_dt   = dt;
     current_time += dt;
     ++step_count;
+    refresh_coupled_values();
   }
 
-  ExplicitElastodynamics::PointInterpolation
-  ExplicitElastodynamics::interpolation_at(const Point<2> &x) const
+  ExplicitElastodynamics::PointInterpolation ExplicitElastodynamics::interpolation_at(const Point<2> &x)
   {
-    AssertThrow(Utilities::MPI::n_mpi_processes(communicator) == 1,
-                ExcMessage("point interpolation needs the whole mesh on one rank"));
+    // The cell around X among this rank's own cells; the rank of lowest number that has one
+    // computes the interpolation and sends it to all (the same entries on every rank count
+    // but for a point on a face between two ranks' cells, where either cell gives N_a(X) to
+    // round-off).
     PointInterpolation point;
     point.x = x;
     std::pair<DoFHandler<2>::active_cell_iterator, Point<2>> found;
+    bool                                                     here = false;
     try
       {
         found = GridTools::find_active_cell_around_point(mapping, dof_handler, x);
+        here  = found.first != dof_handler.end() && found.first.state() == IteratorState::valid &&
+               found.first->is_locally_owned();
       }
     catch (...)
       {
-        found.first = dof_handler.end();
+        here = false;
       }
-    if (found.first == dof_handler.end() || found.first.state() != IteratorState::valid)
+    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(communicator);
+    const unsigned int rank    = Utilities::MPI::this_mpi_process(communicator);
+    const unsigned int owner   = Utilities::MPI::min(here ? rank : n_ranks, communicator);
+    if (owner == n_ranks)
       {
         std::ostringstream s;
         s << "the point (" << x << ") lies in no finite element";
         throw std::runtime_error(s.str());
       }
-    const auto &cell = found.first;
-    point.body       = cell->material_id();
-    FEValues<2> fe_values(mapping, fe, Quadrature<2>(GeometryInfo<2>::project_to_unit_cell(found.second)),
-                          update_values | update_gradients);
-    fe_values.reinit(cell);
-    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
-    cell->get_dof_indices(dofs);
-    for (unsigned int i = 0; i < dofs.size(); ++i)
+    // body, then per entry: global DoF, component, N_a, grad N_a.
+    std::vector<double> packed;
+    if (rank == owner)
       {
-        const double value = fe_values.shape_value(i, 0);
-        const auto   grad  = fe_values.shape_grad(i, 0);
-        if (value == 0.0 && grad.norm() == 0.0)
-          continue;
-        point.dofs.push_back(partitioner->global_to_local(dofs[i]));
-        point.components.push_back(fe.system_to_component_index(i).first);
-        point.values.push_back(value);
-        point.gradients.push_back(grad);
+        const auto &cell = found.first;
+        packed.push_back(cell->material_id());
+        FEValues<2> fe_values(mapping, fe, Quadrature<2>(GeometryInfo<2>::project_to_unit_cell(found.second)),
+                              update_values | update_gradients);
+        fe_values.reinit(cell);
+        std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+        cell->get_dof_indices(dofs);
+        for (unsigned int i = 0; i < dofs.size(); ++i)
+          {
+            const double value = fe_values.shape_value(i, 0);
+            const auto   grad  = fe_values.shape_grad(i, 0);
+            if (value == 0.0 && grad.norm() == 0.0)
+              continue;
+            packed.insert(packed.end(), {static_cast<double>(dofs[i]),
+                                         static_cast<double>(fe.system_to_component_index(i).first),
+                                         value, grad[0], grad[1]});
+          }
       }
+    if (n_ranks > 1)
+      packed = Utilities::MPI::broadcast(communicator, packed, owner);
+    point.body = static_cast<unsigned int>(packed[0]);
+    bool added = false;
+    for (std::size_t k = 1; k + 4 < packed.size(); k += 5)
+      {
+        const auto global = static_cast<types::global_dof_index>(packed[k]);
+        auto       slot   = coupled_slot.find(global);
+        if (slot == coupled_slot.end())
+          {
+            slot = coupled_slot.emplace(global, static_cast<unsigned int>(coupled_dofs.size())).first;
+            coupled_dofs.push_back(global);
+            coupled_local.push_back(partitioner->in_local_range(global) ?
+                                      static_cast<int>(partitioner->global_to_local(global)) :
+                                      -1);
+            added = true;
+          }
+        point.dofs.push_back(slot->second);
+        point.components.push_back(static_cast<unsigned char>(packed[k + 1]));
+        point.values.push_back(packed[k + 2]);
+        point.gradients.push_back(Tensor<1, 2>({packed[k + 3], packed[k + 4]}));
+      }
+    if (added)
+      refresh_coupled_values();
     return point;
+  }
+
+  void ExplicitElastodynamics::refresh_coupled_values()
+  {
+    // Every coupled DoF's u^{n+1} and predicted v^{n+1} from its owner, zeros elsewhere: the
+    // sum over the ranks is exact.
+    const std::size_t n = coupled_dofs.size();
+    if (n == 0)
+      return;
+    const double        f = last_kick > 0.0 ? 0.5 * last_dt / last_kick : 0.0;
+    std::vector<double> values(2 * n, 0.0);
+    for (std::size_t k = 0; k < n; ++k)
+      if (coupled_local[k] >= 0)
+        {
+          const unsigned int r    = static_cast<unsigned int>(coupled_local[k]);
+          const double       half = velocity.local_element(r);
+          values[k]               = displacement.local_element(r);
+          values[n + k]           = half + f * (half - previous_velocity[r]);
+        }
+    if (Utilities::MPI::n_mpi_processes(communicator) > 1)
+      MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_SUM,
+                    communicator);
+    coupled_u.assign(values.begin(), values.begin() + n);
+    coupled_v.assign(values.begin() + n, values.end());
   }
 
   ExplicitElastodynamics::Vector2
@@ -781,21 +844,16 @@ namespace sphfem::fem
   {
     Vector2 u;
     for (unsigned int k = 0; k < point.dofs.size(); ++k)
-      u[point.components[k]] += point.values[k] * displacement.local_element(point.dofs[k]);
+      u[point.components[k]] += point.values[k] * coupled_u[point.dofs[k]];
     return u;
   }
 
   ExplicitElastodynamics::Vector2
   ExplicitElastodynamics::predicted_velocity_at(const PointInterpolation &point) const
   {
-    Vector2      v;
-    const double f = last_kick > 0.0 ? 0.5 * last_dt / last_kick : 0.0;
+    Vector2 v;
     for (unsigned int k = 0; k < point.dofs.size(); ++k)
-      {
-        const unsigned int r    = point.dofs[k];
-        const double       half = velocity.local_element(r);
-        v[point.components[k]] += point.values[k] * (half + f * (half - previous_velocity[r]));
-      }
+      v[point.components[k]] += point.values[k] * coupled_v[point.dofs[k]];
     return v;
   }
 
@@ -807,7 +865,7 @@ namespace sphfem::fem
       {
         const auto s = shape_strain(point.components[k], point.values[k], point.gradients[k],
                                     std::max(point.x[0], 1e-300), axisymmetric);
-        const double u = displacement.local_element(point.dofs[k]);
+        const double u = coupled_u[point.dofs[k]];
         for (unsigned int c = 0; c < 4; ++c)
           e[c] += u * s[c];
       }
@@ -816,8 +874,10 @@ namespace sphfem::fem
 
   void ExplicitElastodynamics::add_point_force(const PointInterpolation &point, const Vector2 &f)
   {
+    // Every rank adds the same forces in the same order; each keeps its own DoFs' share.
     for (unsigned int k = 0; k < point.dofs.size(); ++k)
-      point_force[point.dofs[k]] += point.values[k] * f[point.components[k]];
+      if (const int r = coupled_local[point.dofs[k]]; r >= 0)
+        point_force[r] += point.values[k] * f[point.components[k]];
   }
 
   void ExplicitElastodynamics::clear_point_forces()
@@ -1054,6 +1114,24 @@ namespace sphfem::fem
     return out;
   }
 
+  void ExplicitElastodynamics::setup_state_order()
+  {
+    // A DoF's key: its support point, component and body (fem/dof_order.h).
+    std::vector<unsigned int>            body(n_local, 0);
+    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (!cell->is_artificial())
+        {
+          cell->get_dof_indices(dofs);
+          for (const auto g : dofs)
+            body[partitioner->global_to_local(g)] = cell->material_id();
+        }
+    std::vector<DofKey> keys(n_owned);
+    for (unsigned int l = 0; l < n_owned; ++l)
+      keys[l] = {{support_point[l][0], support_point[l][1], double(component[l]), double(body[l])}};
+    state_index = canonical_places(keys, communicator, canonical_order);
+  }
+
   ExplicitElastodynamics::State ExplicitElastodynamics::state() const
   {
     State s;
@@ -1066,19 +1144,26 @@ namespace sphfem::fem
         s.snapshot_times.push_back(t);
         s.snapshot_files.push_back(name);
       }
-    // The owned entries of every rank, concatenated in rank order on rank 0.
+    // The owned entries of every rank on rank 0, each at its place (state_index).
+    s.canonical        = canonical_order ? 1 : 0;
     const int          n_ranks = s.n_ranks;
     const int          n       = n_owned;
     std::vector<int>   counts(n_ranks), offsets(n_ranks, 0);
     MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, communicator);
     for (int r = 1; r < n_ranks; ++r)
       offsets[r] = offsets[r - 1] + counts[r - 1];
-    const bool root  = Utilities::MPI::this_mpi_process(communicator) == 0;
-    const int  total = root ? offsets.back() + counts.back() : 0;
+    const bool                root  = Utilities::MPI::this_mpi_process(communicator) == 0;
+    const int                 total = root ? offsets.back() + counts.back() : 0;
+    std::vector<unsigned int> places(total);
+    MPI_Gatherv(state_index.data(), n, MPI_UNSIGNED, places.data(), counts.data(), offsets.data(),
+                MPI_UNSIGNED, 0, communicator);
     auto gather = [&](const double *data, std::vector<double> &out) {
-      out.resize(total);
-      MPI_Gatherv(data, n, MPI_DOUBLE, out.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0,
+      std::vector<double> received(total);
+      MPI_Gatherv(data, n, MPI_DOUBLE, received.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0,
                   communicator);
+      out.resize(total);
+      for (int k = 0; k < total; ++k)
+        out[places[k]] = received[k];
     };
     gather(displacement.begin(), s.displacement);
     gather(velocity.begin(), s.velocity);
@@ -1090,10 +1175,12 @@ namespace sphfem::fem
   void ExplicitElastodynamics::restore(const State &s)
   {
     const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(communicator);
-    if (s.n_ranks != n_ranks)
+    if (s.canonical != (canonical_order ? 1u : 0u))
+      throw std::runtime_error("the state's DoFs are in another order than this mesh's");
+    if (!canonical_order && s.n_ranks != n_ranks)
       throw std::runtime_error("the state was written by " + std::to_string(s.n_ranks) +
                                " MPI rank(s), this run has " + std::to_string(n_ranks) +
-                               " (the DoF numbering depends on the partition)");
+                               " (the mesh has coincident DoFs: their order depends on the partition)");
     if (s.displacement.size() != n_dofs() || s.velocity.size() != n_dofs() ||
         s.previous_velocity.size() != n_dofs() || s.point_force.size() != n_dofs())
       throw std::runtime_error("the state has " + std::to_string(s.displacement.size()) +
@@ -1107,15 +1194,16 @@ namespace sphfem::fem
     snapshot_records.clear();
     for (unsigned int k = 0; k < s.snapshot_times.size(); ++k)
       snapshot_records.emplace_back(s.snapshot_times[k], s.snapshot_files[k]);
-    const auto first = partitioner->local_range().first;
     for (unsigned int r = 0; r < n_owned; ++r)
       {
-        displacement.local_element(r) = s.displacement[first + r];
-        velocity.local_element(r)     = s.velocity[first + r];
-        previous_velocity[r]          = s.previous_velocity[first + r];
-        point_force[r]                = s.point_force[first + r];
+        const unsigned int k          = state_index[r];
+        displacement.local_element(r) = s.displacement[k];
+        velocity.local_element(r)     = s.velocity[k];
+        previous_velocity[r]          = s.previous_velocity[k];
+        point_force[r]                = s.point_force[k];
       }
     displacement.update_ghost_values();
+    refresh_coupled_values();
   }
 
   ExplicitElastodynamics::StateProblem ExplicitElastodynamics::check_state() const

@@ -42,6 +42,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -124,10 +125,13 @@ namespace sphfem::fem
     /// r-z; per metre of thickness in plane strain), positive when the wall pushes.
     double wall_force(unsigned int body) const;
 
-    /// The coupling's view of the solution (fem/point_coupling.h); serial meshes only (one
-    /// MPI rank holds every cell).
+    /// The coupling's view of the solution (fem/point_coupling.h). On MPI the rank that owns
+    /// the cell around X computes the interpolation and sends it to all; the coupled DoFs'
+    /// displacement and predicted velocity are then gathered on every rank after every step
+    /// (one MPI_Allreduce of 2 numbers a DoF, each from its owner alone: exact), and a point
+    /// force is added by the owners of its DoFs.
     using PointInterpolation = fem::PointInterpolation;
-    PointInterpolation interpolation_at(const dealii::Point<2> &x) const override;
+    PointInterpolation interpolation_at(const dealii::Point<2> &x) override;
     Vector2            displacement_at(const PointInterpolation &point) const override;
     Vector2            predicted_velocity_at(const PointInterpolation &point) const override;
     materials::PlaneComponents strain_at(const PointInterpolation &point) const override;
@@ -194,14 +198,18 @@ namespace sphfem::fem
 
     /**
      * Everything one step carries to the next, for checkpoints: u^{n+1}, v^{n+1/2}, v^{n-1/2}
-     * and the coupling force (the owned entries of every rank concatenated in rank order, which
-     * is the global DoF order), the energy and momentum accounts with the rates of the last
-     * step, the clock and the snapshot index. A solver built from the same scene on the same
-     * number of ranks continues from it bit for bit as the uninterrupted run would.
+     * and the coupling force, the energy and momentum accounts with the rates of the last
+     * step, the clock and the snapshot index. The DoFs are in a canonical order, by support
+     * point (x, then y), component and body, which does not depend on the partition: a solver
+     * built from the same scene continues from it on any number of ranks (bit for bit on the
+     * same number, as the uninterrupted run would). Where two DoFs of one body and component
+     * share a support point there is no such order: the DoFs are then in the global order
+     * (every rank's owned entries in rank order) and the state fits the same rank count only.
      */
     struct State
     {
       unsigned int             n_ranks = 1, n_steps = 0;
+      unsigned int             canonical = 1; ///< DoFs by position (else in the global order)
       std::vector<double>      displacement, velocity, previous_velocity, point_force;
       std::vector<double>      accounts; ///< the scalars (clock, accounts, last rates)
       std::vector<double>      snapshot_times;
@@ -210,7 +218,8 @@ namespace sphfem::fem
     /// Collective: rank 0 gets the whole state, the other ranks the scalars only.
     State state() const;
     /// Collective: every rank passes the whole state and takes its own DoFs from it. Throws
-    /// std::runtime_error if the state was written for another number of ranks or DoFs.
+    /// std::runtime_error if the state was written for another number of DoFs, or (not in the
+    /// canonical order) of ranks.
     void restore(const State &state);
 
     /// What the instability guard found wrong with the present state (empty `quantity`: none).
@@ -304,6 +313,17 @@ namespace sphfem::fem
     VectorType          displacement; // ghosted
     VectorType          velocity;     // v^{n+1/2}, owned entries used
     std::vector<double> previous_velocity, stiffness_times_u, external_force, point_force;
+    /// The owned DoFs' places in a state (see State), and whether that order is canonical.
+    void                      setup_state_order();
+    std::vector<unsigned int> state_index;
+    bool                      canonical_order = false;
+    // The coupled DoFs (point interpolations): global index, local index of an owned one (else
+    // -1), and their displacement and predicted velocity on every rank.
+    void                                  refresh_coupled_values();
+    std::vector<dealii::types::global_dof_index> coupled_dofs;
+    std::map<dealii::types::global_dof_index, unsigned int> coupled_slot;
+    std::vector<int>                      coupled_local;
+    std::vector<double>                   coupled_u, coupled_v;
     double              last_kick = 0.0; ///< the last velocity update's time (dt_{n-1} + dt_n) / 2
     MomentumAccount     momenta;
     Vector2             previous_external_force, previous_reaction, previous_coupling_force;

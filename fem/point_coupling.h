@@ -23,17 +23,18 @@ namespace sphfem::fem
   };
 
   /**
-   * Point interpolation for couplings and gauges: the local DoFs whose shape functions are
-   * nonzero at a reference point X (one cell that contains it), their components, values N_a(X)
-   * and gradients. Gathers (displacement, velocity, strain at X) and the scatter of a point
-   * force (F_a = N_a(X) f) use the same entries, so the scatter is the exact transpose of the
-   * gather.
+   * Point interpolation for couplings and gauges: the DoFs whose shape functions are nonzero at
+   * a reference point X (one cell that contains it), their components, values N_a(X) and
+   * gradients. Gathers (displacement, velocity, strain at X) and the scatter of a point force
+   * (F_a = N_a(X) f) use the same entries, so the scatter is the exact transpose of the gather.
+   * On MPI the interpolation is the same on every rank, whichever rank owns the cell: the
+   * solver keeps the values of every coupled DoF on every rank (see interpolation_at()).
    */
   struct PointInterpolation
   {
     dealii::Point<2>                  x;
     unsigned int                      body = 0;
-    std::vector<unsigned int>         dofs; ///< local (owned) indices
+    std::vector<unsigned int>         dofs; ///< the solver's indices of its coupled DoFs
     std::vector<unsigned char>        components;
     std::vector<double>               values;
     std::vector<dealii::Tensor<1, 2>> gradients;
@@ -45,8 +46,11 @@ namespace sphfem::fem
     using Vector2 = dealii::Tensor<1, 2>;
     virtual ~PointCoupling() = default;
 
-    /// The interpolation at X; throws std::runtime_error if no cell of this rank holds X.
-    virtual PointInterpolation interpolation_at(const dealii::Point<2> &x) const = 0;
+    /// The interpolation at X, the same on every rank, whose DoFs join the coupled ones (their
+    /// values then follow every step on every rank). Collective on MPI: every rank asks for
+    /// the same points in the same order. Throws std::runtime_error (on every rank) if no cell
+    /// holds X.
+    virtual PointInterpolation interpolation_at(const dealii::Point<2> &x) = 0;
     /// u(X) at the present time t_{n+1} (after the last step).
     virtual Vector2 displacement_at(const PointInterpolation &point) const = 0;
     /// v(X) predicted to t_{n+1}: v^{n+1/2} + (dt_n / 2) a^n with a^n from the last kick (what

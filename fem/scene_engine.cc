@@ -137,6 +137,7 @@ namespace sphfem::fem
     registry.before_writing([&engine, &s]() { s = engine.state(); });
     registry.add("fem/n_ranks", s.n_ranks);
     registry.add("fem/n_steps", s.n_steps);
+    registry.add("fem/canonical_order", s.canonical);
     registry.add("fem/displacement", s.displacement);
     registry.add("fem/velocity", s.velocity);
     registry.add("fem/previous_velocity", s.previous_velocity);

@@ -1,3 +1,4 @@
+#include <fem/dof_order.h>
 #include <fem/solid.h>
 
 #include <deal.II/base/mpi.h>
@@ -44,17 +45,6 @@ namespace sphfem::fem
       MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
                      communicator);
       return all;
-    }
-
-    /// The sum of `n` over the ranks before this one.
-    unsigned long offset_of(const unsigned long n, MPI_Comm communicator)
-    {
-      const auto         all  = Utilities::MPI::all_gather(communicator, n);
-      const unsigned int rank = Utilities::MPI::this_mpi_process(communicator);
-      unsigned long      sum  = 0;
-      for (unsigned int r = 0; r < rank; ++r)
-        sum += all[r];
-      return sum;
     }
   } // namespace
 
@@ -115,6 +105,7 @@ namespace sphfem::fem
     std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
     double                               scale = 0.0;
     std::vector<Cell>                    ghost_cells;
+    std::vector<DofKey>                  keys(n_owned);
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (!cell->is_artificial())
         {
@@ -127,6 +118,8 @@ namespace sphfem::fem
                 reference[l]         = cell->vertex(v);
                 position.local_element(l) = cell->vertex(v)[c];
                 dof_body[l]          = cell->material_id();
+                if (l < n_owned)
+                  keys[l] = {{double(cell->vertex_index(v)), double(c), 0.0, 0.0}};
               }
           Cell e;
           for (unsigned int k = 0; k < 4; ++k)
@@ -140,6 +133,11 @@ namespace sphfem::fem
         }
     n_owned_cells = cells.size();
     cells.insert(cells.end(), ghost_cells.begin(), ghost_cells.end());
+    {
+      bool unique = false;
+      state_index = canonical_places(keys, communicator, unique);
+      AssertThrow(unique, ExcInternalError()); // every (vertex, component) has one DoF
+    }
 
     // Each owned DoF's entries of the cell forces, in the order of the cells' global index.
     {
@@ -996,10 +994,19 @@ namespace sphfem::fem
           }
         p.insert(p.end(), {cells[c].hourglass[0], cells[c].hourglass[1], double(cells[c].index)});
       }
-    s.position = concatenate(Utilities::MPI::gather(communicator, x, 0));
-    s.velocity = concatenate(Utilities::MPI::gather(communicator, v, 0));
-    s.force    = concatenate(Utilities::MPI::gather(communicator, f, 0));
-    s.contact  = concatenate(Utilities::MPI::gather(communicator, contact_force, 0));
+    // The nodes' entries at their places (state_index).
+    const std::vector<double> places =
+      concatenate(Utilities::MPI::gather(communicator, std::vector<double>(state_index.begin(), state_index.end()), 0));
+    auto in_place = [&places](const std::vector<double> &gathered) {
+      std::vector<double> out(gathered.size());
+      for (std::size_t k = 0; k < gathered.size(); ++k)
+        out[static_cast<std::size_t>(places[k])] = gathered[k];
+      return out;
+    };
+    s.position = in_place(concatenate(Utilities::MPI::gather(communicator, x, 0)));
+    s.velocity = in_place(concatenate(Utilities::MPI::gather(communicator, v, 0)));
+    s.force    = in_place(concatenate(Utilities::MPI::gather(communicator, f, 0)));
+    s.contact  = in_place(concatenate(Utilities::MPI::gather(communicator, contact_force, 0)));
     // The allowances are the same on every rank.
     for (const auto &[id, a] : contact_allowance)
       s.allowance.insert(s.allowance.end(), {double(id), a});
@@ -1018,10 +1025,6 @@ namespace sphfem::fem
 
   void ExplicitSolid::restore(const State &s)
   {
-    if (s.n_ranks != n_ranks())
-      throw std::runtime_error("the solid's state was written on " + std::to_string(s.n_ranks) +
-                               " rank(s), not " + std::to_string(n_ranks()));
-    const auto owned_offset = offset_of(n_owned, communicator);
     const unsigned int per_cell = n_qp * n_point_fields + 3;
     const unsigned long n_dofs_total  = dof_handler.n_dofs();
     const unsigned long n_cells_total = triangulation.n_global_active_cells();
@@ -1030,10 +1033,11 @@ namespace sphfem::fem
       throw std::runtime_error("the solid's state does not fit this mesh");
     for (unsigned int l = 0; l < n_owned; ++l)
       {
-        position.local_element(l) = s.position[owned_offset + l];
-        velocity.local_element(l) = s.velocity[owned_offset + l];
-        force[l]                  = s.force[owned_offset + l];
-        contact_force[l]          = s.contact[owned_offset + l];
+        const unsigned int k      = state_index[l];
+        position.local_element(l) = s.position[k];
+        velocity.local_element(l) = s.velocity[k];
+        force[l]                  = s.force[k];
+        contact_force[l]          = s.contact[k];
       }
     contact_allowance.clear();
     for (std::size_t k = 0; k + 1 < s.allowance.size(); k += 2)

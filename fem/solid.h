@@ -232,7 +232,9 @@ namespace sphfem::fem
     std::vector<CellSample> cell_samples() const;
 
     /// Everything a step carries to the next (a checkpoint): node positions, velocities and
-    /// forces (owned entries, rank order), the points' states, the accounts and the clock.
+    /// forces (by vertex index and component: the same order on any partition), the points'
+    /// states (with their cells' indices), the accounts and the clock: a run continues on any
+    /// number of ranks (bit for bit as the uninterrupted run on that number).
     struct State
     {
       unsigned int        n_ranks = 1, n_steps = 0;
@@ -244,7 +246,7 @@ namespace sphfem::fem
     /// Collective: rank 0 gets the whole state, the other ranks the scalars only.
     State state() const;
     /// Collective: every rank passes the whole state. Throws std::runtime_error for a state
-    /// of another rank count or size.
+    /// of another size.
     void restore(const State &state);
     /// Writes NaN into one node's velocity (the guard's test). Collective.
     void inject_nan();
@@ -298,6 +300,8 @@ namespace sphfem::fem
     unsigned int                                     n_owned = 0, n_local = 0, n_qp = 1, n_bodies = 0;
     std::vector<dealii::Point<2>>                    reference; ///< per local node DoF pair
     std::vector<unsigned int>                        dof_body;  ///< per local DoF
+    /// The owned DoFs' places in a state: by vertex index and component (fem/dof_order.h).
+    std::vector<unsigned int>                        state_index;
     VectorType                                       position, velocity;
     std::vector<double>                              force;      ///< owned DoFs
     std::vector<double>                              cell_force; ///< 8 a cell, the last loop's

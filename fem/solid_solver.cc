@@ -202,7 +202,7 @@ namespace sphfem::fem
 
   std::string SolidSolver::checkpoint_format() const
   {
-    return "sphfem FEM solid checkpoint 2";
+    return "sphfem FEM solid checkpoint 3"; // 3: the nodes by vertex index (any rank count)
   }
 
   void SolidSolver::register_state(base::StateRegistry &registry)

@@ -43,7 +43,7 @@ namespace sphfem::fem
     void write_snapshot(double t, bool for_picture) override;
     void write_records() const override;
     std::vector<std::string> write_failed_state() const override;
-    /// "sphfem FEM solid checkpoint 1".
+    /// "sphfem FEM solid checkpoint 3".
     std::string checkpoint_format() const override;
     void        register_state(base::StateRegistry &registry) override;
     void        add_to_checksum(base::Checksum &hash) const override;

@@ -114,7 +114,7 @@ namespace sphfem::fem
 
   std::string Solver::checkpoint_format() const
   {
-    return "sphfem FEM checkpoint 1";
+    return "sphfem FEM checkpoint 2"; // 2: the DoFs in a canonical order
   }
 
   void Solver::register_state(base::StateRegistry &registry)

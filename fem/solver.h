@@ -49,7 +49,7 @@ namespace sphfem::fem
     /// unstable_state.vtu: the deformed cells.
     std::vector<std::string> write_failed_state() const override;
 
-    /// "sphfem FEM checkpoint 1".
+    /// "sphfem FEM checkpoint 2".
     std::string checkpoint_format() const override;
     /// The engine's state, the energy account's extremes, the gauges and the mesh series.
     void register_state(base::StateRegistry &registry) override;

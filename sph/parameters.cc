@@ -135,14 +135,16 @@ namespace sphfem::sph
     const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
     if (n_ranks == 1)
       return;
-    if (scene.mode == "sph")
+    if (scene.mode == "sph" || scene.mode == "hybrid")
       {
-        // Every rank needs particles (the partition is checked again on the particles).
+        // Every rank needs particles (the partition is checked again on the particles; the
+        // hybrid's in its SPH zone).
         double n_points = 0;
         for (unsigned int b = 0; b < scene.bodies.size(); ++b)
           n_points += scene::lattice_box_points(scene, b);
         if (n_points < n_ranks)
-          file.fail("Mode", "Mode = sph on " + std::to_string(n_ranks) + " MPI ranks: the scene has at most " +
+          file.fail("Mode", "Mode = " + scene.mode + " on " + std::to_string(n_ranks) +
+                              " MPI ranks: the scene has at most " +
                               std::to_string(static_cast<long>(n_points)) +
                               " particles, and every rank needs some: use fewer ranks");
         return;

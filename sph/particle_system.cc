@@ -235,8 +235,8 @@ namespace sphfem::sph
       }
     n_of_scene = particles.n_real;
 
-    // On MPI every rank keeps its share (the hybrid's SPH zone stays on one rank).
-    if (!keep && dealii::Utilities::MPI::job_supports_mpi() &&
+    // On MPI every rank keeps its share (of the hybrid's SPH zone too).
+    if (dealii::Utilities::MPI::job_supports_mpi() &&
         dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
       {
         mpi = std::make_unique<ParticleDistribution<dim>>(MPI_COMM_WORLD, domain,
@@ -249,7 +249,7 @@ namespace sphfem::sph
         catch (const std::runtime_error &e)
           {
             // Every rank fails alike (the partition is collective): bad input, one line.
-            throw base::InputError(scene.scene_file + ": Mode: Mode = sph on " +
+            throw base::InputError(scene.scene_file + ": Mode: Mode = " + scene.mode + " on " +
                                    std::to_string(mpi->n_ranks()) +
                                    " MPI ranks: the particles cannot be partitioned: " + e.what());
           }
@@ -392,6 +392,22 @@ namespace sphfem::sph
         fail.values.push_back(p.failed[i]);
       }
     return base::vtu_points(xyz, {rho, pres, e, vel, h, m, id, body, sxx, eps, vm, temp, dmg, fail});
+  }
+
+  template <int dim>
+  void ParticleSystem<dim>::add_distribution_figures(base::Summary &summary) const
+  {
+    if (!mpi)
+      return;
+    const auto &stats = mpi->statistics();
+    summary.set("n_halo_particles", global_sum(double(mpi->n_halo())));
+    summary.set("max_halo_particles_per_rank", global_max(double(mpi->n_halo())));
+    summary.set("halo_bytes_per_evaluation", global_sum(stats.halo_bytes));
+    summary.set("max_particles_per_rank", global_max(double(particles.n_real)));
+    summary.set("min_particles_per_rank", global_min(double(particles.n_real)));
+    summary.set("n_migrated_particles", static_cast<double>(stats.n_migrated));
+    summary.set("n_repartitions", static_cast<double>(stats.n_repartitions));
+    summary.set("largest_load_imbalance", stats.largest_imbalance);
   }
 
   template <int dim>

@@ -12,9 +12,9 @@
  * internal energy from the EOS) and velocity (or 'Velocity function' in 2D); masses are per
  * unit length / area (plane) or per radian (r-z: rho r spacing^2).
  *
- * On MPI (more than one rank; pure SPH) every rank makes the scene's particles and keeps its
- * share (sph/distribution.h); the records' figures are then global (sums, extrema, the
- * gathered particles in id order).
+ * On MPI (more than one rank; pure SPH and the hybrid's SPH zone) every rank makes the
+ * scene's particles and keeps its share (sph/distribution.h); the records' figures are then
+ * global (sums, extrema, the gathered particles in id order).
  */
 #include <analysis/record.h>
 #include <base/checksum.h>
@@ -112,6 +112,10 @@ namespace sphfem::sph
     {
       return mpi ? mpi->min(x) : x;
     }
+    /// On MPI, what the distribution costs: the halo (the last evaluation's; all ranks and the
+    /// largest rank), its bytes per evaluation, the particles per rank, the migrations and new
+    /// partitions (collective; nothing on one rank).
+    void add_distribution_figures(base::Summary &summary) const;
     /// The x profile the case analyses read.
     analysis::Profile profile() const;
 

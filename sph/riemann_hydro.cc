@@ -270,33 +270,7 @@ namespace sphfem::sph
 
     // The interface particles' share: the forces of their pairs with real particles.
     if (interface)
-      {
-        std::fill(interface->force.begin(), interface->force.end(), Vector<dim>());
-        std::fill(interface->work.begin(), interface->work.end(), 0.0);
-        interface->force.resize(interface->size());
-        interface->work.resize(interface->size());
-        for (unsigned int k = 0; k < interface->size(); ++k)
-          {
-            interface->force[k] = rates.force[interface_begin + k];
-            interface->work[k]  = rates.work[interface_begin + k];
-          }
-        if (interface->own_stress)
-          {
-            interface->density_rate.assign(rates.density_rate.begin() + interface_begin,
-                                           rates.density_rate.begin() + interface_begin + interface->size());
-            if (any_strength)
-              interface->velocity_gradient.assign(rates.velocity_gradient.begin() + interface_begin,
-                                                  rates.velocity_gradient.begin() + interface_begin +
-                                                    interface->size());
-            else
-              interface->velocity_gradient.clear();
-          }
-        std::size_t n = 0;
-        for (std::size_t k = 0; k < pairs.size(); ++k)
-          n += (pairs[k].i < physical_end) != (pairs[k].j < physical_end) &&
-               std::max(pairs[k].i, pairs[k].j) >= interface_begin && geometry[k].g > 0.0;
-        interface->n_pairs = n;
-      }
+      gather_interface_rates();
 
     base::parallel_for(particles.n_real, [&](const unsigned int i) {
       rates.energy_rate[i] =
@@ -526,7 +500,12 @@ namespace sphfem::sph
   template <int dim>
   bool RiemannHydro<dim>::invert_moment(const unsigned int i, Matrix<dim> &inverse) const
   {
-    const Matrix<dim> &m     = moment[i];
+    return invert_moment(moment[i], inverse);
+  }
+
+  template <int dim>
+  bool RiemannHydro<dim>::invert_moment(const Matrix<dim> &m, Matrix<dim> &inverse)
+  {
     const double       trace = dealii::trace(m);
     if (!(trace > 0.0))
       return false;
@@ -988,6 +967,93 @@ namespace sphfem::sph
         rates.wall_force[d] = total[d].value();
         rates.axis_force[d] = total[dim + d].value();
       }
+  }
+
+  template <int dim>
+  void RiemannHydro<dim>::gather_interface_rates()
+  {
+    // On every rank the whole layer sits after the images; its pairs with this rank's halo
+    // are its owner's, and every rank sees the pairs of two interface particles: counted here
+    // are the pairs with owned particles and, on the first rank, those of two interface
+    // particles. Exact sums, added over the ranks digit by digit.
+    const unsigned int n_interface = interface->size();
+    const bool         own_stress  = interface->own_stress;
+    const bool         gradient    = own_stress && any_strength;
+    const bool         first       = !distribution || distribution->this_rank() == 0;
+    // force (dim), power, [continuity rate, [L (dim x dim), M (dim x dim)]], pair count
+    const unsigned int width = dim + 1 + (own_stress ? 1 : 0) + (gradient ? 2 * dim * dim : 0) + 1;
+    std::vector<base::ExactSum> sums(std::size_t(n_interface) * width);
+    base::parallel_for(n_interface, [&](const unsigned int k) {
+        const unsigned int s   = interface_begin + k;
+        base::ExactSum *   out = &sums[std::size_t(k) * width];
+        for (unsigned int a = incidence_start[s]; a < incidence_start[s] + n_active[s]; ++a)
+          {
+            const unsigned int p = active_incidence[a].k(), other = active_incidence[a].other;
+            const bool         with_interface = other >= interface_begin;
+            if (!(other < owned_end || (own_stress && first && with_interface)))
+              continue; // halo (its owner counts it), images (no force), the layer elsewhere
+            const PairFlux &pf     = pair_flux[p];
+            const bool      i_side = active_incidence[a].i_side();
+            const double    sign   = i_side ? 1.0 : -1.0;
+            for (unsigned int d = 0; d < dim; ++d)
+              out[d] += sign * pf.force[d];
+            out[dim] += sign * pf.power;
+            if (!with_interface)
+              out[width - 1] += 1.0;
+            if (!own_stress)
+              continue;
+            out[dim + 1] += i_side ? pf.density_rate_i : pf.density_rate_j;
+            if (!gradient)
+              continue;
+            // As gather_rates() and compute_gradients() sum them for a real particle.
+            const Vector<dim> &e = geometry[p].e;
+            const double       g = geometry[p].g;
+            const double       w = sign * 2.0 * node[other].vol * g;
+            const Matrix<dim>  l = w * outer_product(pair_velocity[p] - node[s].v, e);
+            const Matrix<dim>  m = node[other].vol * (outer_product(e, e) * (geometry[p].d * g));
+            for (unsigned int r = 0; r < dim; ++r)
+              for (unsigned int c = 0; c < dim; ++c)
+                {
+                  out[dim + 2 + r * dim + c] += l[r][c];
+                  out[dim + 2 + dim * dim + r * dim + c] += m[r][c];
+                }
+          }
+      }, 64);
+    if (distribution)
+      distribution->sum(sums);
+
+    interface->force.assign(n_interface, Vector<dim>());
+    interface->work.assign(n_interface, 0.0);
+    if (own_stress)
+      interface->density_rate.assign(n_interface, 0.0);
+    if (gradient)
+      interface->velocity_gradient.assign(n_interface, Matrix<dim>());
+    else
+      interface->velocity_gradient.clear();
+    double n_pairs = 0.0;
+    for (unsigned int k = 0; k < n_interface; ++k)
+      {
+        const base::ExactSum *in = &sums[std::size_t(k) * width];
+        for (unsigned int d = 0; d < dim; ++d)
+          interface->force[k][d] = in[d].value();
+        interface->work[k] = in[dim].value();
+        n_pairs += in[width - 1].value();
+        if (!own_stress)
+          continue;
+        interface->density_rate[k] = in[dim + 1].value();
+        if (!gradient)
+          continue;
+        Matrix<dim> l, m, inverse;
+        for (unsigned int r = 0; r < dim; ++r)
+          for (unsigned int c = 0; c < dim; ++c)
+            {
+              l[r][c] = in[dim + 2 + r * dim + c].value();
+              m[r][c] = in[dim + 2 + dim * dim + r * dim + c].value();
+            }
+        // The kernel correction L M^-1, as a real particle's.
+        interface->velocity_gradient[k] = invert_moment(m, inverse) ? Matrix<dim>(l * inverse) : l;
+      }
+    interface->n_pairs = static_cast<std::size_t>(n_pairs);
   }
 
   template <int dim>

@@ -294,6 +294,7 @@ namespace sphfem::sph
     void compute_moments(const ParticleData<dim> &particles);
     /// M_i^-1, or (dim / tr M) I where M is near singular; false where particle i is alone.
     bool invert_moment(unsigned int i, Matrix<dim> &inverse) const;
+    static bool invert_moment(const Matrix<dim> &m, Matrix<dim> &inverse);
     /// Orients every pair of a search by the particles' keys (key_i < key_j) and sorts the
     /// list by i, then makes the per-particle lists of pairs (incidence_start, incidence) for
     /// n particles, each in the order of the other particles' keys.
@@ -306,6 +307,11 @@ namespace sphfem::sph
     void compute_pair_fluxes(const ParticleData<dim> &particles);
     /// Every particle's rates from its pairs' fluxes.
     void gather_rates(const ParticleData<dim> &particles, Rates<dim> &rates) const;
+    /// The interface particles' force, power, and with their own stress continuity rate and
+    /// kernel-corrected velocity gradient: exact sums over their pairs with the owned real
+    /// particles of every rank (and, counted on the first rank, with each other), the same
+    /// bits on any number of ranks; into `interface`.
+    void gather_interface_rates();
 
     SchemeParameters                        parameters;
     std::vector<materials::EquationOfState> materials;

@@ -228,20 +228,7 @@ namespace sphfem::sph
     summary.set("n_ranks", n_ranks);
     summary.set("particle_steps_per_s", steps / timings.wall);
     summary.set("particle_steps_per_s_per_core", steps / timings.wall / (base::n_threads() * n_ranks));
-    if (const auto *mpi = system.distribution())
-      {
-        // What the distribution costs: the halo (the last evaluation's; largest rank and
-        // all ranks), its bytes per evaluation, the migrations and new partitions.
-        const auto &stats = mpi->statistics();
-        summary.set("n_halo_particles", system.global_sum(double(mpi->n_halo())));
-        summary.set("max_halo_particles_per_rank", system.global_max(double(mpi->n_halo())));
-        summary.set("halo_bytes_per_evaluation", system.global_sum(stats.halo_bytes));
-        summary.set("max_particles_per_rank", system.global_max(double(p.n_real)));
-        summary.set("min_particles_per_rank", system.global_min(double(p.n_real)));
-        summary.set("n_migrated_particles", static_cast<double>(stats.n_migrated));
-        summary.set("n_repartitions", static_cast<double>(stats.n_repartitions));
-        summary.set("largest_load_imbalance", stats.largest_imbalance);
-      }
+    system.add_distribution_figures(summary);
     summary.set("mass_error", std::abs(final.mass - initial.mass) / initial.mass);
     // In r-z only the axial momentum is conserved; the axis images' axial impulse counts as
     // error (it is the flux the discretisation lets through r = 0).

@@ -68,6 +68,9 @@ sphfem_test(fem_cases_test cases/fem_cases_test.cc MPI LIBRARIES sphfem_app LABE
 # distribution's own checks in one process per rank, on 1, 2 and 3 ranks.
 sphfem_test(distribution_test sph/distribution_test.cc LABELS mpi)
 add_dependencies(distribution_test sphfem)
+# The hybrid on MPI: whole runs under mpirun (as distribution_test).
+sphfem_test(hybrid_mpi_test coupling/hybrid_mpi_test.cc LABELS mpi)
+add_dependencies(hybrid_mpi_test sphfem)
 sphfem_test(partition_test sph/partition_test.cc MPI LIBRARIES sphfem_sph LABELS mpi)
 foreach(n 2 3)
   add_test(NAME ParticleDistribution.On${n}Ranks

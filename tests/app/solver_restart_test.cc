@@ -128,12 +128,12 @@ TEST(FemRestart, AnotherScenesCheckpointIsRefused)
   // A hybrid scene does not take a FEM checkpoint, nor any scene a file that is no checkpoint.
   r = run(hybrid_scene + " --output " + dir.string() + " --restart " + (ref / "checkpoint_00000.h5").string());
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("not a 'sphfem hybrid checkpoint 2' file (it is a 'sphfem FEM checkpoint 1')"),
+  EXPECT_NE(r.output.find("not a 'sphfem hybrid checkpoint 3' file (it is a 'sphfem FEM checkpoint 2')"),
             std::string::npos)
     << r.output;
   r = run(fem_scene + " --output " + dir.string() + " --restart " + (ref / "gauges.csv").string());
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("gauges.csv: not a 'sphfem FEM checkpoint 1' file (or unreadable)"),
+  EXPECT_NE(r.output.find("gauges.csv: not a 'sphfem FEM checkpoint 2' file (or unreadable)"),
             std::string::npos)
     << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;

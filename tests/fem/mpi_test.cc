@@ -113,11 +113,12 @@ TEST(Mpi, PaperPenetrationFemIsIndependentOfTheRankCount)
 
 namespace
 {
-  /// The scene on 2 ranks with checkpoints every `interval`; the run continued from the second
-  /// checkpoint on 2 ranks ends with the same state checksum; on 1 rank it is refused with
-  /// `refusal` (the DoF numbering depends on the partition).
-  void expect_restart_on_two_ranks(const std::string &scene, const std::string &tag,
-                                   const std::string &settings, const std::string &refusal)
+  /// The scene on 2 ranks with checkpoints; the run continued from the second checkpoint on
+  /// n = 2, 1 and 3 ranks ends with the state checksum of the uninterrupted run on n ranks (the
+  /// checkpoint's nodes are in vertex order; the runs on different rank counts differ in the
+  /// last bits, from their set-up on).
+  void expect_restart_on_any_rank_count(const std::string &scene, const std::string &tag,
+                                        const std::string &settings)
   {
     const std::string base = "/tmp/sphfem_mpi_test_restart_" + tag;
     setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
@@ -138,70 +139,58 @@ namespace
                std::string("none");
     };
     std::filesystem::remove_all(base + "_whole");
-    std::filesystem::remove_all(base + "_continued");
     int status = std::system(command(2, base + "_whole", "").c_str());
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-    std::filesystem::copy(base + "_whole", base + "_continued");
-    std::filesystem::remove(base + "_continued/summary.json");
-    status = std::system(
-      command(2, base + "_continued", "--restart " + base + "_continued/checkpoint_00001.h5").c_str());
-    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
     EXPECT_NE(checksum(base + "_whole"), "none");
-    EXPECT_EQ(checksum(base + "_continued"), checksum(base + "_whole"));
-
-    status = std::system(command(1, base + "_one", "--restart " + base + "_whole/checkpoint_00001.h5").c_str());
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 2);
-    std::ifstream     log(base + "_one.log");
-    std::stringstream text;
-    text << log.rdbuf();
-    EXPECT_NE(text.str().find(refusal), std::string::npos) << text.str();
+    for (const unsigned int n : {2u, 1u, 3u})
+      {
+        const std::string whole = n == 2 ? base + "_whole" : base + "_whole_on_" + std::to_string(n);
+        if (n != 2)
+          {
+            std::filesystem::remove_all(whole);
+            status = std::system(command(n, whole, "").c_str());
+            ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << n << " ranks";
+          }
+        const std::string dir = base + "_continued_on_" + std::to_string(n);
+        std::filesystem::remove_all(dir);
+        status = std::system(command(n, dir, "--restart " + base + "_whole/checkpoint_00001.h5").c_str());
+        ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << n << " ranks";
+        EXPECT_EQ(checksum(dir), checksum(whole)) << "continued on " << n << " ranks";
+      }
   }
 } // namespace
 
-TEST(Mpi, RestartOnTwoRanksEndsBitForBitIdentical)
+// The linear engine's checkpoint holds the DoFs in a canonical order (by support point): the
+// plane wave with a checkpoint every 4 us, written on 2 ranks and continued from t = 8 us on 2
+// ranks (the same state checksum), on 1 and on 3: the figures of the uninterrupted run to 1e-12.
+TEST(Mpi, RestartOnAnotherRankCountContinuesTheRun)
 {
-  // The plane wave with a checkpoint every 4 us, continued from t = 8 us.
-  expect_restart_on_two_ranks("plane_wave/fem.prm", "plane_wave", "--set 'Output/Checkpoint interval=4e-6'",
-                              "the state was written by 2 MPI rank(s), this run has 1");
-}
-
-TEST(Mpi, SolidRestartOnTwoRanksEndsBitForBitIdentical)
-{
-  // The coarse copper Taylor bar (large-deformation solid) with a checkpoint every 10 us,
-  // continued from t = 20 us, to 40 us.
-  expect_restart_on_two_ranks("taylor_copper/fem.prm", "taylor",
-                              "--set 'Output/Checkpoint interval=10e-6' --set 'Time/End time=40e-6' "
-                              "--set 'Bodies/bar/Spacing=0.0004' --set 'Output/Write snapshots=false'",
-                              "the solid's state was written on 2 rank(s), not 1");
-}
-
-// The hybrid runs on one rank so far (pure SPH is distributed: tests/sph/distribution_test.cc):
-// under mpirun -np 2 it stops with one line naming the scene's Mode entry, exit status 2,
-// before anything is written.
-TEST(Mpi, HybridOnTwoRanksIsRefusedBeforeAnythingIsWritten)
-{
-  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
-  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-  for (const std::string mode : {"hybrid"})
+  const std::string checkpoint = "--set 'Output/Checkpoint interval=4e-6'";
+  const std::string whole      = run_on(2, "plane_wave/fem.prm", "restart_whole", checkpoint);
+  ASSERT_FALSE(whole.empty());
+  const std::string from = "--restart /tmp/sphfem_mpi_test_restart_whole_2/checkpoint_00001.h5 ";
+  std::smatch       m;
+  ASSERT_TRUE(std::regex_search(whole, m, std::regex("\"state_checksum\": \"([0-9a-f]+)\"")));
+  const std::string same = run_on(2, "plane_wave/fem.prm", "restart_continued", from + checkpoint);
+  EXPECT_NE(same.find("\"state_checksum\": \"" + std::string(m[1]) + "\""), std::string::npos) << same;
+  for (const unsigned int n : {1u, 3u})
     {
-      const std::string dir = "/tmp/sphfem_mpi_test_refused_" + mode;
-      std::filesystem::remove_all(dir);
-      const std::string command = std::string(MPIEXEC) + " --oversubscribe -np 2 " + SPHFEM_BINARY +
-                                  " " + SPHFEM_SOURCE_DIR + "/cases/paper_penetration/" + mode +
-                                  ".prm --quiet --output " + dir + " 2> " + dir + ".log";
-      const int status = std::system(command.c_str());
-      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << command;
-      std::ifstream     in(dir + ".log");
-      std::stringstream text;
-      text << in.rdbuf();
-      // The first line is ours; mpirun adds its own report of the exit status after it.
-      const std::string first = text.str().substr(0, text.str().find('\n') + 1);
-      EXPECT_TRUE(std::regex_match(first, std::regex("^\\S+/" + mode + "\\.prm:[0-9]+: Mode: Mode = " + mode +
-                                                     " runs on one MPI rank .*, not on 2: .*\n$")))
-        << text.str();
-      EXPECT_EQ(text.str().find("runs on one MPI rank", text.str().find('\n')), std::string::npos)
-        << "one line, from the first rank: " << text.str();
-      EXPECT_FALSE(std::filesystem::exists(dir)) << "nothing may be written";
+      const std::string other = run_on(n, "plane_wave/fem.prm", "restart_continued", from + checkpoint);
+      ASSERT_FALSE(other.empty()) << n;
+      EXPECT_NEAR(number(other, "n_ranks"), n, 0.0);
+      for (const std::string key : {"wave_speed", "peak_velocity_gauge_1", "peak_velocity_gauge_2",
+                                    "kinetic_energy", "strain_energy", "external_work"})
+        EXPECT_NEAR(number(other, key), number(whole, key), 1e-12 * std::abs(number(whole, key)))
+          << key << " continued on " << n << " ranks";
     }
 }
+
+TEST(Mpi, SolidRestartContinuesOnAnyRankCount)
+{
+  // The coarse copper Taylor bar (large-deformation solid) with a checkpoint every 10 us,
+  // written on 2 ranks and continued from t = 20 us, to 40 us, on 2, 1 and 3 ranks.
+  expect_restart_on_any_rank_count("taylor_copper/fem.prm", "taylor",
+                                    "--set 'Output/Checkpoint interval=10e-6' --set 'Time/End time=40e-6' "
+                                    "--set 'Bodies/bar/Spacing=0.0004' --set 'Output/Write snapshots=false'");
+}
+

@@ -1,0 +1,120 @@
+// The hybrid on MPI (coupling/hybrid_solver.h): whole runs under mpirun on 1, 2 and 3 ranks,
+// the particles of the SPH zone distributed (sph/distribution.h) and the FE region partitioned
+// by p4est, independently; the interface layer on every rank. Every summary figure agrees to
+// 1e-12 relative; the figures that are themselves round-off measures of the conservation
+// (energy_error, final_energy_error, momentum_error, interface_energy: fractions of the energy
+// or momentum scale) to 1e-12 of that scale: the FE's sums at the partition's edges (p4est)
+// change their order with the rank count, the particles' sums do not. On the plane wave
+// (elastic FE region, force returned at the zone's face), the paper's case with Johnson-Cook
+// strength and fracture in the zone (r-z, contact, failed particles) and the oscillating plate
+// (the layer's own stress: the pairs of two interface particles, the kernel-corrected velocity
+// gradient of the layer). Checkpoints continue on another rank count (2 to 1, 2, 3; 1 to 2).
+#include "../mpi_run.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+namespace
+{
+  using namespace sphfem::testing_support;
+
+  /// Every figure of b as in a (see above), but the timings and the distribution's own counts.
+  void expect_same_figures(const Summary &a, const Summary &b, const std::string &what)
+  {
+    static const std::set<std::string> differ{
+      "wall_time_s", "step_loop_wall_time_s", "particle_steps_per_s", "particle_steps_per_s_per_core",
+      "n_ranks", "n_threads", "n_halo_particles", "max_halo_particles_per_rank",
+      "halo_bytes_per_evaluation", "max_particles_per_rank", "min_particles_per_rank",
+      "n_migrated_particles", "n_repartitions", "largest_load_imbalance"};
+    static const std::set<std::string> fractions{"energy_error", "final_energy_error", "momentum_error",
+                                                 "interface_energy"};
+    ASSERT_GT(a.numbers.size(), 15u) << what;
+    for (const auto &[key, value] : a.numbers)
+      {
+        if (differ.count(key))
+          continue;
+        ASSERT_TRUE(b.numbers.count(key)) << key << " missing: " << what;
+        const double tolerance = fractions.count(key) ? 1e-12 : 1e-12 * std::abs(value);
+        EXPECT_NEAR(b.numbers.at(key), value, tolerance) << key << ": " << what;
+      }
+    EXPECT_EQ(b.strings.at("last_dt_reason"), a.strings.at("last_dt_reason")) << what;
+  }
+
+  /// The scene on 1, 2 and 3 ranks: the same figures; returns the one-rank summary.
+  Summary expect_rank_independent(const std::string &scene, const std::string &tag, const std::string &extra)
+  {
+    const std::string base = "/tmp/sphfem_hybrid_mpi_test_" + tag + "_";
+    EXPECT_EQ(run_on(1, scene, base + "1", extra), 0) << read(base + "1.log");
+    const Summary one = summary_of(base + "1");
+    EXPECT_NEAR(one.numbers.at("n_ranks"), 1.0, 0.0);
+    for (const unsigned int n : {2u, 3u})
+      {
+        const std::string dir = base + std::to_string(n);
+        EXPECT_EQ(run_on(n, scene, dir, extra), 0) << read(dir + ".log");
+        const Summary many = summary_of(dir);
+        EXPECT_NEAR(many.numbers.at("n_ranks"), n, 0.0);
+        // Every rank holds particles of the zone, and a halo of its neighbours' particles.
+        EXPECT_GT(many.numbers.at("min_particles_per_rank"), 0.0);
+        EXPECT_GT(many.numbers.at("n_halo_particles"), 0.0);
+        expect_same_figures(one, many, scene + " on " + std::to_string(n) + " ranks");
+      }
+    return one;
+  }
+} // namespace
+
+TEST(HybridMpi, PlaneWaveIsIndependentOfTheRankCount)
+{
+  // The shipped scene: the pulse through the SPH zone and its reflection from the interfaces.
+  const Summary s = expect_rank_independent("plane_wave/hybrid.prm", "plane_wave", "");
+  EXPECT_LT(std::abs(s.numbers.at("reflection")), 0.01); // the coupling's own reflection
+  EXPECT_GT(s.numbers.at("n_interface_pairs"), 0.0);
+}
+
+TEST(HybridMpi, PaperCaseWithFractureIsIndependentOfTheRankCount)
+{
+  // The first 0.5 us of the impact, Johnson-Cook strength and fracture in the zone.
+  const Summary s = expect_rank_independent(
+    "paper_penetration/hybrid.prm", "paper",
+    "--set 'Time/End time=0.5e-6' --set 'Materials/steel/Strength=johnson-cook' "
+    "--set 'Materials/steel/Failure=johnson-cook'");
+  EXPECT_NEAR(s.numbers.at("n_particles"), 1400, 0.5);
+  EXPECT_LT(s.numbers.at("energy_error"), 0.01);
+}
+
+TEST(HybridMpi, OwnInterfaceStressIsIndependentOfTheRankCount)
+{
+  // The hybrid plate's first 0.02 s (the layer's particles keep a stress of their own).
+  const Summary s = expect_rank_independent("oscillating_plate/hybrid.prm", "plate", "--set 'Time/End time=0.02'");
+  EXPECT_GT(s.numbers.at("interface_energy"), 0.0);
+}
+
+TEST(HybridMpi, CheckpointsContinueOnAnotherRankCount)
+{
+  // The particles' checkpoint is in id order, the FE's in a canonical DoF order: a run written
+  // on 2 ranks continues on 2 (the same state), on 1 and on 3, and one of 1 rank on 2.
+  const std::string scene = "plane_wave/hybrid.prm";
+  const std::string extra = "--set 'Time/End time=6e-6' --set 'Output/Checkpoint interval=2.5e-6'";
+  const std::string base  = "/tmp/sphfem_hybrid_mpi_test_checkpoint_";
+  ASSERT_EQ(run_on(2, scene, base + "whole_2", extra), 0) << read(base + "whole_2.log");
+  ASSERT_EQ(run_on(1, scene, base + "whole_1", extra), 0) << read(base + "whole_1.log");
+  const Summary whole = summary_of(base + "whole_2");
+  expect_same_figures(whole, summary_of(base + "whole_1"), "uninterrupted on 1 rank");
+  for (const unsigned int n : {2u, 1u, 3u})
+    {
+      const std::string dir = base + "2_to_" + std::to_string(n);
+      ASSERT_EQ(run_on(n, scene, dir, extra + " --restart " + base + "whole_2/checkpoint_00000.h5"), 0)
+        << read(dir + ".log");
+      const Summary continued = summary_of(dir);
+      expect_same_figures(whole, continued, "checkpoint of 2 ranks continued on " + std::to_string(n));
+      if (n == 2)
+        {
+          EXPECT_EQ(continued.strings.at("state_checksum"), whole.strings.at("state_checksum"));
+        }
+    }
+  const std::string dir = base + "1_to_2";
+  ASSERT_EQ(run_on(2, scene, dir, extra + " --restart " + base + "whole_1/checkpoint_00001.h5"), 0)
+    << read(dir + ".log");
+  expect_same_figures(whole, summary_of(dir), "checkpoint of 1 rank continued on 2");
+}
