@@ -9,6 +9,7 @@
 // strength and fracture in the zone (r-z, contact, failed particles) and the oscillating plate
 // (the layer's own stress: the pairs of two interface particles, the kernel-corrected velocity
 // gradient of the layer). Checkpoints continue on another rank count (2 to 1, 2, 3; 1 to 2).
+// More ranks than the zone has particles are refused in one line before anything is written.
 #include "../mpi_run.h"
 
 #include <gtest/gtest.h>
@@ -117,4 +118,23 @@ TEST(HybridMpi, CheckpointsContinueOnAnotherRankCount)
   ASSERT_EQ(run_on(2, scene, dir, extra + " --restart " + base + "whole_1/checkpoint_00001.h5"), 0)
     << read(dir + ".log");
   expect_same_figures(whole, summary_of(dir), "checkpoint of 1 rank continued on 2");
+}
+
+TEST(HybridMpi, MoreRanksThanZoneParticlesAreRefusedBeforeAnythingIsWritten)
+{
+  // A zone one column wide across the strip (8 particles at 0.2 mm) on 9 ranks: the body has
+  // lattice points enough, the zone not.
+  const std::string dir = "/tmp/sphfem_hybrid_mpi_test_refused";
+  EXPECT_EQ(run_on(9, "plane_wave/hybrid.prm", dir,
+                   "--set 'Bodies/strip/Spacing=0.0002' --set 'Hybrid/SPH zone lower corner=0.016, -1' "
+                   "--set 'Hybrid/SPH zone upper corner=0.0162, 1'"),
+            2);
+  const std::string log   = read(dir + ".log");
+  const std::string first = log.substr(0, log.find('\n') + 1);
+  EXPECT_TRUE(std::regex_match(first, std::regex("^\\S+/hybrid\\.prm: Mode: Mode = hybrid on 9 MPI ranks: the "
+                                                 "particles cannot be partitioned: 8 particles for 9 ranks "
+                                                 "\\(every rank needs particles: use fewer ranks\\)\n$")))
+    << log;
+  EXPECT_EQ(log.find("Mode = hybrid", first.size()), std::string::npos) << "one line: " << log;
+  EXPECT_FALSE(std::filesystem::exists(dir)) << "nothing may be written";
 }
