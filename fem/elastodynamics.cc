@@ -447,8 +447,7 @@ namespace sphfem::fem
     tractions[body] = traction;
   }
 
-  void ExplicitElastodynamics::set_initial_velocity(
-    const std::function<Vector2(const Point<2> &, unsigned int)> &v)
+  std::vector<unsigned int> ExplicitElastodynamics::dof_bodies() const
   {
     // The body of a DoF: the material id of a cell holding it.
     std::vector<unsigned int>            body(n_local, 0);
@@ -460,6 +459,13 @@ namespace sphfem::fem
           for (const auto g : dofs)
             body[partitioner->global_to_local(g)] = cell->material_id();
         }
+    return body;
+  }
+
+  void ExplicitElastodynamics::set_initial_velocity(
+    const std::function<Vector2(const Point<2> &, unsigned int)> &v)
+  {
+    const std::vector<unsigned int> body = dof_bodies();
     for (unsigned int l = 0; l < n_owned; ++l)
       velocity.local_element(l) = v(support_point[l], body[l])[component[l]];
     for (const unsigned int l : constrained)
@@ -1117,15 +1123,7 @@ namespace sphfem::fem
   void ExplicitElastodynamics::setup_state_order()
   {
     // A DoF's key: its support point, component and body (fem/dof_order.h).
-    std::vector<unsigned int>            body(n_local, 0);
-    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
-    for (const auto &cell : dof_handler.active_cell_iterators())
-      if (!cell->is_artificial())
-        {
-          cell->get_dof_indices(dofs);
-          for (const auto g : dofs)
-            body[partitioner->global_to_local(g)] = cell->material_id();
-        }
+    const std::vector<unsigned int> body = dof_bodies();
     std::vector<DofKey> keys(n_owned);
     for (unsigned int l = 0; l < n_owned; ++l)
       keys[l] = {{support_point[l][0], support_point[l][1], double(component[l]), double(body[l])}};

@@ -315,6 +315,8 @@ namespace sphfem::fem
     std::vector<double> previous_velocity, stiffness_times_u, external_force, point_force;
     /// The owned DoFs' places in a state (see State), and whether that order is canonical.
     void                      setup_state_order();
+    /// Every local DoF's body (the material id of a cell holding it).
+    std::vector<unsigned int> dof_bodies() const;
     std::vector<unsigned int> state_index;
     bool                      canonical_order = false;
     // The coupled DoFs (point interpolations): global index, local index of an owned one (else

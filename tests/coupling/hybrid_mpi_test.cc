@@ -21,47 +21,18 @@ namespace
 {
   using namespace sphfem::testing_support;
 
-  /// Every figure of b as in a (see above), but the timings and the distribution's own counts.
-  void expect_same_figures(const Summary &a, const Summary &b, const std::string &what)
+  /// Every figure of b as in a (see above); the FE's state is not compared bit for bit.
+  void expect_same_hybrid_figures(const Summary &a, const Summary &b, const std::string &what)
   {
-    static const std::set<std::string> differ{
-      "wall_time_s", "step_loop_wall_time_s", "particle_steps_per_s", "particle_steps_per_s_per_core",
-      "n_ranks", "n_threads", "n_halo_particles", "max_halo_particles_per_rank",
-      "halo_bytes_per_evaluation", "max_particles_per_rank", "min_particles_per_rank",
-      "n_migrated_particles", "n_repartitions", "largest_load_imbalance"};
-    static const std::set<std::string> fractions{"energy_error", "final_energy_error", "momentum_error",
-                                                 "interface_energy"};
-    ASSERT_GT(a.numbers.size(), 15u) << what;
-    for (const auto &[key, value] : a.numbers)
-      {
-        if (differ.count(key))
-          continue;
-        ASSERT_TRUE(b.numbers.count(key)) << key << " missing: " << what;
-        const double tolerance = fractions.count(key) ? 1e-12 : 1e-12 * std::abs(value);
-        EXPECT_NEAR(b.numbers.at(key), value, tolerance) << key << ": " << what;
-      }
-    EXPECT_EQ(b.strings.at("last_dt_reason"), a.strings.at("last_dt_reason")) << what;
+    sphfem::testing_support::expect_same_figures(
+      a, b, what, {"energy_error", "final_energy_error", "momentum_error", "interface_energy"}, false);
   }
 
   /// The scene on 1, 2 and 3 ranks: the same figures; returns the one-rank summary.
   Summary expect_rank_independent(const std::string &scene, const std::string &tag, const std::string &extra)
   {
-    const std::string base = "/tmp/sphfem_hybrid_mpi_test_" + tag + "_";
-    EXPECT_EQ(run_on(1, scene, base + "1", extra), 0) << read(base + "1.log");
-    const Summary one = summary_of(base + "1");
-    EXPECT_NEAR(one.numbers.at("n_ranks"), 1.0, 0.0);
-    for (const unsigned int n : {2u, 3u})
-      {
-        const std::string dir = base + std::to_string(n);
-        EXPECT_EQ(run_on(n, scene, dir, extra), 0) << read(dir + ".log");
-        const Summary many = summary_of(dir);
-        EXPECT_NEAR(many.numbers.at("n_ranks"), n, 0.0);
-        // Every rank holds particles of the zone, and a halo of its neighbours' particles.
-        EXPECT_GT(many.numbers.at("min_particles_per_rank"), 0.0);
-        EXPECT_GT(many.numbers.at("n_halo_particles"), 0.0);
-        expect_same_figures(one, many, scene + " on " + std::to_string(n) + " ranks");
-      }
-    return one;
+    return sphfem::testing_support::expect_rank_independent(scene, "/tmp/sphfem_hybrid_mpi_test_" + tag + "_",
+                                                            extra, expect_same_hybrid_figures);
   }
 } // namespace
 
@@ -101,14 +72,14 @@ TEST(HybridMpi, CheckpointsContinueOnAnotherRankCount)
   ASSERT_EQ(run_on(2, scene, base + "whole_2", extra), 0) << read(base + "whole_2.log");
   ASSERT_EQ(run_on(1, scene, base + "whole_1", extra), 0) << read(base + "whole_1.log");
   const Summary whole = summary_of(base + "whole_2");
-  expect_same_figures(whole, summary_of(base + "whole_1"), "uninterrupted on 1 rank");
+  expect_same_hybrid_figures(whole, summary_of(base + "whole_1"), "uninterrupted on 1 rank");
   for (const unsigned int n : {2u, 1u, 3u})
     {
       const std::string dir = base + "2_to_" + std::to_string(n);
       ASSERT_EQ(run_on(n, scene, dir, extra + " --restart " + base + "whole_2/checkpoint_00000.h5"), 0)
         << read(dir + ".log");
       const Summary continued = summary_of(dir);
-      expect_same_figures(whole, continued, "checkpoint of 2 ranks continued on " + std::to_string(n));
+      expect_same_hybrid_figures(whole, continued, "checkpoint of 2 ranks continued on " + std::to_string(n));
       if (n == 2)
         {
           EXPECT_EQ(continued.strings.at("state_checksum"), whole.strings.at("state_checksum"));
@@ -117,7 +88,7 @@ TEST(HybridMpi, CheckpointsContinueOnAnotherRankCount)
   const std::string dir = base + "1_to_2";
   ASSERT_EQ(run_on(2, scene, dir, extra + " --restart " + base + "whole_1/checkpoint_00001.h5"), 0)
     << read(dir + ".log");
-  expect_same_figures(whole, summary_of(dir), "checkpoint of 1 rank continued on 2");
+  expect_same_hybrid_figures(whole, summary_of(dir), "checkpoint of 1 rank continued on 2");
 }
 
 TEST(HybridMpi, MoreRanksThanZoneParticlesAreRefusedBeforeAnythingIsWritten)

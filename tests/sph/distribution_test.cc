@@ -24,45 +24,13 @@ namespace
 {
   using namespace sphfem::testing_support;
 
-  /// Every figure of b as in a, to 1e-12 relative (but the timings and the distribution's own
-  /// counts), and the same state checksum.
-  void expect_same_figures(const Summary &a, const Summary &b, const std::string &what)
-  {
-    static const std::set<std::string> differ{
-      "wall_time_s", "step_loop_wall_time_s", "particle_steps_per_s", "particle_steps_per_s_per_core",
-      "n_ranks", "n_neighbour_searches", "n_halo_particles", "max_halo_particles_per_rank",
-      "halo_bytes_per_evaluation", "max_particles_per_rank", "min_particles_per_rank",
-      "n_migrated_particles", "n_repartitions", "largest_load_imbalance"};
-    ASSERT_GT(a.numbers.size(), 15u) << what;
-    for (const auto &[key, value] : a.numbers)
-      {
-        if (differ.count(key))
-          continue;
-        ASSERT_TRUE(b.numbers.count(key)) << key << " missing: " << what;
-        EXPECT_NEAR(b.numbers.at(key), value, 1e-12 * std::abs(value)) << key << ": " << what;
-      }
-    ASSERT_TRUE(a.strings.count("state_checksum"));
-    EXPECT_EQ(b.strings.at("state_checksum"), a.strings.at("state_checksum")) << what;
-    EXPECT_EQ(b.strings.at("last_dt_reason"), a.strings.at("last_dt_reason")) << what;
-  }
-
   /// The scene on 1, 2 and 3 ranks: the same figures; returns the one-rank summary.
   Summary expect_rank_independent(const std::string &scene, const std::string &tag, const std::string &extra)
   {
-    const std::string base = "/tmp/sphfem_distribution_test_" + tag + "_";
-    EXPECT_EQ(run_on(1, scene, base + "1", extra), 0) << read(base + "1.log");
-    const Summary one = summary_of(base + "1");
-    for (const unsigned int n : {2u, 3u})
-      {
-        EXPECT_EQ(run_on(n, scene, base + std::to_string(n), extra), 0) << read(base + std::to_string(n) + ".log");
-        const Summary many = summary_of(base + std::to_string(n));
-        EXPECT_NEAR(many.numbers.at("n_ranks"), n, 0.0);
-        // Every rank holds particles, and a halo of the neighbours' particles.
-        EXPECT_GT(many.numbers.at("min_particles_per_rank"), 0.0);
-        EXPECT_GT(many.numbers.at("n_halo_particles"), 0.0);
-        expect_same_figures(one, many, scene + " on " + std::to_string(n) + " ranks");
-      }
-    return one;
+    // Every figure to 1e-12 relative (in fact equal) and the same state.
+    return sphfem::testing_support::expect_rank_independent(
+      scene, "/tmp/sphfem_distribution_test_" + tag + "_", extra,
+      [](const Summary &a, const Summary &b, const std::string &what) { expect_same_figures(a, b, what); });
   }
 } // namespace
 
