@@ -49,6 +49,20 @@ namespace
     return std::hypot(dx, a[1] - b[1]);
   }
 
+  /// 2,000 random particles (`all`) distributed over the ranks (this rank's share: `mine`).
+  struct Distributed
+  {
+    static constexpr unsigned int n = 2000;
+    Particles                     all  = random_particles(n);
+    Particles                     mine = all;
+    std::vector<double>           none;
+    sph::ParticleDistribution<2>  distribution{MPI_COMM_WORLD, box(), 0.1};
+    Distributed()
+    {
+      distribution.distribute(mine, none, 0);
+    }
+  };
+
   unsigned int n_ranks()
   {
     int n;
@@ -59,49 +73,39 @@ namespace
 
 TEST(ParticleDistribution, EveryRankGetsItsShareAndEveryParticleOneOwner)
 {
-  const unsigned int             n   = 2000;
-  const Particles                all = random_particles(n);
-  Particles                      mine = all;
-  std::vector<double>            none;
-  sph::ParticleDistribution<2>   distribution(MPI_COMM_WORLD, box(), 0.1);
-  distribution.distribute(mine, none, 0);
+  Distributed d;
   // Two levels of cuts at most (3 ranks): each within one particle of its share.
-  EXPECT_NEAR(mine.n_real, double(n) / n_ranks(), 2.0);
+  EXPECT_NEAR(d.mine.n_real, double(d.n) / n_ranks(), 2.0);
   std::vector<double> extra;
-  const Particles     gathered = distribution.gather(mine, {}, 0, extra);
-  ASSERT_EQ(gathered.n_real, n);
-  for (unsigned int i = 0; i < n; ++i)
+  const Particles     gathered = d.distribution.gather(d.mine, {}, 0, extra);
+  ASSERT_EQ(gathered.n_real, d.n);
+  for (unsigned int i = 0; i < d.n; ++i)
     {
       EXPECT_EQ(gathered.id[i], i);
-      EXPECT_NEAR(gathered.position[i][0], all.position[i][0], 0.0);
-      EXPECT_NEAR(gathered.mass[i], all.mass[i], 0.0);
+      EXPECT_NEAR(gathered.position[i][0], d.all.position[i][0], 0.0);
+      EXPECT_NEAR(gathered.mass[i], d.all.mass[i], 0.0);
     }
 }
 
 TEST(ParticleDistribution, TheHaloHoldsEveryParticleWithinRangeAndFollowsTheOwners)
 {
-  const unsigned int           n   = 2000;
-  Particles                    all = random_particles(n);
-  Particles                    mine = all;
-  std::vector<double>          none;
-  sph::ParticleDistribution<2> distribution(MPI_COMM_WORLD, box(), 0.1);
-  distribution.distribute(mine, none, 0);
+  Distributed d;
   const double       range  = 0.08;
-  const unsigned int owned  = mine.n_real;
-  const unsigned int n_halo = distribution.build_halo(mine, range);
-  EXPECT_EQ(mine.size(), owned + n_halo);
-  std::vector<int> present(n, 0); // 1 owned, 2 halo
-  for (unsigned int i = 0; i < mine.size(); ++i)
+  const unsigned int owned  = d.mine.n_real;
+  const unsigned int n_halo = d.distribution.build_halo(d.mine, range);
+  EXPECT_EQ(d.mine.size(), owned + n_halo);
+  std::vector<int> present(d.n, 0); // 1 owned, 2 halo
+  for (unsigned int i = 0; i < d.mine.size(); ++i)
     {
-      EXPECT_EQ(present[mine.id[i]], 0) << "particle " << mine.id[i] << " twice";
-      present[mine.id[i]] = i < owned ? 1 : 2;
+      EXPECT_EQ(present[d.mine.id[i]], 0) << "particle " << d.mine.id[i] << " twice";
+      present[d.mine.id[i]] = i < owned ? 1 : 2;
     }
   unsigned int n_needed = 0;
   for (unsigned int i = 0; i < owned; ++i)
-    for (unsigned int j = 0; j < n; ++j)
-      if (distance(mine.position[i], all.position[j]) < range)
+    for (unsigned int j = 0; j < d.n; ++j)
+      if (distance(d.mine.position[i], d.all.position[j]) < range)
         {
-          EXPECT_NE(present[j], 0) << "particle " << j << " near " << mine.id[i] << " is missing";
+          EXPECT_NE(present[j], 0) << "particle " << j << " near " << d.mine.id[i] << " is missing";
           n_needed += present[j] == 2;
         }
   if (n_ranks() > 1)
@@ -110,17 +114,17 @@ TEST(ParticleDistribution, TheHaloHoldsEveryParticleWithinRangeAndFollowsTheOwne
     }
 
   // The owners move their particles: the halo's copies follow.
-  mine.remove_ghosts();
+  d.mine.remove_ghosts();
   for (unsigned int i = 0; i < owned; ++i)
     {
-      mine.position[i][1] += 1e-3 * mine.id[i];
-      mine.density[i] += mine.id[i];
+      d.mine.position[i][1] += 1e-3 * d.mine.id[i];
+      d.mine.density[i] += d.mine.id[i];
     }
-  distribution.update_halo(mine);
-  for (unsigned int i = owned; i < mine.size(); ++i)
+  d.distribution.update_halo(d.mine);
+  for (unsigned int i = owned; i < d.mine.size(); ++i)
     {
-      EXPECT_NEAR(mine.position[i][1], all.position[mine.id[i]][1] + 1e-3 * mine.id[i], 0.0);
-      EXPECT_NEAR(mine.density[i], 1000.0 + mine.id[i], 0.0);
+      EXPECT_NEAR(d.mine.position[i][1], d.all.position[d.mine.id[i]][1] + 1e-3 * d.mine.id[i], 0.0);
+      EXPECT_NEAR(d.mine.density[i], 1000.0 + d.mine.id[i], 0.0);
     }
 }
 
@@ -158,25 +162,20 @@ TEST(ParticleDistribution, MigrationKeepsEveryParticleOnceWithItsData)
 
 TEST(ParticleDistribution, ExactSumsOverTheRanksEqualTheOneRankSum)
 {
-  const unsigned int           n   = 2000;
-  Particles                    all = random_particles(n);
-  Particles                    mine = all;
-  std::vector<double>          none;
-  sph::ParticleDistribution<2> distribution(MPI_COMM_WORLD, box(), 0.1);
-  distribution.distribute(mine, none, 0);
+  Distributed d;
   // Kinetic energies of very different sizes, with cancellation in the momentum.
   auto term = [](const Particles &p, const unsigned int i) {
     return std::vector<double>{0.5 * p.mass[i] * p.velocity[i].norm_square() * std::pow(10.0, p.id[i] % 17),
                                p.mass[i] * p.velocity[i][0]};
   };
   std::vector<base::ExactSum> whole(2), part(2);
-  for (unsigned int i = 0; i < n; ++i)
+  for (unsigned int i = 0; i < d.n; ++i)
     for (unsigned int k = 0; k < 2; ++k)
-      whole[k] += term(all, i)[k];
-  for (unsigned int i = 0; i < mine.n_real; ++i)
+      whole[k] += term(d.all, i)[k];
+  for (unsigned int i = 0; i < d.mine.n_real; ++i)
     for (unsigned int k = 0; k < 2; ++k)
-      part[k] += term(mine, i)[k];
-  distribution.sum(part);
+      part[k] += term(d.mine, i)[k];
+  d.distribution.sum(part);
   for (unsigned int k = 0; k < 2; ++k)
     EXPECT_NEAR(part[k].value(), whole[k].value(), 0.0) << k;
 }
