@@ -44,7 +44,10 @@ if(SPHFEM_SANITIZE)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
-  add_compile_options(-O3 -march=x86-64-v2)
+  # -fno-math-errno: std::sqrt inline, without the errno branch. -ffp-contract=off: no fused
+  # multiply-adds the source does not write, so that the pair loops' two-pair form gives the
+  # bits of the one-pair form (base/simd.h) on any -march.
+  add_compile_options(-O3 -march=x86-64-v2 -fno-math-errno -ffp-contract=off)
 endif()
 
 # One library per folder; folder = target = namespace = include prefix.

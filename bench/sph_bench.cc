@@ -118,10 +118,15 @@ BENCHMARK(rates<2, sph::Reconstruction::first_order>)->Arg(10000)->Arg(100000)->
 BENCHMARK(rates<2, sph::Reconstruction::second_order>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(step<1, sph::Reconstruction::second_order>)->Args({100000, -1})->Unit(benchmark::kMillisecond)->UseRealTime();
 // The full 2D step at 1e4 / 1e5 / 1e6 particles with the default skin (-1), and at 1e5 with a
-// search every step (skin 0) and other skins, for comparison.
+// search every step (skin 0) and other skins, for comparison. Every size runs the same 20 steps
+// from the same start (a fixed count: the flow speeds up as the wave evolves, and with it the
+// searches; a count set by the timer would time other steps at every size), and 1e4 also 150
+// steps, further on, where its list is searched every ~7 steps.
 BENCHMARK(step<2, sph::Reconstruction::second_order>)
   ->Args({10000, -1})->Args({100000, -1})->Args({1000000, -1})
-  ->Args({100000, 0})->Args({100000, 15})->Args({100000, 50})
+  ->Args({100000, 0})->Args({100000, 15})->Args({100000, 50})->Iterations(20)
+  ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(step<2, sph::Reconstruction::second_order>)->Args({10000, -1})->Iterations(150)
   ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

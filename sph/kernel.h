@@ -9,6 +9,8 @@
  *
  * with beta = 1.5 h (1D), 0.7 pi h^2 (2D), pi h^3 (3D). Support radius 2h.
  */
+#include <base/simd.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -46,19 +48,21 @@ namespace sphfem::sph
     }
 
     /// dW/dr (<= 0) from r and 1/h (the pair loop's form: one division fewer than
-    /// derivative()).
-    static double derivative_from_inverse(const double r, const double inv_h)
+    /// derivative()); T is double or base::Pack2 (two pairs at once, the same bits a lane).
+    template <typename T>
+    static T derivative_from_inverse(const T r, const T inv_h)
     {
-      const double q     = r * inv_h;
-      const double inner = -3.0 * q + 2.25 * q * q;
-      const double t     = std::max(2.0 - q, 0.0);
-      const double outer = -0.75 * t * t;
-      double       scale = inv_h * inv_h; // 1 / (beta(h) h) = inv_h^(dim + 1) / beta(1)
+      // -0.75 (2 - q)^2 + 3 (1 - q)^2 = -3 q + 2.25 q^2 for q < 1: the two pieces without a
+      // select (which the compiler turns into a branch, mispredicted for random distances).
+      const T q     = r * inv_h;
+      const T t     = base::max_of(2.0 - q, T(0.0));
+      const T u     = base::max_of(1.0 - q, T(0.0));
+      T       scale = inv_h * inv_h; // 1 / (beta(h) h) = inv_h^(dim + 1) / beta(1)
       if constexpr (dim >= 2)
         scale *= inv_h;
       if constexpr (dim == 3)
         scale *= inv_h;
-      return (q < 1.0 ? inner : outer) * scale * (1.0 / beta(1.0));
+      return (3.0 * u * u - 0.75 * t * t) * scale * (1.0 / beta(1.0));
     }
 
     /// dW/dr (<= 0). The gradient with respect to r_i is dW/dr (r_i - r_j)/r.

@@ -30,10 +30,11 @@ namespace sphfem::sph
     /// The minimum-image separation x_j - x_i.
     Vector<dim> separation(const Vector<dim> &xi, const Vector<dim> &xj) const
     {
+      // Without a branch: where the direction is not periodic, period and inverse_period
+      // are 0 and the correction is exactly 0.
       Vector<dim> r = xj - xi;
       for (unsigned int d = 0; d < dim; ++d)
-        if (period[d] > 0.0)
-          r[d] -= period[d] * std::nearbyint(r[d] * inverse_period[d]);
+        r[d] -= period[d] * std::nearbyint(r[d] * inverse_period[d]);
       return r;
     }
   };

@@ -14,25 +14,26 @@
  * Adams 2017) keeps the pressure average and scales the dissipative term by
  * beta = min(3 max(dU / c_mean, 0), 1), so expansion and smooth flow carry no dissipation.
  */
+#include <base/simd.h>
+
 #include <algorithm>
 #include <cmath>
 
 namespace sphfem::sph
 {
-  struct ContactSolution
+  /// The contact state; T is double, or base::Pack2 for two pairs at once (base/simd.h).
+  template <typename T>
+  struct Contact
   {
-    double velocity; ///< U*, along e
-    double pressure; ///< p*
+    T velocity; ///< U*, along e
+    T pressure; ///< p*
   };
+  using ContactSolution = Contact<double>;
 
-  inline ContactSolution acoustic_contact(const double u_i,
-                                          const double p_i,
-                                          const double z_i,
-                                          const double u_j,
-                                          const double p_j,
-                                          const double z_j)
+  template <typename T>
+  inline Contact<T> acoustic_contact(const T u_i, const T p_i, const T z_i, const T u_j, const T p_j, const T z_j)
   {
-    const double inv = 1.0 / (z_i + z_j);
+    const T inv = 1.0 / (z_i + z_j);
     return {(z_i * u_i + z_j * u_j + p_i - p_j) * inv,
             (z_j * p_i + z_i * p_j - z_i * z_j * (u_j - u_i)) * inv};
   }
@@ -80,30 +81,31 @@ namespace sphfem::sph
   }
 
   /// The low-dissipation pressure of Zhang, Hu & Adams (2017).
-  inline double low_dissipation_pressure(const double u_i,
-                                         const double p_i,
-                                         const double z_i,
-                                         const double u_j,
-                                         const double p_j,
-                                         const double z_j,
-                                         const double c_mean)
+  template <typename T>
+  inline T low_dissipation_pressure(const T u_i, const T p_i, const T z_i, const T u_j, const T p_j,
+                                    const T z_j, const T c_mean)
   {
-    const double du   = u_i - u_j; // > 0: compression
-    const double beta = std::min(3.0 * std::max(du / c_mean, 0.0), 1.0);
+    const T du   = u_i - u_j; // > 0: compression
+    const T beta = base::min_of(3.0 * base::max_of(du / c_mean, T(0.0)), T(1.0));
     return (z_j * p_i + z_i * p_j + beta * z_i * z_j * du) / (z_i + z_j);
   }
 
   /// Slope limiters on a particle slope a and the pair difference b (both across the pair).
-  inline double minmod(const double a, const double b)
+  /// Written as selects, without a branch: the signs of the slopes are random from pair to
+  /// pair in a noisy field, and a mispredicted branch costs more than the select.
+  /// T is double or base::Pack2.
+  template <typename T>
+  inline T minmod(const T a, const T b)
   {
-    if (a * b <= 0.0)
-      return 0.0;
-    return a > 0.0 ? std::min(a, b) : std::max(a, b);
+    // Of two numbers of one sign, the one nearer zero.
+    const T nearer = base::select_less(base::abs_of(a), base::abs_of(b), a, b);
+    return base::select_greater(a * b, T(0.0), nearer, T(0.0));
   }
 
-  inline double van_leer(const double a, const double b)
+  template <typename T>
+  inline T van_leer(const T a, const T b)
   {
-    const double ab = a * b;
-    return ab > 0.0 ? 2.0 * ab / (a + b) : 0.0;
+    const T ab = a * b;
+    return base::select_greater(ab, T(0.0), 2.0 * ab, T(0.0)) / base::select_greater(ab, T(0.0), a + b, T(1.0));
   }
 } // namespace sphfem::sph

@@ -1,14 +1,18 @@
 #include <base/parallel.h>
+#include <base/simd.h>
 #include <sph/kernel.h>
+#include <sph/pair_kernels.h>
 #include <sph/riemann_contact.h>
 #include <sph/riemann_hydro.h>
 
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 namespace sphfem::sph
 {
@@ -165,18 +169,48 @@ namespace sphfem::sph
       base::parallel_for(n, [&](const unsigned int s) {
           site[s] = {particles.position[s], particles.smoothing_length[s]};
         }, 4096);
-      base::parallel_for(pairs.size(), [&](const std::size_t k) {
-          const Site &       si = site[pairs[k].i], &sj = site[pairs[k].j];
-          const Vector<dim>  r  = periodicity.separation(si.x, sj.x);
-          const double       d  = r.norm();
-          // g = 0 beyond the support (the kernel's derivative vanishes there) and for two
-          // particles on one point (no direction).
-          const double       inv_d = d > 0.0 ? 1.0 / d : 0.0;
-          const double       g =
-            d > 0.0 ? -CubicSpline<dim>::derivative_from_inverse(d, 2.0 / (si.h + sj.h)) : 0.0;
-          geometry[k]    = {inv_d * r, d, g};
-          pair_active[k] = g > 0.0;
-        }, 2048);
+      // Two pairs at a time (base/simd.h: the same bits as one at a time).
+      const auto store = [&](const std::size_t k, const std::array<double, dim> &e, const double d,
+                             const double g) {
+        PairGeometry &out = geometry[k];
+        for (unsigned int c = 0; c < dim; ++c)
+          out.e[c] = e[c];
+        out.d          = d;
+        out.g          = g;
+        pair_active[k] = g > 0.0;
+      };
+      base::for_each_block(pairs.size(), 2048, [&](const std::size_t begin, const std::size_t end) {
+          std::size_t k = begin;
+          if constexpr (base::have_pack2)
+            for (; k + 1 < end; k += 2)
+              {
+                const Site &a = site[pairs[k].i], &b = site[pairs[k].j];
+                const Site &c = site[pairs[k + 1].i], &f = site[pairs[k + 1].j];
+                std::array<base::Pack2, dim> r, e;
+                for (unsigned int q = 0; q < dim; ++q)
+                  r[q] = base::from_lanes<base::Pack2>(b.x[q], f.x[q]) - base::from_lanes<base::Pack2>(a.x[q], c.x[q]);
+                base::Pack2 d, g;
+                pair_geometry<dim>(r, base::from_lanes<base::Pack2>(a.h, c.h) + base::from_lanes<base::Pack2>(b.h, f.h),
+                                   periodicity, e, d, g);
+                for (unsigned int lane = 0; lane < 2; ++lane)
+                  {
+                    std::array<double, dim> el;
+                    for (unsigned int q = 0; q < dim; ++q)
+                      el[q] = base::lane(e[q], lane);
+                    store(k + lane, el, base::lane(d, lane), base::lane(g, lane));
+                  }
+              }
+          for (; k < end; ++k)
+            {
+              const Site &            si = site[pairs[k].i], &sj = site[pairs[k].j];
+              std::array<double, dim> r, e;
+              for (unsigned int q = 0; q < dim; ++q)
+                r[q] = sj.x[q] - si.x[q];
+              double d, g;
+              pair_geometry<dim>(r, si.h + sj.h, periodicity, e, d, g);
+              store(k, e, d, g);
+            }
+        });
     }
     select_active_pairs();
 
@@ -449,6 +483,7 @@ namespace sphfem::sph
     incidence.resize(2 * pairs.size());
     active_incidence.resize(2 * pairs.size());
     n_active.assign(n, 0);
+    n_lower.assign(n, 0);
     cursor.assign(incidence_start.begin(), incidence_start.end() - 1);
     for (std::size_t k = 0; k < pairs.size(); ++k)
       {
@@ -456,23 +491,37 @@ namespace sphfem::sph
         incidence[cursor[pairs[k].i]++] = {kk | 0x80000000u, pairs[k].j};
         incidence[cursor[pairs[k].j]++] = {kk, pairs[k].i};
       }
-    base::parallel_for(n, [&](const unsigned int s) {
-        std::sort(incidence.begin() + incidence_start[s], incidence.begin() + incidence_start[s + 1],
-                  [&](const Incidence &a, const Incidence &b) { return key[a.other] < key[b.other]; });
-      }, 1024);
+    // Sorted with the keys beside the records (no lookup per comparison); the keys are
+    // distinct, so the order is unique.
+    base::for_each_block(n, 1024, [&](const std::size_t begin, const std::size_t end) {
+        std::vector<std::pair<std::uint64_t, Incidence>> keyed;
+        for (std::size_t s = begin; s < end; ++s)
+          {
+            keyed.clear();
+            for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
+              keyed.emplace_back(key[incidence[a].other], incidence[a]);
+            std::sort(keyed.begin(), keyed.end(),
+                      [](const auto &a, const auto &b) { return a.first < b.first; });
+            for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
+              incidence[a] = keyed[a - incidence_start[s]].second;
+          }
+      });
   }
 
   template <int dim>
   void RiemannHydro<dim>::select_active_pairs()
   {
     base::parallel_for(n_active.size(), [&](const unsigned int s) {
-        unsigned int c = incidence_start[s];
+        unsigned int c = incidence_start[s], lower = 0;
         for (unsigned int a = incidence_start[s]; a < incidence_start[s + 1]; ++a)
           {
             active_incidence[c] = incidence[a];
-            c += pair_active[incidence[a].k()];
+            const unsigned int active = pair_active[incidence[a].k()];
+            c += active;
+            lower += active & !incidence[a].i_side();
           }
         n_active[s] = c - incidence_start[s];
+        n_lower[s]  = lower;
       }, 2048);
   }
 
@@ -672,19 +721,9 @@ namespace sphfem::sph
     pair_flux.resize(pairs.size());
     if (any_strength)
       pair_velocity.resize(pairs.size());
-    base::parallel_for(pairs.size(), [&](const std::size_t k) __attribute__((always_inline)) {
+    // The contact solution of the pair k within the support.
+    const auto flux_of = [&](const unsigned int k) __attribute__((always_inline)) {
         const unsigned int i = pairs[k].i, j = pairs[k].j;
-        // Only pairs with a real particle carry force (ghost-ghost, ghost-interface and,
-        // unless the interface particles keep their own stress, interface-interface pairs do
-        // not).
-        if (geometry[k].g == 0.0 ||
-            (i >= n_real && j >= n_real && !(own_stress && i >= interface_begin && j >= interface_begin)))
-          {
-            pair_flux[k] = {Vector<dim>(), 0.0, 0.0, 0.0};
-            if (any_strength)
-              pair_velocity[k] = Vector<dim>();
-            return;
-          }
         const PairNode &   ni = node[i], &nj = node[j];
         const Vector<dim> &e  = geometry[k].e;
         const double       g  = geometry[k].g;
@@ -896,7 +935,118 @@ namespace sphfem::sph
             out.density_rate_i = 2.0 * ni.rho * nj.vol * (ui - star.velocity) * g;
             out.density_rate_j = 2.0 * nj.rho * ni.vol * (star.velocity - uj) * g;
           }
-      }, 1024);
+      };
+    // The plain fluid (no strength, acoustic impedances, no remedy, plain forces and
+    // continuity) has a faster form: fluid_pair_flux(), two pairs at once.
+    const bool plain_fluid = !any_strength && !shock_impedance && !remedy &&
+                             !(second_order && (parameters.corrected_forces || corrected_continuity));
+    const FluidFluxOptions fluid_options{use_minmod, low_dissipation, rz, shock_switch};
+    // The FluidPair of the pairs kk[0] (lane 0) and kk[1] (lane 1), of type T (that of tag);
+    // T = double takes kk[0].
+    const auto pack_fluid_pair = [&](const auto tag, const std::array<unsigned int, 2> &kk)
+      __attribute__((always_inline)) {
+        using T                   = std::decay_t<decltype(tag)>;
+        const auto          two   = [](const double a, const double b) { return base::from_lanes<T>(a, b); };
+        const Pair &        p0    = pairs[kk[0]], &p1 = pairs[kk[1]];
+        const PairNode &    a     = node[p0.i], &b = node[p0.j], &c = node[p1.i], &f = node[p1.j];
+        const PairGeometry &g0    = geometry[kk[0]], &g1 = geometry[kk[1]];
+        const auto          loose = [&](const PairNode &ni, const PairNode &nj) {
+          return (ni.body != nj.body && (bond_group.empty() || bond_group[ni.body] != bond_group[nj.body])) ||
+                 ni.failed || nj.failed;
+        };
+        FluidPair<dim, T> q;
+        for (unsigned int m = 0; m < dim; ++m)
+          {
+            q.e[m]   = two(g0.e[m], g1.e[m]);
+            q.v_i[m] = two(a.v[m], c.v[m]);
+            q.v_j[m] = two(b.v[m], f.v[m]);
+          }
+        q.d     = two(g0.d, g1.d);
+        q.g     = two(g0.g, g1.g);
+        q.p_i   = two(a.p, c.p);
+        q.p_j   = two(b.p, f.p);
+        q.c_i   = two(a.c, c.c);
+        q.c_j   = two(b.c, f.c);
+        q.rho_i = two(a.rho, c.rho);
+        q.rho_j = two(b.rho, f.rho);
+        q.vol_i = two(a.vol, c.vol);
+        q.vol_j = two(b.vol, f.vol);
+        if constexpr (second_order)
+          for (unsigned int m = 0; m < dim; ++m)
+            {
+              q.grad_p_i[m] = two(a.grad_p[m], c.grad_p[m]);
+              q.grad_p_j[m] = two(b.grad_p[m], f.grad_p[m]);
+              for (unsigned int n = 0; n < dim; ++n)
+                {
+                  q.grad_v_i[m * dim + n] = two(a.grad_v[m][n], c.grad_v[m][n]);
+                  q.grad_v_j[m * dim + n] = two(b.grad_v[m][n], f.grad_v[m][n]);
+                }
+            }
+        q.contact_radius = rz ? two(0.5 * (x[p0.i][0] + x[p0.j][0]), 0.5 * (x[p1.i][0] + x[p1.j][0])) : T(1.0);
+        q.unbonded       = two(loose(a, b) ? 1.0 : 0.0, loose(c, f) ? 1.0 : 0.0);
+        return q;
+      };
+    // Every pair within the support by its first particle (the lower key: its pairs are the
+    // last of its active incidences), so no pair outside the support is visited. Only pairs
+    // with a real particle carry force: a wall image's pairs as first particle are with
+    // images and interface particles, an interface particle's with interface particles
+    // (force only when these keep a stress of their own); those get zero fluxes.
+    base::parallel_for(node.size(), [&](const unsigned int s) {
+        const unsigned int begin = incidence_start[s] + n_lower[s];
+        const unsigned int end   = incidence_start[s] + n_active[s];
+        if (s >= n_real && !(own_stress && s >= interface_begin))
+          {
+            for (unsigned int a = begin; a < end; ++a)
+              {
+                pair_flux[active_incidence[a].k()] = {Vector<dim>(), 0.0, 0.0, 0.0};
+                if (any_strength)
+                  pair_velocity[active_incidence[a].k()] = Vector<dim>();
+              }
+            return;
+          }
+        if (!plain_fluid)
+          {
+            for (unsigned int a = begin; a < end; ++a)
+              flux_of(active_incidence[a].k());
+            return;
+          }
+        // Plain fluid: the pairs of two real particles (the first of s's, by their keys) two
+        // at a time through fluid_pair_flux(), the same bits as one at a time; the pairs with
+        // wall images and interface particles (other contact powers) through flux_of().
+        unsigned int a = begin;
+        if constexpr (base::have_pack2)
+          for (; a + 1 < end && active_incidence[a + 1].other < n_real; a += 2)
+            {
+              const unsigned int k0 = active_incidence[a].k(), k1 = active_incidence[a + 1].k();
+              const auto         flux = fluid_pair_flux<second_order, dim>(
+                pack_fluid_pair(base::Pack2(0.0), {k0, k1}), fluid_options);
+              for (unsigned int lane = 0; lane < 2; ++lane)
+                {
+                  PairFlux &out = pair_flux[lane == 0 ? k0 : k1];
+                  for (unsigned int c = 0; c < dim; ++c)
+                    out.force[c] = base::lane(flux.force[c], lane);
+                  out.power          = base::lane(flux.power, lane);
+                  out.density_rate_i = base::lane(flux.density_rate_i, lane);
+                  out.density_rate_j = base::lane(flux.density_rate_j, lane);
+                }
+            }
+        for (; a < end; ++a)
+          {
+            const unsigned int k = active_incidence[a].k();
+            if (active_incidence[a].other >= n_real)
+              {
+                flux_of(k);
+                continue;
+              }
+            const auto flux = fluid_pair_flux<second_order, dim>(pack_fluid_pair(0.0, {k, k}), fluid_options);
+            PairFlux & out  = pair_flux[k];
+            for (unsigned int c = 0; c < dim; ++c)
+              out.force[c] = flux.force[c];
+            out.power          = flux.power;
+            out.density_rate_i = flux.density_rate_i;
+            out.density_rate_j = flux.density_rate_j;
+          }
+      }, 256);
   }
 
   template <int dim>

@@ -299,7 +299,7 @@ namespace sphfem::sph
     /// list by i, then makes the per-particle lists of pairs (incidence_start, incidence) for
     /// n particles, each in the order of the other particles' keys.
     void build_incidence(const ParticleData<dim> &particles);
-    /// Per particle its pairs within the support (active_incidence, n_active).
+    /// Per particle its pairs within the support (active_incidence, n_active, n_lower).
     void select_active_pairs();
     /// The contact solution of every pair: its force, power and contact velocities (with
     /// with_strength == any_strength).
@@ -350,7 +350,8 @@ namespace sphfem::sph
     /// Per particle s: its pairs incidence[incidence_start[s] .. incidence_start[s + 1]), in
     /// the order of the other particles' keys, as the pair k, the side s takes in it and the
     /// other particle; the first n_active[s] of them, in the same order, are the pairs within
-    /// the support at this evaluation.
+    /// the support at this evaluation, the first n_lower[s] of those the pairs in which s is
+    /// the second particle (the other's key is lower).
     struct Incidence
     {
       unsigned int k_side, other; ///< the pair k, and (top bit) whether s is its i side
@@ -363,7 +364,7 @@ namespace sphfem::sph
         return (k_side >> 31) != 0;
       }
     };
-    std::vector<unsigned int> incidence_start, cursor, n_active;
+    std::vector<unsigned int> incidence_start, cursor, n_active, n_lower;
     std::vector<std::uint64_t> key; ///< per particle of the last search (build_incidence())
     std::vector<Incidence>    incidence, active_incidence;
     /// Per pair, what the particles' sums take: the force on i (f_ij = 2 V_i V_j g t*), the

@@ -34,6 +34,7 @@ sphfem_test(kernel_test sph/kernel_test.cc LIBRARIES sphfem_sph)
 sphfem_test(neighbour_search_test sph/neighbour_search_test.cc LIBRARIES sphfem_sph)
 sphfem_test(verlet_list_test sph/verlet_list_test.cc LIBRARIES sphfem_sph)
 sphfem_test(riemann_contact_test sph/riemann_contact_test.cc LIBRARIES sphfem_sph)
+sphfem_test(pair_kernels_test sph/pair_kernels_test.cc LIBRARIES sphfem_sph)
 sphfem_test(conservation_test sph/conservation_test.cc LIBRARIES sphfem_app)
 sphfem_test(boundaries_test sph/boundaries_test.cc LIBRARIES sphfem_sph)
 sphfem_test(axisymmetric_test sph/axisymmetric_test.cc LIBRARIES sphfem_sph)
@@ -109,7 +110,7 @@ sphfem_test(long_cases_test cases/long_cases_test.cc MPI LIBRARIES sphfem_app LA
 # scheme, the materials, the scene reader and the checkpoints, with the libraries they need. The
 # FE engine, the hybrid and the program itself (the cli, mpi and regression tests) take about
 # 17 minutes more to build with the sanitizers on 2 cores: they do not fit CI's 30 minutes.
-set(SPHFEM_SANITIZE_TESTS kernel_test neighbour_search_test verlet_list_test riemann_contact_test boundaries_test
+set(SPHFEM_SANITIZE_TESTS kernel_test neighbour_search_test verlet_list_test riemann_contact_test pair_kernels_test boundaries_test
     axisymmetric_test solid_waves_test eos_test strength_test riemann_exact_test scene_test
     checkpoint_test state_registry_test solid_element_test exact_sum_test)
 add_custom_target(sanitize_tests DEPENDS ${SPHFEM_SANITIZE_TESTS})
