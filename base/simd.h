@@ -16,8 +16,8 @@
  * scalar code must not be contracted into fused multiply-adds either (CMakeLists.txt builds with
  * -ffp-contract=off).
  *
- * The generic functions (max_of, min_of, select_greater, abs_of, sqrt_of, nearbyint_of) have a
- * double overload (base/branch_free.h: selects, no branches) and a Pack2 one.
+ * The generic functions (max_of, min_of, select_greater, abs_of, sqrt_of, nearbyint_of,
+ * all_greater) have a double overload (base/branch_free.h: selects, no branches) and a Pack2 one.
  */
 #include <base/branch_free.h>
 
@@ -49,6 +49,11 @@ namespace sphfem::base
   inline double nearbyint_of(const double a)
   {
     return std::nearbyint(a);
+  }
+  /// Whether a > b in every lane (a double has one).
+  inline bool all_greater(const double a, const double b)
+  {
+    return a > b;
   }
   /// Lane k of a scalar: the scalar (for code written for both double and Pack2).
   inline double lane(const double a, const unsigned int)
@@ -179,6 +184,10 @@ namespace sphfem::base
   inline Pack2 nearbyint_of(const Pack2 &a)
   {
     return _mm_round_pd(a.v, _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC);
+  }
+  inline bool all_greater(const Pack2 &a, const double b)
+  {
+    return _mm_movemask_pd(_mm_cmpgt_pd(a.v, _mm_set1_pd(b))) == 3;
   }
   inline double lane(const Pack2 &a, const unsigned int k)
   {

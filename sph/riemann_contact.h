@@ -39,43 +39,76 @@ namespace sphfem::sph
   }
 
   /**
-   * Two-shock approximation: Z_i = rho_i W_i(max(U_i - U*, 0)), Z_j = rho_j W_j(max(U* - U_j, 0)),
-   * `passes` fixed-point passes starting from the acoustic impedances. `shock_speed_i(c, du)` is
-   * the EOS's shock speed relative to the unshocked side.
+   * A side's shock speed relative to its unshocked state, W(c, du) = c + s du (a linear
+   * Us-up law, quadratic = 0) or s du + sqrt(c^2 + (s du)^2) (quadratic = 1: the ideal gas's
+   * exact law), as numbers, so that the lanes of a Pack2 may hold different materials
+   * (materials::ShockLaw is the same law with a bool).
    */
-  template <typename ShockSpeedI, typename ShockSpeedJ>
-  ContactSolution shock_contact(const double        u_i,
-                                const double        p_i,
-                                const double        rho_i,
-                                const double        c_i,
-                                const ShockSpeedI & shock_speed_i,
-                                const double        u_j,
-                                const double        p_j,
-                                const double        rho_j,
-                                const double        c_j,
-                                const ShockSpeedJ & shock_speed_j,
-                                const unsigned int  passes,
-                                double &            z_i,
-                                double &            z_j)
+  template <typename T>
+  struct ShockSpeed
   {
-    z_i                 = rho_i * c_i;
-    z_j                 = rho_j * c_j;
-    ContactSolution sol = acoustic_contact(u_i, p_i, z_i, u_j, p_j, z_j);
+    T slope;
+    T quadratic; ///< 1: quadratic, 0: linear
+  };
+
+  /// W(c, du) of `law`; with any_quadratic false every lane is taken as linear (no square root).
+  template <typename T>
+  SPHFEM_ALWAYS_INLINE T shock_speed_of(const ShockSpeed<T> &law, const T c, const T du, const bool any_quadratic)
+  {
+    const T sdu = law.slope * du;
+    if (!any_quadratic)
+      return c + sdu;
+    return base::select_greater(law.quadratic, T(0.5), sdu + base::sqrt_of(c * c + sdu * sdu), c + sdu);
+  }
+
+  /**
+   * Two-shock approximation: Z_i = rho_i W_i(max(U_i - U*, 0)), Z_j = rho_j W_j(max(U* - U_j, 0)),
+   * `passes` fixed-point passes starting from the acoustic impedances; a pass whose new
+   * impedances differ from the last by <= 1e-12 of themselves is the last, and where neither
+   * side is shocked after the acoustic solution (both jumps 0) the acoustic impedances stand.
+   * On base::Pack2 a lane that is done keeps its values while the other goes on (the lanes are
+   * the scalar results, bit for bit); z_i, z_j return the impedances of the solution.
+   * any_quadratic: whether a lane may hold a quadratic law (false: none computes the root).
+   */
+  template <typename T>
+  SPHFEM_ALWAYS_INLINE Contact<T> shock_contact(const T              u_i,
+                                                const T              p_i,
+                                                const T              rho_i,
+                                                const T              c_i,
+                                                const ShockSpeed<T> &law_i,
+                                                const T              u_j,
+                                                const T              p_j,
+                                                const T              rho_j,
+                                                const T              c_j,
+                                                const ShockSpeed<T> &law_j,
+                                                const unsigned int   passes,
+                                                const bool           any_quadratic,
+                                                T &                  z_i,
+                                                T &                  z_j)
+  {
+    z_i            = rho_i * c_i;
+    z_j            = rho_j * c_j;
+    Contact<T> sol = acoustic_contact(u_i, p_i, z_i, u_j, p_j, z_j);
+    T          done(0.0); // 1 in a lane whose solution stands
     for (unsigned int k = 0; k < passes; ++k)
       {
-        const double du_i = std::max(u_i - sol.velocity, 0.0);
-        const double du_j = std::max(sol.velocity - u_j, 0.0);
-        if (du_i == 0.0 && du_j == 0.0 && k == 0)
-          break; // neither side is shocked: the acoustic impedances stand
-        const double zi_new = rho_i * shock_speed_i(c_i, du_i);
-        const double zj_new = rho_j * shock_speed_j(c_j, du_j);
-        const bool   converged =
-          std::abs(zi_new - z_i) <= 1e-12 * zi_new && std::abs(zj_new - z_j) <= 1e-12 * zj_new;
-        z_i = zi_new;
-        z_j = zj_new;
-        sol = acoustic_contact(u_i, p_i, z_i, u_j, p_j, z_j);
-        if (converged)
+        const T du_i = base::max_of(u_i - sol.velocity, T(0.0));
+        const T du_j = base::max_of(sol.velocity - u_j, T(0.0));
+        if (k == 0) // neither side shocked (du >= 0: the sum is 0 where both are)
+          done = base::select_greater(du_i + du_j, T(0.0), T(0.0), T(1.0));
+        if (base::all_greater(done, 0.5))
           break;
+        const T zi_new = rho_i * shock_speed_of(law_i, c_i, du_i, any_quadratic);
+        const T zj_new = rho_j * shock_speed_of(law_j, c_j, du_j, any_quadratic);
+        // 1 where |z_new - z| <= 1e-12 z_new on both sides.
+        const T converged = base::select_greater(base::abs_of(zi_new - z_i), 1e-12 * zi_new, T(0.0), T(1.0)) *
+                            base::select_greater(base::abs_of(zj_new - z_j), 1e-12 * zj_new, T(0.0), T(1.0));
+        z_i                   = base::select_greater(done, T(0.5), z_i, zi_new);
+        z_j                   = base::select_greater(done, T(0.5), z_j, zj_new);
+        const Contact<T> next = acoustic_contact(u_i, p_i, z_i, u_j, p_j, z_j);
+        sol.velocity          = base::select_greater(done, T(0.5), sol.velocity, next.velocity);
+        sol.pressure          = base::select_greater(done, T(0.5), sol.pressure, next.pressure);
+        done                  = base::max_of(done, converged);
       }
     return sol;
   }

@@ -49,7 +49,11 @@ namespace sphfem::sph
     , ghosts(domain)
   {
     for (const auto &m : materials)
-      shock_laws.push_back(m.shock_law());
+      {
+        const materials::ShockLaw law = m.shock_law();
+        shock_speeds.push_back({law.slope, law.quadratic ? 1.0 : 0.0});
+        any_quadratic_shock_law = any_quadratic_shock_law || law.quadratic;
+      }
     this->strength.resize(materials.size());
     for (const auto &s : this->strength)
       any_strength = any_strength || s.has_strength();
@@ -584,6 +588,7 @@ namespace sphfem::sph
         n.body      = particles.body[s];
         n.failed    = particles.failed[s];
       }, 4096);
+
   }
 
   template <int dim>
@@ -839,9 +844,9 @@ namespace sphfem::sph
         ContactSolution star;
         if (shock_impedance)
           {
-            star = shock_contact(ul, pl, ni.rho, ni.c, shock_laws[ni.material], ur, pr,
-                                 nj.rho, nj.c, shock_laws[nj.material],
-                                 parameters.shock_passes, zi, zj);
+            star = shock_contact(ul, pl, ni.rho, ni.c, shock_speeds[ni.material], ur, pr, nj.rho, nj.c,
+                                 shock_speeds[nj.material], parameters.shock_passes,
+                                 any_quadratic_shock_law, zi, zj);
           }
         else
           {
@@ -936,11 +941,12 @@ namespace sphfem::sph
             out.density_rate_j = 2.0 * nj.rho * ni.vol * (star.velocity - uj) * g;
           }
       };
-    // The plain fluid (no strength, acoustic impedances, no remedy, plain forces and
+    // The plain fluid (no strength, acoustic or two-shock impedances, no remedy, plain forces and
     // continuity) has a faster form: fluid_pair_flux(), two pairs at once.
-    const bool plain_fluid = !any_strength && !shock_impedance && !remedy &&
+    const bool plain_fluid = !any_strength && !remedy &&
                              !(second_order && (parameters.corrected_forces || corrected_continuity));
-    const FluidFluxOptions fluid_options{use_minmod, low_dissipation, rz, shock_switch};
+    const FluidFluxOptions fluid_options{use_minmod,   low_dissipation,          rz, shock_switch,
+                                         shock_impedance, parameters.shock_passes, any_quadratic_shock_law};
     // The FluidPair of the pairs kk[0] (lane 0) and kk[1] (lane 1), of type T (that of tag);
     // T = double takes kk[0].
     const auto pack_fluid_pair = [&](const auto tag, const std::array<unsigned int, 2> &kk)
@@ -984,7 +990,103 @@ namespace sphfem::sph
             }
         q.contact_radius = rz ? two(0.5 * (x[p0.i][0] + x[p0.j][0]), 0.5 * (x[p1.i][0] + x[p1.j][0])) : T(1.0);
         q.unbonded       = two(loose(a, b) ? 1.0 : 0.0, loose(c, f) ? 1.0 : 0.0);
+        if (shock_impedance)
+          {
+            const ShockSpeed<double> &la = shock_speeds[a.material], &lb = shock_speeds[b.material],
+                                     &lc = shock_speeds[c.material], &lf = shock_speeds[f.material];
+            q.shock_i = {two(la.slope, lc.slope), two(la.quadratic, lc.quadratic)};
+            q.shock_j = {two(lb.slope, lf.slope), two(lb.quadratic, lf.quadratic)};
+          }
         return q;
+      };
+    // The same for two pairs of one first particle s, whose side is already packed in q_s
+    // (broadcast): only the second particles, the geometry and the bonds vary.
+    const auto pack_fluid_pair_of = [&](const FluidPair<dim, base::Pack2> &q_s,
+                                        const std::array<unsigned int, 2> &kk) __attribute__((always_inline)) {
+        using T                   = base::Pack2;
+        const auto          two   = [](const double a, const double b) { return base::from_lanes<T>(a, b); };
+        const Pair &        p0    = pairs[kk[0]], &p1 = pairs[kk[1]];
+        const PairNode &    a     = node[p0.i], &b = node[p0.j], &f = node[p1.j];
+        const PairGeometry &g0    = geometry[kk[0]], &g1 = geometry[kk[1]];
+        const auto          loose = [&](const PairNode &nj) {
+          return (a.body != nj.body && (bond_group.empty() || bond_group[a.body] != bond_group[nj.body])) ||
+                 a.failed || nj.failed;
+        };
+        FluidPair<dim, T> q = q_s;
+        for (unsigned int m = 0; m < dim; ++m)
+          {
+            q.e[m]   = two(g0.e[m], g1.e[m]);
+            q.v_j[m] = two(b.v[m], f.v[m]);
+          }
+        q.d     = two(g0.d, g1.d);
+        q.g     = two(g0.g, g1.g);
+        q.p_j   = two(b.p, f.p);
+        q.c_j   = two(b.c, f.c);
+        q.rho_j = two(b.rho, f.rho);
+        q.vol_j = two(b.vol, f.vol);
+        if constexpr (second_order)
+          for (unsigned int m = 0; m < dim; ++m)
+            {
+              q.grad_p_j[m] = two(b.grad_p[m], f.grad_p[m]);
+              for (unsigned int n = 0; n < dim; ++n)
+                q.grad_v_j[m * dim + n] = two(b.grad_v[m][n], f.grad_v[m][n]);
+            }
+        q.contact_radius = rz ? two(0.5 * (x[p0.i][0] + x[p0.j][0]), 0.5 * (x[p1.i][0] + x[p1.j][0])) : T(1.0);
+        q.unbonded       = two(loose(b) ? 1.0 : 0.0, loose(f) ? 1.0 : 0.0);
+        if (shock_impedance)
+          {
+            const ShockSpeed<double> &lb = shock_speeds[b.material], &lf = shock_speeds[f.material];
+            q.shock_j = {two(lb.slope, lf.slope), two(lb.quadratic, lf.quadratic)};
+          }
+        return q;
+      };
+    // The solid in 2D likewise (no remedy, plain forces and continuity): solid_pair_flux().
+    const bool plain_solid = any_strength && dim == 2 && !remedy &&
+                             !(second_order && (parameters.corrected_forces || corrected_continuity));
+    // The SolidPair of the pairs kk[0] and kk[1] (type T as pack_fluid_pair()).
+    const auto pack_solid_pair = [&](const auto tag, const std::array<unsigned int, 2> &kk)
+      __attribute__((always_inline)) {
+        using T         = std::decay_t<decltype(tag)>;
+        const auto two  = [](const double a, const double b) { return base::from_lanes<T>(a, b); };
+        SolidPair<T> q;
+        if constexpr (dim == 2)
+          {
+            static_cast<FluidPair<2, T> &>(q) = pack_fluid_pair(tag, kk);
+            const Pair &     p0 = pairs[kk[0]], &p1 = pairs[kk[1]];
+            const SolidNode &a = solid_node[p0.i], &b = solid_node[p0.j], &c = solid_node[p1.i],
+                            &f = solid_node[p1.j];
+            q.s_i  = {two(a.s.xx, c.s.xx), two(a.s.yy, c.s.yy), two(a.s.xy, c.s.xy)};
+            q.s_j  = {two(b.s.xx, f.s.xx), two(b.s.yy, f.s.yy), two(b.s.xy, f.s.xy)};
+            q.zs_i = two(a.shear_impedance, c.shear_impedance);
+            q.zs_j = two(b.shear_impedance, f.shear_impedance);
+            if constexpr (second_order)
+              for (unsigned int m = 0; m < 2; ++m)
+                {
+                  q.gs_i[m]     = two(a.gs.xx[m], c.gs.xx[m]);
+                  q.gs_i[2 + m] = two(a.gs.yy[m], c.gs.yy[m]);
+                  q.gs_i[4 + m] = two(a.gs.xy[m], c.gs.xy[m]);
+                  q.gs_j[m]     = two(b.gs.xx[m], f.gs.xx[m]);
+                  q.gs_j[2 + m] = two(b.gs.yy[m], f.gs.yy[m]);
+                  q.gs_j[4 + m] = two(b.gs.xy[m], f.gs.xy[m]);
+                }
+          }
+        return q;
+      };
+    // Lane `lane` of a solid flux into the pair k's records.
+    const auto store_solid_flux = [&](const auto &flux, const unsigned int lane, const unsigned int k)
+      __attribute__((always_inline)) {
+        if constexpr (dim == 2)
+          {
+            PairFlux &out = pair_flux[k];
+            for (unsigned int c = 0; c < 2; ++c)
+              {
+                out.force[c]         = base::lane(flux.force[c], lane);
+                pair_velocity[k][c] = base::lane(flux.v_star[c], lane);
+              }
+            out.power          = base::lane(flux.power, lane);
+            out.density_rate_i = base::lane(flux.density_rate_i, lane);
+            out.density_rate_j = base::lane(flux.density_rate_j, lane);
+          }
       };
     // Every pair within the support by its first particle (the lower key: its pairs are the
     // last of its active incidences), so no pair outside the support is visited. Only pairs
@@ -1004,6 +1106,40 @@ namespace sphfem::sph
               }
             return;
           }
+        if constexpr (any_strength && dim == 2)
+          if (plain_solid)
+            {
+              // The solid's pairs of two real particles two at a time through
+              // solid_pair_flux() (one at a time for the last of an odd count), the others
+              // through flux_of().
+              unsigned int a = begin;
+              while (a < end)
+                {
+                  if (active_incidence[a].other >= n_real)
+                    {
+                      flux_of(active_incidence[a].k());
+                      ++a;
+                      continue;
+                    }
+                  const unsigned int k0 = active_incidence[a].k();
+                  if (base::have_pack2 && a + 1 < end && active_incidence[a + 1].other < n_real)
+                    {
+                      const unsigned int k1   = active_incidence[a + 1].k();
+                      const auto         flux = solid_pair_flux<second_order>(
+                        pack_solid_pair(base::Pack2(0.0), {k0, k1}), fluid_options);
+                      store_solid_flux(flux, 0, k0);
+                      store_solid_flux(flux, 1, k1);
+                      a += 2;
+                    }
+                  else
+                    {
+                      store_solid_flux(solid_pair_flux<second_order>(pack_solid_pair(0.0, {k0, k0}), fluid_options),
+                                       0, k0);
+                      ++a;
+                    }
+                }
+              return;
+            }
         if (!plain_fluid)
           {
             for (unsigned int a = begin; a < end; ++a)
@@ -1015,11 +1151,28 @@ namespace sphfem::sph
         // wall images and interface particles (other contact powers) through flux_of().
         unsigned int a = begin;
         if constexpr (base::have_pack2)
-          for (; a + 1 < end && active_incidence[a + 1].other < n_real; a += 2)
+          {
+            // s is the first particle of all these pairs: its side of the packs, once.
+            FluidPair<dim, base::Pack2> q_s{};
+            const PairNode &            ns = node[s];
+            for (unsigned int m = 0; m < dim; ++m)
+              {
+                q_s.v_i[m]    = base::Pack2(ns.v[m]);
+                q_s.grad_p_i[m] = base::Pack2(ns.grad_p[m]);
+                for (unsigned int n = 0; n < dim; ++n)
+                  q_s.grad_v_i[m * dim + n] = base::Pack2(ns.grad_v[m][n]);
+              }
+            q_s.p_i   = base::Pack2(ns.p);
+            q_s.c_i   = base::Pack2(ns.c);
+            q_s.rho_i = base::Pack2(ns.rho);
+            q_s.vol_i = base::Pack2(ns.vol);
+            q_s.shock_i = {base::Pack2(shock_speeds[ns.material].slope),
+                           base::Pack2(shock_speeds[ns.material].quadratic)};
+            for (; a + 1 < end && active_incidence[a + 1].other < n_real; a += 2)
             {
               const unsigned int k0 = active_incidence[a].k(), k1 = active_incidence[a + 1].k();
               const auto         flux = fluid_pair_flux<second_order, dim>(
-                pack_fluid_pair(base::Pack2(0.0), {k0, k1}), fluid_options);
+                pack_fluid_pair_of(q_s, {k0, k1}), fluid_options);
               for (unsigned int lane = 0; lane < 2; ++lane)
                 {
                   PairFlux &out = pair_flux[lane == 0 ? k0 : k1];
@@ -1030,6 +1183,7 @@ namespace sphfem::sph
                   out.density_rate_j = base::lane(flux.density_rate_j, lane);
                 }
             }
+          }
         for (; a < end; ++a)
           {
             const unsigned int k = active_incidence[a].k();

@@ -64,6 +64,7 @@
 #include <sph/interface_particles.h>
 #include <sph/neighbour_search.h>
 #include <sph/particles.h>
+#include <sph/riemann_contact.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -315,7 +316,8 @@ namespace sphfem::sph
 
     SchemeParameters                        parameters;
     std::vector<materials::EquationOfState> materials;
-    std::vector<materials::ShockLaw>         shock_laws; ///< per material
+    std::vector<ShockSpeed<double>>         shock_speeds; ///< per material, its shock law
+    bool                                    any_quadratic_shock_law = false;
     std::vector<materials::StrengthModel>    strength;   ///< per material
     bool                                    any_strength = false;
     Domain<dim>                             domain;

@@ -66,6 +66,9 @@ namespace
       }
     q.contact_radius = pos(rng);
     q.unbonded       = u(rng) > 0.0 ? 1.0 : 0.0;
+    // Shock laws of both kinds (used with FluidFluxOptions::shock).
+    q.shock_i = {1.0 + 0.5 * pos(rng), u(rng) > 0.0 ? 1.0 : 0.0};
+    q.shock_j = {1.0 + 0.5 * pos(rng), u(rng) > 0.0 ? 1.0 : 0.0};
     return q;
   }
 
@@ -99,6 +102,8 @@ namespace
     q.vol_j          = two(a.vol_j, b.vol_j);
     q.contact_radius = two(a.contact_radius, b.contact_radius);
     q.unbonded       = two(a.unbonded, b.unbonded);
+    q.shock_i        = {two(a.shock_i.slope, b.shock_i.slope), two(a.shock_i.quadratic, b.shock_i.quadratic)};
+    q.shock_j        = {two(a.shock_j.slope, b.shock_j.slope), two(a.shock_j.quadratic, b.shock_j.quadratic)};
     return q;
   }
 
@@ -107,7 +112,9 @@ namespace
   {
     for (unsigned int n = 0; n < 500; ++n)
       {
-        const auto a = random_pair(rng), b = random_pair(rng);
+        auto a = random_pair(rng), b = random_pair(rng);
+        if (!options.any_quadratic) // linear laws only
+          a.shock_i.quadratic = a.shock_j.quadratic = b.shock_i.quadratic = b.shock_j.quadratic = 0.0;
         const auto two = sph::fluid_pair_flux<second_order, 2>(pack(a, b), options);
         const sph::FluidPair<2, double> *one[2] = {&a, &b};
         for (unsigned int lane = 0; lane < 2; ++lane)
@@ -115,6 +122,74 @@ namespace
             const auto f = sph::fluid_pair_flux<second_order, 2>(*one[lane], options);
             for (unsigned int c = 0; c < 2; ++c)
               EXPECT_EQ(bits(f.force[c]), bits(base::lane(two.force[c], lane)));
+            EXPECT_EQ(bits(f.power), bits(base::lane(two.power, lane)));
+            EXPECT_EQ(bits(f.density_rate_i), bits(base::lane(two.density_rate_i, lane)));
+            EXPECT_EQ(bits(f.density_rate_j), bits(base::lane(two.density_rate_j, lane)));
+          }
+      }
+  }
+
+  /// A random solid pair: deviators of the pressures' order, their gradients, and shear
+  /// impedances that are 0 on one or both sides in some pairs (fluid or failed particles).
+  sph::SolidPair<double> random_solid_pair(std::mt19937 &rng)
+  {
+    std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.5, 2.0);
+    sph::SolidPair<double>                 q;
+    static_cast<sph::FluidPair<2, double> &>(q) = random_pair(rng);
+    for (unsigned int m = 0; m < 3; ++m)
+      {
+        q.s_i[m] = 0.5 * u(rng);
+        q.s_j[m] = 0.5 * u(rng);
+      }
+    for (unsigned int m = 0; m < 6; ++m)
+      {
+        q.gs_i[m] = 30.0 * u(rng);
+        q.gs_j[m] = 30.0 * u(rng);
+      }
+    q.zs_i = u(rng) > -0.6 ? 1.5 * pos(rng) : 0.0;
+    q.zs_j = u(rng) > -0.6 ? 1.5 * pos(rng) : 0.0;
+    return q;
+  }
+
+  sph::SolidPair<base::Pack2> pack(const sph::SolidPair<double> &a, const sph::SolidPair<double> &b)
+  {
+    const auto two = [](const double x, const double y) { return base::from_lanes<base::Pack2>(x, y); };
+    sph::SolidPair<base::Pack2> q;
+    static_cast<sph::FluidPair<2, base::Pack2> &>(q) = pack(static_cast<const sph::FluidPair<2, double> &>(a),
+                                                            static_cast<const sph::FluidPair<2, double> &>(b));
+    for (unsigned int m = 0; m < 3; ++m)
+      {
+        q.s_i[m] = two(a.s_i[m], b.s_i[m]);
+        q.s_j[m] = two(a.s_j[m], b.s_j[m]);
+      }
+    for (unsigned int m = 0; m < 6; ++m)
+      {
+        q.gs_i[m] = two(a.gs_i[m], b.gs_i[m]);
+        q.gs_j[m] = two(a.gs_j[m], b.gs_j[m]);
+      }
+    q.zs_i = two(a.zs_i, b.zs_i);
+    q.zs_j = two(a.zs_j, b.zs_j);
+    return q;
+  }
+
+  template <bool second_order>
+  void expect_solid_lanes_are_the_scalar_bits(const sph::FluidFluxOptions &options, std::mt19937 &rng)
+  {
+    for (unsigned int n = 0; n < 300; ++n)
+      {
+        auto a = random_solid_pair(rng), b = random_solid_pair(rng);
+        if (!options.any_quadratic)
+          a.shock_i.quadratic = a.shock_j.quadratic = b.shock_i.quadratic = b.shock_j.quadratic = 0.0;
+        const auto                    two    = sph::solid_pair_flux<second_order>(pack(a, b), options);
+        const sph::SolidPair<double> *one[2] = {&a, &b};
+        for (unsigned int lane = 0; lane < 2; ++lane)
+          {
+            const auto f = sph::solid_pair_flux<second_order>(*one[lane], options);
+            for (unsigned int c = 0; c < 2; ++c)
+              {
+                EXPECT_EQ(bits(f.force[c]), bits(base::lane(two.force[c], lane)));
+                EXPECT_EQ(bits(f.v_star[c]), bits(base::lane(two.v_star[c], lane)));
+              }
             EXPECT_EQ(bits(f.power), bits(base::lane(two.power, lane)));
             EXPECT_EQ(bits(f.density_rate_i), bits(base::lane(two.density_rate_i, lane)));
             EXPECT_EQ(bits(f.density_rate_j), bits(base::lane(two.density_rate_j, lane)));
@@ -181,16 +256,83 @@ TEST(PairKernels, TwoPairsAtOnceGiveTheBitsOfOneAtATime)
           EXPECT_EQ(bits(el[1]), bits(base::lane(e[1], lane)));
         }
     }
-  // The fluid flux with every option.
+  // The fluid flux with every option: acoustic, and two-shock impedances with linear laws only
+  // and with both kinds, with 1 and 3 passes (lanes that stop at different passes).
+  struct Impedance
+  {
+    bool         shock;
+    unsigned int passes;
+    bool         any_quadratic;
+  };
   for (const bool minmod : {false, true})
     for (const bool low : {false, true})
       for (const bool rz : {false, true})
         for (const double shock_switch : {0.0, 0.1})
-          {
-            const sph::FluidFluxOptions options{minmod, low, rz, shock_switch};
-            expect_lanes_are_the_scalar_bits<true>(options, rng);
-            expect_lanes_are_the_scalar_bits<false>(options, rng);
-          }
+          for (const Impedance z : {Impedance{false, 3, false}, Impedance{true, 3, false}, Impedance{true, 3, true},
+                                    Impedance{true, 1, true}})
+            {
+              const sph::FluidFluxOptions options{minmod, low, rz, shock_switch, z.shock, z.passes, z.any_quadratic};
+              expect_lanes_are_the_scalar_bits<true>(options, rng);
+              expect_lanes_are_the_scalar_bits<false>(options, rng);
+              expect_solid_lanes_are_the_scalar_bits<true>(options, rng);
+              expect_solid_lanes_are_the_scalar_bits<false>(options, rng);
+            }
+}
+
+TEST(PairKernels, SolidContactIsTheAcousticNormalAndShearContact)
+{
+  // e = x: the normal problem takes p - S_xx, the tangential one (y) the shear impedances:
+  // v*_y = (Zs_i w_i + Zs_j w_j + tau_j - tau_i) / (Zs_i + Zs_j) and the traction's y
+  // component (Zs_j tau_i + Zs_i tau_j + Zs_i Zs_j (w_j - w_i)) / (Zs_i + Zs_j), tau = S_xy.
+  sph::SolidPair<double> q;
+  q.e     = {1.0, 0.0};
+  q.d     = 0.01;
+  q.g     = 40.0;
+  q.v_i   = {0.3, -0.2};
+  q.v_j   = {-0.1, 0.5};
+  q.p_i   = 2.0;
+  q.p_j   = 1.0;
+  q.c_i   = 3.0;
+  q.c_j   = 4.0;
+  q.rho_i = 1.0;
+  q.rho_j = 2.0;
+  q.vol_i = 1e-4;
+  q.vol_j = 2e-4;
+  q.contact_radius = 1.0;
+  q.unbonded       = 0.0;
+  q.s_i            = {0.4, -0.3, 0.25}; // xx, yy, xy
+  q.s_j            = {-0.2, 0.1, -0.15};
+  q.zs_i           = 1.2;
+  q.zs_j           = 2.5;
+  const sph::FluidFluxOptions options{false, false, false, 0.0};
+  const auto                  f = sph::solid_pair_flux<false>(q, options);
+
+  const auto   star = sph::acoustic_contact(0.3, 2.0 - 0.4, 3.0, -0.1, 1.0 + 0.2, 8.0);
+  const double w    = 2.0 * q.vol_i * q.vol_j * q.g;
+  const double zs   = q.zs_i + q.zs_j;
+  const double t_y  = (q.zs_j * 0.25 + q.zs_i * -0.15 + q.zs_i * q.zs_j * (0.5 - -0.2)) / zs;
+  const double v_y  = (q.zs_i * -0.2 + q.zs_j * 0.5 + -0.15 - 0.25) / zs;
+  EXPECT_NEAR(f.force[0], -w * star.pressure, 1e-14 * w);
+  EXPECT_NEAR(f.force[1], w * t_y, 1e-14 * w);
+  EXPECT_NEAR(f.v_star[0], star.velocity, 1e-14);
+  EXPECT_NEAR(f.v_star[1], v_y, 1e-14);
+  EXPECT_NEAR(f.power, f.force[0] * star.velocity + f.force[1] * v_y, 1e-14 * w);
+
+  // Unbonded (different bodies): no shear traction, the mean tangential velocity; tension
+  // is cut off.
+  auto u     = q;
+  u.unbonded = 1.0;
+  const auto fu = sph::solid_pair_flux<false>(u, options);
+  EXPECT_NEAR(fu.force[1], 0.0, 1e-300);
+  EXPECT_NEAR(fu.v_star[1], 0.5 * (-0.2 + 0.5), 1e-15);
+  EXPECT_NEAR(fu.force[0], -w * std::max(star.pressure, 0.0), 1e-14 * w);
+  // No shear strength on either side (two fluids): the same.
+  auto z  = q;
+  z.zs_i  = 0.0;
+  z.zs_j  = 0.0;
+  const auto fz = sph::solid_pair_flux<false>(z, options);
+  EXPECT_NEAR(fz.v_star[1], 0.5 * (-0.2 + 0.5), 1e-15);
+  EXPECT_NEAR(fz.force[1], 0.0, 1e-300);
 }
 
 TEST(PairKernels, FirstOrderFluidFluxIsTheAcousticContact)

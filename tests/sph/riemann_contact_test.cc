@@ -4,7 +4,21 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <cstring>
+#include <random>
+
 using namespace sphfem;
+
+namespace
+{
+  std::uint64_t bits(const double x)
+  {
+    std::uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+  }
+} // namespace
 
 TEST(AcousticContact, SatisfiesBothCharacteristicRelations)
 {
@@ -46,9 +60,10 @@ TEST(ShockContact, SteelOnSteelAt720MetresPerSecondGivesTheHugoniotPressure)
                                                     steel.rho0 * steel.c0);
       EXPECT_NEAR(acoustic.pressure, steel.rho0 * steel.c0 * up, 1.0);
       const auto w = steel.shock_law();
+      const sph::ShockSpeed<double> law{w.slope, w.quadratic ? 1.0 : 0.0};
       double zi, zj;
-      const auto s = sph::shock_contact(up, 0.0, steel.rho0, steel.c0, w, -up, 0.0, steel.rho0,
-                                        steel.c0, w, 3, zi, zj);
+      const auto s = sph::shock_contact(up, 0.0, steel.rho0, steel.c0, law, -up, 0.0, steel.rho0,
+                                        steel.c0, law, 3, w.quadratic, zi, zj);
       EXPECT_NEAR(s.velocity, 0.0, 1e-9);
       EXPECT_NEAR(s.pressure / hugoniot, 1.0, 1e-12);
       EXPECT_NEAR(s.pressure, published, 0.05e9);
@@ -60,9 +75,72 @@ TEST(ShockContact, StrongGasShockMatchesRankineHugoniot)
   // Noh: cold gamma = 5/3 gas hitting its mirror image at 1: p* = rho (gamma + 1)/2 u^2 = 4/3.
   const materials::IdealGas gas{5.0 / 3.0};
   const auto w = gas.shock_law();
+  const sph::ShockSpeed<double> law{w.slope, w.quadratic ? 1.0 : 0.0};
   double zi, zj;
-  const auto s = sph::shock_contact(1.0, 0.0, 1.0, 1e-8, w, -1.0, 0.0, 1.0, 1e-8, w, 3, zi, zj);
+  const auto s = sph::shock_contact(1.0, 0.0, 1.0, 1e-8, law, -1.0, 0.0, 1.0, 1e-8, law, 3, true, zi, zj);
   EXPECT_NEAR(s.pressure, 4.0 / 3.0, 1e-6);
+}
+
+namespace
+{
+  /// The two-shock passes as a loop with early exits (the algorithm's definition; the library's
+  /// form replaces the exits by per-lane masks).
+  sph::ContactSolution shock_contact_with_branches(const double u_i, const double p_i, const double rho_i,
+                                                   const double c_i, const materials::ShockLaw &w_i,
+                                                   const double u_j, const double p_j, const double rho_j,
+                                                   const double c_j, const materials::ShockLaw &w_j,
+                                                   const unsigned int passes, double &z_i, double &z_j)
+  {
+    z_i      = rho_i * c_i;
+    z_j      = rho_j * c_j;
+    auto sol = sph::acoustic_contact(u_i, p_i, z_i, u_j, p_j, z_j);
+    for (unsigned int k = 0; k < passes; ++k)
+      {
+        const double du_i = std::max(u_i - sol.velocity, 0.0);
+        const double du_j = std::max(sol.velocity - u_j, 0.0);
+        if (du_i == 0.0 && du_j == 0.0 && k == 0)
+          break;
+        const double zi_new = rho_i * w_i(c_i, du_i);
+        const double zj_new = rho_j * w_j(c_j, du_j);
+        const bool   converged =
+          std::abs(zi_new - z_i) <= 1e-12 * zi_new && std::abs(zj_new - z_j) <= 1e-12 * zj_new;
+        z_i = zi_new;
+        z_j = zj_new;
+        sol = sph::acoustic_contact(u_i, p_i, z_i, u_j, p_j, z_j);
+        if (converged)
+          break;
+      }
+    return sol;
+  }
+} // namespace
+
+TEST(ShockContact, MaskedPassesGiveTheBitsOfTheLoopWithExits)
+{
+  // Random states of steel-like and gas-like sides, compressing and separating (no shock),
+  // equal states (converged at once), 1 to 8 passes: the same bits, impedances included.
+  std::mt19937                           rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.5, 2.0);
+  unsigned int                           n_unshocked = 0;
+  for (unsigned int n = 0; n < 4000; ++n)
+    {
+      const materials::ShockLaw w_i{1.0 + 0.5 * pos(rng), u(rng) > 0.0}, w_j{1.0 + 0.5 * pos(rng), u(rng) > 0.0};
+      const sph::ShockSpeed<double> l_i{w_i.slope, w_i.quadratic ? 1.0 : 0.0}, l_j{w_j.slope, w_j.quadratic ? 1.0 : 0.0};
+      const double u_i = u(rng), u_j = n % 7 == 0 ? u_i : u(rng), p_i = pos(rng), p_j = n % 7 == 0 ? p_i : pos(rng);
+      const double rho_i = pos(rng), rho_j = pos(rng), c_i = 3.0 * pos(rng), c_j = 3.0 * pos(rng);
+      const unsigned int passes = 1 + n % 8;
+      double             zi_a, zj_a, zi_b, zj_b;
+      const auto a = shock_contact_with_branches(u_i, p_i, rho_i, c_i, w_i, u_j, p_j, rho_j, c_j, w_j, passes, zi_a, zj_a);
+      const auto b = sph::shock_contact(u_i, p_i, rho_i, c_i, l_i, u_j, p_j, rho_j, c_j, l_j, passes,
+                                        w_i.quadratic || w_j.quadratic, zi_b, zj_b);
+      EXPECT_EQ(bits(a.velocity), bits(b.velocity));
+      EXPECT_EQ(bits(a.pressure), bits(b.pressure));
+      EXPECT_EQ(bits(zi_a), bits(zi_b));
+      EXPECT_EQ(bits(zj_a), bits(zj_b));
+      n_unshocked += zi_a == rho_i * c_i && zj_a == rho_j * c_j;
+    }
+  // Both exits were taken: some pairs kept the acoustic impedances.
+  EXPECT_GT(n_unshocked, 100u);
+  EXPECT_LT(n_unshocked, 3900u);
 }
 
 TEST(LowDissipation, NoDissipationInExpansion)
