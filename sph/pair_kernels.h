@@ -53,6 +53,7 @@ namespace sphfem::sph
     T                        contact_radius;     ///< r-z: (r_i + r_j) / 2; else 1
     T                        unbonded; ///< 1: different bonds or a failed particle (no tension); else 0
     ShockSpeed<T>            shock_i, shock_j;   ///< the shock laws (with FluidFluxOptions::shock)
+    std::array<T, dim * dim> b_i, b_j; ///< the kernel corrections B = M^-1 (corrected forces or continuity)
   };
 
   /// The fluxes of a fluid pair: the force on i, the contact power and the continuity terms.
@@ -71,13 +72,78 @@ namespace sphfem::sph
     bool         shock = false;         ///< the two-shock impedances (shock_contact()), else acoustic
     unsigned int shock_passes  = 3;     ///< with shock
     bool         any_quadratic = false; ///< with shock: a lane may hold a quadratic law
+    bool         corrected_forces     = false; ///< (second order) forces on (B_i + B_j) e / 2
+    bool         corrected_continuity = false; ///< (second order) continuity with B e g
   };
 
   /**
+   * The corrected forces' traction (second order, a bonded pair): the pair's stress sigma_bar
+   * (the mean of the reconstructed stresses) acting on e~ = (B_i + B_j) e / 2, its traction on
+   * the contact face e replaced by the contact solution's t*:
+   * t = sigma_bar e~ + (e.e~) dt + (dt.e~) e - (dt.e)(e.e~) e, dt = t* - sigma_bar e.
+   * sigma_bar and B are [a * dim + b]; the operations are those of the tensor expression in
+   * RiemannHydro::compute_pair_fluxes(), in its order.
+   */
+  template <int dim, typename T>
+  SPHFEM_ALWAYS_INLINE std::array<T, dim> corrected_traction(const std::array<T, dim * dim> &sigma_bar,
+                                                             const std::array<T, dim> &      e,
+                                                             const std::array<T, dim * dim> &b_i,
+                                                             const std::array<T, dim * dim> &b_j,
+                                                             const std::array<T, dim> &      traction)
+  {
+    const auto row_times = [](const std::array<T, dim * dim> &m, const unsigned int a, const std::array<T, dim> &x) {
+      T y = m[a * dim] * x[0];
+      for (unsigned int b = 1; b < dim; ++b)
+        y = y + m[a * dim + b] * x[b];
+      return y;
+    };
+    const auto dot = [](const std::array<T, dim> &x, const std::array<T, dim> &y) {
+      T z = x[0] * y[0];
+      for (unsigned int c = 1; c < dim; ++c)
+        z = z + x[c] * y[c];
+      return z;
+    };
+    std::array<T, dim * dim> b_sum;
+    for (unsigned int k = 0; k < dim * dim; ++k)
+      b_sum[k] = b_i[k] + b_j[k];
+    std::array<T, dim> et, dt;
+    for (unsigned int a = 0; a < dim; ++a)
+      {
+        et[a] = 0.5 * row_times(b_sum, a, e);
+        dt[a] = traction[a] - row_times(sigma_bar, a, e);
+      }
+    const T ee = dot(e, et), dt_et = dot(dt, et), dt_e = dot(dt, e);
+    std::array<T, dim> t;
+    for (unsigned int a = 0; a < dim; ++a)
+      t[a] = row_times(sigma_bar, a, et) + ee * dt[a] + dt_et * e[a] - (dt_e * ee) * e[a];
+    return t;
+  }
+
+  /// The corrected continuity terms (second order): drho_s/dt's pair term
+  /// -/+ 2 rho_s V_other g (v* - v_s) . (B_s e) for s = i (-) and s = j (+).
+  template <int dim, typename T>
+  SPHFEM_ALWAYS_INLINE T corrected_density_rate(const T sign_two_rho, const T vol_other, const T g,
+                                                const std::array<T, dim> &v_star, const std::array<T, dim> &v,
+                                                const std::array<T, dim * dim> &b, const std::array<T, dim> &e)
+  {
+    std::array<T, dim> be; // B e
+    for (unsigned int a = 0; a < dim; ++a)
+      {
+        be[a] = b[a * dim] * e[0];
+        for (unsigned int c = 1; c < dim; ++c)
+          be[a] = be[a] + b[a * dim + c] * e[c];
+      }
+    T dot = (v_star[0] - v[0]) * be[0];
+    for (unsigned int a = 1; a < dim; ++a)
+      dot = dot + (v_star[a] - v[a]) * be[a];
+    return sign_two_rho * vol_other * g * dot;
+  }
+
+  /**
    * The contact solution of a fluid pair (no strength, acoustic or two-shock impedances, no
-   * remedy, plain forces and continuity: RiemannHydro::compute_pair_fluxes() has the general
-   * case and the documentation), written once for double and for base::Pack2: every branch of
-   * the scalar form is a select here.
+   * remedy; plain or kernel-corrected forces and continuity: RiemannHydro::compute_pair_fluxes()
+   * has the general case and the documentation), written once for double and for base::Pack2:
+   * every branch of the scalar form is a select here.
    */
   template <bool second_order, int dim, typename T>
   SPHFEM_ALWAYS_INLINE FluidFlux<dim, T> fluid_pair_flux(const FluidPair<dim, T> &q, const FluidFluxOptions &options)
@@ -151,6 +217,22 @@ namespace sphfem::sph
                                          base::select_less(star.pressure, T(0.0), T(0.0), star.pressure),
                                          star.pressure);
 
+    std::array<T, dim> traction;
+    for (unsigned int c = 0; c < dim; ++c)
+      traction[c] = -star.pressure * q.e[c];
+    if constexpr (second_order)
+      if (options.corrected_forces)
+        {
+          // A fluid's sigma_bar: -(p_l + p_r) / 2 on the diagonal.
+          std::array<T, dim * dim> sigma_bar;
+          for (unsigned int a = 0; a < dim; ++a)
+            for (unsigned int b = 0; b < dim; ++b)
+              sigma_bar[a * dim + b] = a == b ? -0.5 * (pl + pr) : T(0.0);
+          const auto t = corrected_traction<dim>(sigma_bar, q.e, q.b_i, q.b_j, traction);
+          for (unsigned int c = 0; c < dim; ++c)
+            traction[c] = base::select_greater(q.unbonded, T(0.5), traction[c], t[c]);
+        }
+
     T weight = 2.0 * q.vol_i * q.vol_j * q.g;
     if (options.rz)
       weight = weight * q.contact_radius;
@@ -158,11 +240,26 @@ namespace sphfem::sph
     out.power = T(0.0);
     for (unsigned int c = 0; c < dim; ++c)
       {
-        out.force[c] = weight * (-star.pressure * q.e[c]);
+        out.force[c] = weight * traction[c];
         out.power    = out.power + out.force[c] * (star.velocity * q.e[c]);
       }
-    out.density_rate_i = 2.0 * q.rho_i * q.vol_j * (u_i - star.velocity) * q.g;
-    out.density_rate_j = 2.0 * q.rho_j * q.vol_i * (star.velocity - u_j) * q.g;
+    if (second_order && options.corrected_continuity)
+      {
+        // v*: the contact solution's normal velocity and the mean tangential velocity.
+        T sum_e = (q.v_i[0] + q.v_j[0]) * q.e[0];
+        for (unsigned int c = 1; c < dim; ++c)
+          sum_e = sum_e + (q.v_i[c] + q.v_j[c]) * q.e[c];
+        std::array<T, dim> vs;
+        for (unsigned int c = 0; c < dim; ++c)
+          vs[c] = star.velocity * q.e[c] + 0.5 * ((q.v_i[c] + q.v_j[c]) - sum_e * q.e[c]);
+        out.density_rate_i = corrected_density_rate<dim>(-2.0 * q.rho_i, q.vol_j, q.g, vs, q.v_i, q.b_i, q.e);
+        out.density_rate_j = corrected_density_rate<dim>(2.0 * q.rho_j, q.vol_i, q.g, vs, q.v_j, q.b_j, q.e);
+      }
+    else
+      {
+        out.density_rate_i = 2.0 * q.rho_i * q.vol_j * (u_i - star.velocity) * q.g;
+        out.density_rate_j = 2.0 * q.rho_j * q.vol_i * (star.velocity - u_j) * q.g;
+      }
     return out;
   }
 } // namespace sphfem::sph
@@ -189,7 +286,7 @@ namespace sphfem::sph
 
   /**
    * The contact solution of a solid pair in 2D (strength, acoustic or two-shock impedances, no
-   * remedy, plain forces and continuity; RiemannHydro::compute_pair_fluxes() documents the
+   * remedy; plain or corrected forces and continuity; RiemannHydro::compute_pair_fluxes() documents the
    * equations and has the general case): second order reconstructs p, U, the deviator and the
    * velocity vector to the contact (unless the shock switch holds the pair at first order);
    * the normal problem takes p - e.S.e as its pressure, the tangential one the shear
@@ -241,6 +338,16 @@ namespace sphfem::sph
         take(ul, ui + 0.5 * limit(sui, du));
         take(ur, uj - 0.5 * limit(suj, du));
       }
+    // Corrected forces: the pair's stress sigma_bar, the mean of the reconstructed stresses.
+    std::array<T, 4> sigma_bar;
+    if (second_order && options.corrected_forces)
+      {
+        const T mean_p = -0.5 * (pl + pr);
+        sigma_bar[0]   = mean_p + 0.5 * (dl[0] + dr[0]);
+        sigma_bar[3]   = mean_p + 0.5 * (dl[1] + dr[1]);
+        sigma_bar[1]   = T(0.0) + 0.5 * (dl[2] + dr[2]);
+        sigma_bar[2]   = sigma_bar[1];
+      }
     // The normal stress -p + e.S.e meets at the contact; tau = S e - (e.S.e) e.
     const T se_i[2] = {dl[0] * e[0] + dl[2] * e[1], dl[2] * e[0] + dl[1] * e[1]};
     const T se_j[2] = {dr[0] * e[0] + dr[2] * e[1], dr[2] * e[0] + dr[1] * e[1]};
@@ -285,16 +392,31 @@ namespace sphfem::sph
         traction[c]  = base::select_greater(shear, T(0.5), t_sh, traction[c]);
       }
 
+    if (second_order && options.corrected_forces)
+      {
+        const auto t = corrected_traction<2>(sigma_bar, e, q.b_i, q.b_j, {traction[0], traction[1]});
+        for (unsigned int c = 0; c < 2; ++c)
+          traction[c] = base::select_greater(q.unbonded, T(0.5), traction[c], t[c]);
+      }
+
     T weight = 2.0 * q.vol_i * q.vol_j * q.g;
     if (options.rz)
       weight = weight * q.contact_radius;
     SolidFlux<T> out;
     for (unsigned int c = 0; c < 2; ++c)
       out.force[c] = weight * traction[c];
-    out.power          = out.force[0] * v_star[0] + out.force[1] * v_star[1];
-    out.v_star         = {v_star[0], v_star[1]};
-    out.density_rate_i = 2.0 * q.rho_i * q.vol_j * (ui - star.velocity) * q.g;
-    out.density_rate_j = 2.0 * q.rho_j * q.vol_i * (star.velocity - uj) * q.g;
+    out.power  = out.force[0] * v_star[0] + out.force[1] * v_star[1];
+    out.v_star = {v_star[0], v_star[1]};
+    if (second_order && options.corrected_continuity)
+      {
+        out.density_rate_i = corrected_density_rate<2>(-2.0 * q.rho_i, q.vol_j, q.g, out.v_star, q.v_i, q.b_i, e);
+        out.density_rate_j = corrected_density_rate<2>(2.0 * q.rho_j, q.vol_i, q.g, out.v_star, q.v_j, q.b_j, e);
+      }
+    else
+      {
+        out.density_rate_i = 2.0 * q.rho_i * q.vol_j * (ui - star.velocity) * q.g;
+        out.density_rate_j = 2.0 * q.rho_j * q.vol_i * (star.velocity - uj) * q.g;
+      }
     return out;
   }
 } // namespace sphfem::sph

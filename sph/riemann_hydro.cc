@@ -941,12 +941,15 @@ namespace sphfem::sph
             out.density_rate_j = 2.0 * nj.rho * ni.vol * (star.velocity - uj) * g;
           }
       };
-    // The plain fluid (no strength, acoustic or two-shock impedances, no remedy, plain forces and
-    // continuity) has a faster form: fluid_pair_flux(), two pairs at once.
-    const bool plain_fluid = !any_strength && !remedy &&
-                             !(second_order && (parameters.corrected_forces || corrected_continuity));
-    const FluidFluxOptions fluid_options{use_minmod,   low_dissipation,          rz, shock_switch,
-                                         shock_impedance, parameters.shock_passes, any_quadratic_shock_law};
+    // The fluid without the artificial stress has a faster form: fluid_pair_flux(), two pairs
+    // at once (acoustic or two-shock impedances, plain or corrected forces and continuity).
+    const bool plain_fluid = !any_strength && !remedy;
+    const bool corrected_forces = second_order && parameters.corrected_forces;
+    const FluidFluxOptions fluid_options{use_minmod,       low_dissipation,         rz,
+                                         shock_switch,     shock_impedance,         parameters.shock_passes,
+                                         any_quadratic_shock_law, corrected_forces, corrected_continuity};
+    // The kernel corrections of the pair's particles, where the options take them.
+    const bool with_correction = corrected_forces || corrected_continuity;
     // The FluidPair of the pairs kk[0] (lane 0) and kk[1] (lane 1), of type T (that of tag);
     // T = double takes kk[0].
     const auto pack_fluid_pair = [&](const auto tag, const std::array<unsigned int, 2> &kk)
@@ -997,6 +1000,13 @@ namespace sphfem::sph
             q.shock_i = {two(la.slope, lc.slope), two(la.quadratic, lc.quadratic)};
             q.shock_j = {two(lb.slope, lf.slope), two(lb.quadratic, lf.quadratic)};
           }
+        if (with_correction)
+          for (unsigned int m = 0; m < dim; ++m)
+            for (unsigned int n = 0; n < dim; ++n)
+              {
+                q.b_i[m * dim + n] = two(correction[p0.i][m][n], correction[p1.i][m][n]);
+                q.b_j[m * dim + n] = two(correction[p0.j][m][n], correction[p1.j][m][n]);
+              }
         return q;
       };
     // The same for two pairs of one first particle s, whose side is already packed in q_s
@@ -1038,11 +1048,14 @@ namespace sphfem::sph
             const ShockSpeed<double> &lb = shock_speeds[b.material], &lf = shock_speeds[f.material];
             q.shock_j = {two(lb.slope, lf.slope), two(lb.quadratic, lf.quadratic)};
           }
+        if (with_correction)
+          for (unsigned int m = 0; m < dim; ++m)
+            for (unsigned int n = 0; n < dim; ++n)
+              q.b_j[m * dim + n] = two(correction[p0.j][m][n], correction[p1.j][m][n]);
         return q;
       };
-    // The solid in 2D likewise (no remedy, plain forces and continuity): solid_pair_flux().
-    const bool plain_solid = any_strength && dim == 2 && !remedy &&
-                             !(second_order && (parameters.corrected_forces || corrected_continuity));
+    // The solid in 2D likewise (without the artificial stress): solid_pair_flux().
+    const bool plain_solid = any_strength && dim == 2 && !remedy;
     // The SolidPair of the pairs kk[0] and kk[1] (type T as pack_fluid_pair()).
     const auto pack_solid_pair = [&](const auto tag, const std::array<unsigned int, 2> &kk)
       __attribute__((always_inline)) {
@@ -1168,6 +1181,10 @@ namespace sphfem::sph
             q_s.vol_i = base::Pack2(ns.vol);
             q_s.shock_i = {base::Pack2(shock_speeds[ns.material].slope),
                            base::Pack2(shock_speeds[ns.material].quadratic)};
+            if (with_correction)
+              for (unsigned int m = 0; m < dim; ++m)
+                for (unsigned int n = 0; n < dim; ++n)
+                  q_s.b_i[m * dim + n] = base::Pack2(correction[s][m][n]);
             for (; a + 1 < end && active_incidence[a + 1].other < n_real; a += 2)
             {
               const unsigned int k0 = active_incidence[a].k(), k1 = active_incidence[a + 1].k();

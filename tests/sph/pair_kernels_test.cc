@@ -69,6 +69,12 @@ namespace
     // Shock laws of both kinds (used with FluidFluxOptions::shock).
     q.shock_i = {1.0 + 0.5 * pos(rng), u(rng) > 0.0 ? 1.0 : 0.0};
     q.shock_j = {1.0 + 0.5 * pos(rng), u(rng) > 0.0 ? 1.0 : 0.0};
+    // Kernel corrections near the identity (used with the corrected options).
+    for (unsigned int c = 0; c < 4; ++c)
+      {
+        q.b_i[c] = (c == 0 || c == 3 ? 1.0 : 0.0) + 0.2 * u(rng);
+        q.b_j[c] = (c == 0 || c == 3 ? 1.0 : 0.0) + 0.2 * u(rng);
+      }
     return q;
   }
 
@@ -104,13 +110,18 @@ namespace
     q.unbonded       = two(a.unbonded, b.unbonded);
     q.shock_i        = {two(a.shock_i.slope, b.shock_i.slope), two(a.shock_i.quadratic, b.shock_i.quadratic)};
     q.shock_j        = {two(a.shock_j.slope, b.shock_j.slope), two(a.shock_j.quadratic, b.shock_j.quadratic)};
+    for (unsigned int c = 0; c < 4; ++c)
+      {
+        q.b_i[c] = two(a.b_i[c], b.b_i[c]);
+        q.b_j[c] = two(a.b_j[c], b.b_j[c]);
+      }
     return q;
   }
 
   template <bool second_order>
   void expect_lanes_are_the_scalar_bits(const sph::FluidFluxOptions &options, std::mt19937 &rng)
   {
-    for (unsigned int n = 0; n < 500; ++n)
+    for (unsigned int n = 0; n < 200; ++n)
       {
         auto a = random_pair(rng), b = random_pair(rng);
         if (!options.any_quadratic) // linear laws only
@@ -175,7 +186,7 @@ namespace
   template <bool second_order>
   void expect_solid_lanes_are_the_scalar_bits(const sph::FluidFluxOptions &options, std::mt19937 &rng)
   {
-    for (unsigned int n = 0; n < 300; ++n)
+    for (unsigned int n = 0; n < 150; ++n)
       {
         auto a = random_solid_pair(rng), b = random_solid_pair(rng);
         if (!options.any_quadratic)
@@ -264,14 +275,18 @@ TEST(PairKernels, TwoPairsAtOnceGiveTheBitsOfOneAtATime)
     unsigned int passes;
     bool         any_quadratic;
   };
+  // Plain, corrected forces, corrected forces and continuity, corrected continuity.
+  const std::array<std::array<bool, 2>, 4> corrections{{{false, false}, {true, false}, {true, true}, {false, true}}};
   for (const bool minmod : {false, true})
     for (const bool low : {false, true})
       for (const bool rz : {false, true})
         for (const double shock_switch : {0.0, 0.1})
           for (const Impedance z : {Impedance{false, 3, false}, Impedance{true, 3, false}, Impedance{true, 3, true},
                                     Impedance{true, 1, true}})
+            for (const auto &corrected : corrections)
             {
-              const sph::FluidFluxOptions options{minmod, low, rz, shock_switch, z.shock, z.passes, z.any_quadratic};
+              const sph::FluidFluxOptions options{minmod,   low,          rz,          shock_switch, z.shock,
+                                                  z.passes, z.any_quadratic, corrected[0], corrected[1]};
               expect_lanes_are_the_scalar_bits<true>(options, rng);
               expect_lanes_are_the_scalar_bits<false>(options, rng);
               expect_solid_lanes_are_the_scalar_bits<true>(options, rng);
