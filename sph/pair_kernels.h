@@ -140,6 +140,35 @@ namespace sphfem::sph
   }
 
   /**
+   * The normal contact of a pair whose reconstructed states are (ul, pl) and (ur, pr): acoustic
+   * or two-shock impedances, the low-dissipation pressure if chosen, and for an unbonded pair
+   * (different bodies or a failed particle) compression only (a NaN stays, for the
+   * instability checks).
+   */
+  template <int dim, typename T>
+  SPHFEM_ALWAYS_INLINE Contact<T> normal_contact(const FluidPair<dim, T> &q, const T ul, const T pl, const T ur,
+                                                 const T pr, const FluidFluxOptions &options)
+  {
+    T          z_i, z_j;
+    Contact<T> star;
+    if (options.shock)
+      star = shock_contact(ul, pl, q.rho_i, q.c_i, q.shock_i, ur, pr, q.rho_j, q.c_j, q.shock_j,
+                           options.shock_passes, options.any_quadratic, z_i, z_j);
+    else
+      {
+        z_i  = q.rho_i * q.c_i;
+        z_j  = q.rho_j * q.c_j;
+        star = acoustic_contact(ul, pl, z_i, ur, pr, z_j);
+      }
+    if (options.low_dissipation)
+      star.pressure = low_dissipation_pressure(ul, pl, z_i, ur, pr, z_j, 0.5 * (q.c_i + q.c_j));
+    star.pressure = base::select_greater(q.unbonded, T(0.5),
+                                         base::select_less(star.pressure, T(0.0), T(0.0), star.pressure),
+                                         star.pressure);
+    return star;
+  }
+
+  /**
    * The contact solution of a fluid pair (no strength, acoustic or two-shock impedances, no
    * remedy; plain or kernel-corrected forces and continuity: RiemannHydro::compute_pair_fluxes()
    * has the general case and the documentation), written once for double and for base::Pack2:
@@ -199,23 +228,7 @@ namespace sphfem::sph
         ul = rul;
         ur = rur;
       }
-    T          z_i, z_j;
-    Contact<T> star;
-    if (options.shock)
-      star = shock_contact(ul, pl, q.rho_i, q.c_i, q.shock_i, ur, pr, q.rho_j, q.c_j, q.shock_j,
-                           options.shock_passes, options.any_quadratic, z_i, z_j);
-    else
-      {
-        z_i  = q.rho_i * q.c_i;
-        z_j  = q.rho_j * q.c_j;
-        star = acoustic_contact(ul, pl, z_i, ur, pr, z_j);
-      }
-    if (options.low_dissipation)
-      star.pressure = low_dissipation_pressure(ul, pl, z_i, ur, pr, z_j, 0.5 * (q.c_i + q.c_j));
-    // Unbonded: compression only (a NaN stays, for the instability checks).
-    star.pressure = base::select_greater(q.unbonded, T(0.5),
-                                         base::select_less(star.pressure, T(0.0), T(0.0), star.pressure),
-                                         star.pressure);
+    const Contact<T> star = normal_contact(q, ul, pl, ur, pr, options);
 
     std::array<T, dim> traction;
     for (unsigned int c = 0; c < dim; ++c)
@@ -357,23 +370,8 @@ namespace sphfem::sph
     const T tau_i[2] = {se_i[0] - sn_i * e[0], se_i[1] - sn_i * e[1]};
     const T tau_j[2] = {se_j[0] - sn_j * e[0], se_j[1] - sn_j * e[1]};
 
-    T          z_i, z_j;
-    Contact<T> star;
-    if (options.shock)
-      star = shock_contact(ul, pl, q.rho_i, q.c_i, q.shock_i, ur, pr, q.rho_j, q.c_j, q.shock_j,
-                           options.shock_passes, options.any_quadratic, z_i, z_j);
-    else
-      {
-        z_i  = q.rho_i * q.c_i;
-        z_j  = q.rho_j * q.c_j;
-        star = acoustic_contact(ul, pl, z_i, ur, pr, z_j);
-      }
-    if (options.low_dissipation)
-      star.pressure = low_dissipation_pressure(ul, pl, z_i, ur, pr, z_j, 0.5 * (q.c_i + q.c_j));
-    // Unbonded: compression only, no shear.
-    star.pressure = base::select_greater(q.unbonded, T(0.5),
-                                         base::select_less(star.pressure, T(0.0), T(0.0), star.pressure),
-                                         star.pressure);
+    // (Unbonded: no shear either, below.)
+    const Contact<T> star = normal_contact(q, ul, pl, ur, pr, options);
 
     T traction[2], v_star[2];
     const T dot_l = vel_l[0] * e[0] + vel_l[1] * e[1], dot_r = vel_r[0] * e[0] + vel_r[1] * e[1];
