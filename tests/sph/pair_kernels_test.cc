@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../bit_pattern.h"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -18,13 +20,7 @@ using namespace sphfem;
 
 namespace
 {
-  /// The bit pattern of a double (bit identity, not a tolerance, is the property tested).
-  std::uint64_t bits(const double x)
-  {
-    std::uint64_t b;
-    std::memcpy(&b, &x, sizeof b);
-    return b;
-  }
+  using testing_support::bits;
 
   sph::Periodicity<2> periodic_in_x(const double period)
   {

@@ -4,21 +4,13 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdint>
-#include <cstring>
+#include "../bit_pattern.h"
+
 #include <random>
 
 using namespace sphfem;
 
-namespace
-{
-  std::uint64_t bits(const double x)
-  {
-    std::uint64_t b;
-    std::memcpy(&b, &x, sizeof b);
-    return b;
-  }
-} // namespace
+using testing_support::bits;
 
 TEST(AcousticContact, SatisfiesBothCharacteristicRelations)
 {
