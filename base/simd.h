@@ -198,6 +198,20 @@ namespace sphfem::base
   {
     return Pack2(a, b);
   }
+  /// Whether a lane of a is not zero.
+  inline bool any_nonzero(const Pack2 &a)
+  {
+    return _mm_movemask_pd(_mm_cmpneq_pd(a.v, _mm_setzero_pd())) != 0;
+  }
+  /// p[0], p[1] as a Pack2 (one unaligned load), and back.
+  inline Pack2 load_pair(const double *p)
+  {
+    return _mm_loadu_pd(p);
+  }
+  inline void store_pair(double *p, const Pack2 &a)
+  {
+    _mm_storeu_pd(p, a.v);
+  }
   /// Whether the build has Pack2 (SSE4.1); without it the loops run on double.
   constexpr bool have_pack2 = true;
 #else

@@ -530,20 +530,51 @@ namespace sphfem::fem
 
   void ExplicitElastodynamics::layout_sums()
   {
+    // The sums of many terms as folds (base/folded_sum.h: the same bits on any partition),
+    // FoldGrid::n_folds numbers a component; the probes' values have one term each.
+    constexpr unsigned int f = base::FoldGrid::n_folds;
     sums.clear();
-    slots.kinetic        = sums.add("kinetic energy at t_n (x 2)");
-    slots.strain         = sums.add("strain energy u.Ku (x 2)");
-    slots.external_power = sums.add("power of the tractions");
-    slots.damping_power  = sums.add("power of the mass damping");
-    slots.contact_loss   = sums.add("work of the rigid walls in this step");
-    slots.wall_force     = sums.add("rigid-wall force per body", n_bodies);
+    slots.kinetic        = sums.add("kinetic energy at t_n (x 2), folds", f);
+    slots.strain         = sums.add("strain energy u.Ku (x 2), folds", f);
+    slots.external_power = sums.add("power of the tractions, folds", f);
+    slots.contact_loss   = sums.add("work of the rigid walls in this step, folds", f);
+    slots.wall_force     = sums.add("rigid-wall force per body, folds", f * n_bodies);
     slots.probes         = sums.add("probe u_x, u_y, v_x, v_y", 4 * probes.size());
-    slots.momentum       = sums.add("momentum at t_n", 2);
-    slots.momentum_scale = sums.add("sum of m |v| per component");
-    slots.external_force = sums.add("traction force", 2);
-    slots.reaction       = sums.add("force of the constraints and walls", 2);
-    slots.coupling_power = sums.add("power of the point forces");
-    slots.coupling_force = sums.add("point force", 2);
+    slots.momentum       = sums.add("momentum at t_n, folds", 2 * f);
+    slots.momentum_scale = sums.add("sum of m |v| per component, folds", f);
+    slots.external_force = sums.add("traction force, folds", 2 * f);
+    slots.reaction       = sums.add("force of the constraints and walls, folds", 2 * f);
+    slots.coupling_power = sums.add("power of the point forces, folds", f);
+    slots.coupling_force = sums.add("point force, folds", 2 * f);
+  }
+
+  void ExplicitElastodynamics::put(const base::SumReduction::Slot &slot, const unsigned int k,
+                                   const base::FoldedSum<> &sum)
+  {
+    for (unsigned int j = 0; j < base::FoldGrid::n_folds; ++j)
+      sums.local(slot, k * base::FoldGrid::n_folds + j) = sum.fold[j];
+  }
+
+  double ExplicitElastodynamics::summed(const base::SumReduction::Slot &slot, const unsigned int k) const
+  {
+    base::FoldedSum<> sum;
+    for (unsigned int j = 0; j < base::FoldGrid::n_folds; ++j)
+      sum.fold[j] = sums.global(slot, k * base::FoldGrid::n_folds + j);
+    return sum.value();
+  }
+
+  ExplicitElastodynamics::DofTerms ExplicitElastodynamics::dof_terms(const unsigned int r, const double vn) const
+  {
+    // external_force holds the point force too (kick()).
+    const double traction = external_force[r] - point_force[r];
+    return {{mass[r] * vn * vn, displacement.local_element(r) * stiffness_times_u[r], mass[r] * vn,
+             traction * vn, point_force[r] * vn, traction, point_force[r], 0.0, 0.0, 0.0}};
+  }
+
+  void ExplicitElastodynamics::TermBounds::include(const DofTerms &t)
+  {
+    for (unsigned int k = 0; k < n_terms; ++k)
+      bound[k] = std::max(bound[k], std::abs(t.value[k]));
   }
 
   void ExplicitElastodynamics::compute_forces(const double t)
@@ -573,29 +604,91 @@ namespace sphfem::fem
   void ExplicitElastodynamics::kick(const double h)
   {
     // v^{n+1/2} = v^{n-1/2} + h a^n, with damping; the coupling forces (a point-force scatter,
-    // e.g. SPH on interface particles) act with the tractions.
+    // e.g. SPH on interface particles) act with the tractions. In the same pass, the largest
+    // terms of the step's sums (drift_and_sum(): v^n from v^{n-1/2} and v^{n+1/2}), the bounds
+    // of their fold grids; the constraints add theirs.
     const double alpha = parameters.mass_damping;
     const double keep = (1.0 - 0.5 * alpha * h) / (1.0 + 0.5 * alpha * h), gain = h / (1.0 + 0.5 * alpha * h);
-    double *     v    = velocity.begin();
-    base::parallel_for(n_owned, [&](const unsigned int r) {
-        external_force[r] += point_force[r];
-        previous_velocity[r] = v[r];
-        v[r] = keep * v[r] + gain * (external_force[r] - stiffness_times_u[r]) * inverse_mass[r];
-      }, 4096);
+    const double  weight = last_dt / (2.0 * h);
+    double *      v      = velocity.begin();
+    const double *u      = displacement.begin();
+    // One DoF (and its terms' bounds).
+    auto kick_dof = [&](const std::size_t r, TermBounds &b) {
+      external_force[r] += point_force[r];
+      const double v_old   = v[r];
+      previous_velocity[r] = v_old;
+      v[r] = keep * v_old + gain * (external_force[r] - stiffness_times_u[r]) * inverse_mass[r];
+      const double vn = v_old + weight * (v[r] - v_old);
+      b.bound[kinetic_term]  = std::max(b.bound[kinetic_term], mass[r] * vn * vn);
+      b.bound[momentum_term] = std::max(b.bound[momentum_term], std::abs(mass[r] * vn));
+      b.bound[strain_term]   = std::max(b.bound[strain_term], std::abs(u[r] * stiffness_times_u[r]));
+      if (external_force[r] != 0.0 || point_force[r] != 0.0)
+        b.include(dof_terms(r, vn));
+    };
+    bounds = base::blocked_reduce(
+      n_owned, 4096, TermBounds(),
+      [&](const std::size_t begin, const std::size_t end, TermBounds &b) {
+        std::size_t r = begin;
+        if constexpr (base::have_pack2)
+          {
+            // Two DoFs at a time, each lane as kick_dof() computes it.
+            using base::Pack2;
+            Pack2 kinetic(0.0), momentum(0.0), strain(0.0);
+            for (; r + 1 < end; r += 2)
+              {
+                const Pack2 point = base::load_pair(&point_force[r]);
+                const Pack2 force = base::load_pair(&external_force[r]) + point;
+                base::store_pair(&external_force[r], force);
+                const Pack2 v_old = base::load_pair(v + r);
+                base::store_pair(&previous_velocity[r], v_old);
+                const Pack2 ku    = base::load_pair(&stiffness_times_u[r]);
+                const Pack2 v_new = keep * v_old + gain * (force - ku) * base::load_pair(&inverse_mass[r]);
+                base::store_pair(v + r, v_new);
+                const Pack2 vn = v_old + weight * (v_new - v_old);
+                const Pack2 mv = base::load_pair(&mass[r]) * vn;
+                kinetic        = base::max_of(kinetic, mv * vn);
+                momentum       = base::max_of(momentum, base::abs_of(mv));
+                strain         = base::max_of(strain, base::abs_of(base::load_pair(u + r) * ku));
+                if (base::any_nonzero(force) || base::any_nonzero(point))
+                  for (unsigned int l = 0; l < 2; ++l)
+                    if (external_force[r + l] != 0.0 || point_force[r + l] != 0.0)
+                      b.include(dof_terms(r + l, base::lane(vn, l)));
+              }
+            for (unsigned int l = 0; l < 2; ++l)
+              {
+                b.bound[kinetic_term]  = std::max(b.bound[kinetic_term], base::lane(kinetic, l));
+                b.bound[momentum_term] = std::max(b.bound[momentum_term], base::lane(momentum, l));
+                b.bound[strain_term]   = std::max(b.bound[strain_term], base::lane(strain, l));
+              }
+          }
+        for (; r < end; ++r)
+          kick_dof(r, b);
+      },
+      [](TermBounds &total, const TermBounds &b) {
+        for (unsigned int k = 0; k < n_terms; ++k)
+          total.bound[k] = std::max(total.bound[k], b.bound[k]);
+      });
   }
 
   void ExplicitElastodynamics::enforce_constraints(const double dt, const double h, const bool first)
   {
     const double *u = displacement.begin();
     double *      v = velocity.begin();
+    // The constraints' terms wait for the grids (drift_and_sum()); their bounds join the kick's.
+    constraint_terms.clear();
+    auto add = [&](const Term term, const unsigned int k, const double x) {
+      constraint_terms.push_back({term, k, x});
+      bounds.bound[term] = std::max(bounds.bound[term], std::abs(x));
+    };
     // Constraint reactions: the impulse that keeps constrained components at rest.
     for (const unsigned int r : constrained)
       {
-        sums.local(slots.reaction, component[r]) -= mass[r] * v[r] / h;
+        add(reaction_term, component[r], -mass[r] * v[r] / h);
         v[r] = previous_velocity[r] = 0.0;
       }
 
     // Rigid walls: a node that would cross its wall stops on it.
+    const double weight = last_dt / (2.0 * h);
     for (const auto &w : wall_dofs)
       {
         const double x_new = support_point[w.local][component[w.local]] + u[w.local] + dt * v[w.local];
@@ -608,10 +701,12 @@ namespace sphfem::fem
             const double impulse = m * (v_stop - v[w.local]);
             const double vn      = first ? previous_velocity[w.local] :
                                            0.5 * (previous_velocity[w.local] + v_stop);
-            sums.local(slots.contact_loss) -= impulse * vn;
-            sums.local(slots.wall_force, w.body) += -w.side * impulse / dt;
-            sums.local(slots.reaction, component[w.local]) += impulse / h;
+            add(contact_term, 0, -impulse * vn);
+            add(wall_term, w.body, -w.side * impulse / dt);
+            add(reaction_term, component[w.local], impulse / h);
             v[w.local] = v_stop;
+            const double p = previous_velocity[w.local];
+            bounds.include(dof_terms(w.local, p + weight * (v_stop - p)));
           }
       }
   }
@@ -633,27 +728,90 @@ namespace sphfem::fem
             sums.local(slots.probes, 4 * k + 2 + d) =
               previous_velocity[r] + weight * (v[r] - previous_velocity[r]);
           }
-    // The sums as a blocked reduction (the same for any number of threads), and in the same
+    // The grids of the sums: the largest term of every rank (twice, for the room a term
+    // computed again may need), and the number of DoFs.
+    if (Utilities::MPI::n_mpi_processes(communicator) > 1)
+      MPI_Allreduce(MPI_IN_PLACE, bounds.bound.data(), n_terms, MPI_DOUBLE, MPI_MAX, communicator);
+    std::array<base::FoldGrid, n_terms> grid;
+    for (unsigned int k = 0; k < n_terms; ++k)
+      grid[k] = base::FoldGrid(2.0 * bounds.bound[k], static_cast<double>(dof_handler.n_dofs()));
+
+    // The sums as folds (the same bits for any number of threads and ranks), and in the same
     // pass u^{n+1} = u^n + dt v^{n+1/2}.
     struct Sums
     {
-      double kinetic = 0, strain = 0, power = 0, coupling_power = 0, momentum_scale = 0;
-      double momentum[2]{}, external[2]{}, coupling[2]{};
+      base::FoldedSum<> kinetic, strain, power, coupling_power, momentum_scale;
+      base::FoldedSum<> momentum[2], external[2], coupling[2];
     };
-    const Sums s = base::blocked_reduce(
+    // One DoF's terms; the sparse ones (tractions, point forces) only where there are any.
+    // The terms as kick() bounded them.
+    auto add_sparse = [&](const std::size_t r, const double vn, Sums &b) {
+      if (external_force[r] == 0.0 && point_force[r] == 0.0)
+        return; // every term is 0
+      const DofTerms t = dof_terms(r, vn);
+      b.power.add(grid[power_term], t.value[power_term]);
+      b.coupling_power.add(grid[coupling_power_term], t.value[coupling_power_term]);
+      b.external[component[r]].add(grid[force_term], t.value[force_term]);
+      b.coupling[component[r]].add(grid[coupling_force_term], t.value[coupling_force_term]);
+    };
+    const base::FoldGrid &kinetic = grid[kinetic_term], &strain = grid[strain_term],
+                         &momentum = grid[momentum_term];
+    Sums s = base::blocked_reduce(
       n_owned, 4096, Sums(),
       [&](const std::size_t begin, const std::size_t end, Sums &b) {
-        for (std::size_t r = begin; r < end; ++r)
+        std::size_t r = begin;
+        if constexpr (base::have_pack2)
+          {
+            // Two DoFs at a time: the same terms lane by lane, and the folds are exact sums.
+            using base::Pack2;
+            // momentum_xy: lane 0 x, lane 1 y; momentum_pair[d]: both lanes d (or 0).
+            base::FoldedSum<Pack2> kinetic_pair, strain_pair, scale_pair, momentum_xy, momentum_pair[2];
+            for (; r + 1 < end; r += 2)
+              {
+                const Pack2 prev = base::load_pair(&previous_velocity[r]), v_half = base::load_pair(v + r);
+                const Pack2 vn = prev + weight * (v_half - prev);
+                const Pack2 mv = base::load_pair(&mass[r]) * vn;
+                kinetic_pair.add(kinetic, mv * vn);
+                const Pack2 u_n = base::load_pair(u + r);
+                strain_pair.add(strain, u_n * base::load_pair(&stiffness_times_u[r]));
+                if (component[r] == 0 && component[r + 1] == 1) // a node's x and y (as a rule)
+                  momentum_xy.add(momentum, mv);
+                else
+                  {
+                    const Pack2 y(component[r], component[r + 1]); // 0: x, 1: y
+                    momentum_pair[0].add(momentum, base::select_greater(y, 0.5, 0.0, mv));
+                    momentum_pair[1].add(momentum, base::select_greater(y, 0.5, mv, 0.0));
+                  }
+                scale_pair.add(momentum, base::abs_of(mv));
+                if (base::any_nonzero(base::load_pair(&external_force[r])) ||
+                    base::any_nonzero(base::load_pair(&point_force[r])))
+                  {
+                    add_sparse(r, base::lane(vn, 0), b);
+                    add_sparse(r + 1, base::lane(vn, 1), b);
+                  }
+                base::store_pair(u + r, u_n + dt * v_half);
+              }
+            b.kinetic += base::fold_lanes(kinetic_pair);
+            b.strain += base::fold_lanes(strain_pair);
+            b.momentum_scale += base::fold_lanes(scale_pair);
+            for (unsigned int d = 0; d < 2; ++d)
+              {
+                b.momentum[d] += base::fold_lanes(momentum_pair[d]);
+                base::FoldedSum<> lane_d;
+                for (unsigned int k = 0; k < base::FoldGrid::n_folds; ++k)
+                  lane_d.fold[k] = base::lane(momentum_xy.fold[k], d);
+                b.momentum[d] += lane_d;
+              }
+          }
+        for (; r < end; ++r)
           {
             const double vn = previous_velocity[r] + weight * (v[r] - previous_velocity[r]);
-            b.kinetic += mass[r] * vn * vn;
-            b.strain += u[r] * stiffness_times_u[r];
-            b.power += (external_force[r] - point_force[r]) * vn;
-            b.coupling_power += point_force[r] * vn; // exactly 0 without coupling forces
-            b.momentum[component[r]] += mass[r] * vn;
-            b.momentum_scale += mass[r] * std::abs(vn); // |m v| summed per component
-            b.external[component[r]] += external_force[r] - point_force[r];
-            b.coupling[component[r]] += point_force[r];
+            const double mv = mass[r] * vn;
+            b.kinetic.add(kinetic, mv * vn);
+            b.strain.add(strain, u[r] * stiffness_times_u[r]);
+            b.momentum[component[r]].add(momentum, mv);
+            b.momentum_scale.add(momentum, std::abs(mv)); // |m v| per component
+            add_sparse(r, vn, b);
             u[r] += dt * v[r];
           }
       },
@@ -670,31 +828,40 @@ namespace sphfem::fem
             total.coupling[d] += b.coupling[d];
           }
       });
+    // The constraints' and walls' terms.
+    base::FoldedSum<>              reaction[2], contact;
+    std::vector<base::FoldedSum<>> wall(n_bodies);
+    for (const auto &c : constraint_terms)
+      (c.term == reaction_term ? reaction[c.index] : c.term == contact_term ? contact : wall[c.index])
+        .add(grid[c.term], c.value);
     for (unsigned int d = 0; d < 2; ++d)
       {
-        sums.local(slots.momentum, d) += s.momentum[d];
-        sums.local(slots.external_force, d) += s.external[d];
-        sums.local(slots.coupling_force, d) += s.coupling[d];
+        put(slots.momentum, d, s.momentum[d]);
+        put(slots.external_force, d, s.external[d]);
+        put(slots.coupling_force, d, s.coupling[d]);
+        put(slots.reaction, d, reaction[d]);
       }
-    sums.local(slots.momentum_scale) += s.momentum_scale;
-    sums.local(slots.coupling_power) += s.coupling_power;
-    sums.local(slots.kinetic)        = 0.5 * s.kinetic;
-    sums.local(slots.strain)         = 0.5 * s.strain;
-    sums.local(slots.external_power) = s.power;
-    sums.local(slots.damping_power)  = parameters.mass_damping * s.kinetic;
+    for (unsigned int b = 0; b < n_bodies; ++b)
+      put(slots.wall_force, b, wall[b]);
+    put(slots.contact_loss, 0, contact);
+    put(slots.momentum_scale, 0, s.momentum_scale);
+    put(slots.coupling_power, 0, s.coupling_power);
+    put(slots.kinetic, 0, s.kinetic);
+    put(slots.strain, 0, s.strain);
+    put(slots.external_power, 0, s.power);
     sums.sum(communicator);
   }
 
   void ExplicitElastodynamics::update_accounts(const bool first)
   {
     auto vector = [&](const base::SumReduction::Slot &slot) {
-      return Vector2({sums.global(slot, 0), sums.global(slot, 1)});
+      return Vector2({summed(slot, 0), summed(slot, 1)});
     };
     // Impulses up to t_n, trapezoidal over [t_{n-1}, t_n] as the leapfrog applies them.
     const Vector2 f_ext = vector(slots.external_force), f_reaction = vector(slots.reaction);
     const Vector2 f_coupling = vector(slots.coupling_force);
     momenta.momentum = vector(slots.momentum);
-    momenta.scale    = sums.global(slots.momentum_scale);
+    momenta.scale    = summed(slots.momentum_scale);
     if (first)
       momenta.initial = momenta.momentum;
     momenta.external += 0.5 * last_dt * (previous_external_force + f_ext);
@@ -704,11 +871,13 @@ namespace sphfem::fem
     previous_external_force = f_ext;
     previous_reaction       = f_reaction;
 
-    const double external_power = sums.global(slots.external_power);
-    const double damping_power  = sums.global(slots.damping_power);
-    const double coupling_power = sums.global(slots.coupling_power);
-    energies.kinetic = sums.global(slots.kinetic);
-    energies.strain  = sums.global(slots.strain);
+    // (kinetic and strain are sums of twice the energies)
+    const double kinetic        = summed(slots.kinetic);
+    const double external_power = summed(slots.external_power);
+    const double damping_power  = parameters.mass_damping * kinetic;
+    const double coupling_power = summed(slots.coupling_power);
+    energies.kinetic = 0.5 * kinetic;
+    energies.strain  = 0.5 * summed(slots.strain);
     if (first)
       energies.initial_total = energies.kinetic + energies.strain;
     else
@@ -718,7 +887,7 @@ namespace sphfem::fem
         energies.damping_loss += 0.5 * last_dt * (previous_damping_power + damping_power);
         energies.coupling_work += 0.5 * last_dt * (previous_coupling_power + coupling_power);
       }
-    energies.contact_loss += sums.global(slots.contact_loss);
+    energies.contact_loss += summed(slots.contact_loss);
     previous_external_power = external_power;
     previous_damping_power  = damping_power;
     previous_coupling_power = coupling_power;
@@ -950,7 +1119,7 @@ namespace sphfem::fem
   double ExplicitElastodynamics::wall_force(const unsigned int body) const
   {
     AssertThrow(body < n_bodies, ExcIndexRange(body, 0, n_bodies));
-    return sums.global(slots.wall_force, body);
+    return summed(slots.wall_force, body);
   }
 
   types::global_dof_index ExplicitElastodynamics::n_dofs() const

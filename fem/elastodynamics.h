@@ -24,6 +24,7 @@
  *   integrated on its faces every step.
  * - Optional mass-proportional damping alpha (dynamic relaxation to a static state).
  */
+#include <base/folded_sum.h>
 #include <base/sum_reduction.h>
 #include <base/time_step.h>
 #include <fem/cell_picture.h>
@@ -330,14 +331,53 @@ namespace sphfem::fem
     MomentumAccount     momenta;
     Vector2             previous_external_force, previous_reaction, previous_coupling_force;
 
-    // Per-step diagnostics, summed over the ranks in one MPI call (layout_sums()).
+    // Per-step diagnostics, summed over the ranks in one MPI call (layout_sums()); the sums of
+    // many terms as folds (base/folded_sum.h), so that they are the same bits on any partition.
     base::SumReduction sums;
     struct Slots
     {
-      base::SumReduction::Slot kinetic, strain, external_power, damping_power, contact_loss,
-        wall_force, probes, momentum, momentum_scale, external_force, reaction, coupling_power,
-        coupling_force;
+      base::SumReduction::Slot kinetic, strain, external_power, contact_loss, wall_force, probes,
+        momentum, momentum_scale, external_force, reaction, coupling_power, coupling_force;
     } slots;
+    /// Component k of a folded slot: this rank's folds, and the sum over the ranks.
+    void   put(const base::SumReduction::Slot &slot, unsigned int k, const base::FoldedSum<> &sum);
+    double summed(const base::SumReduction::Slot &slot, unsigned int k = 0) const;
+    /// The kinds of terms of the folded sums, each with its own bound (fold grid).
+    enum Term : unsigned int
+    {
+      kinetic_term,        ///< m v^2
+      strain_term,         ///< u (K u)
+      momentum_term,       ///< m v (momentum and its scale)
+      power_term,          ///< traction force times v
+      coupling_power_term, ///< point force times v
+      force_term,          ///< traction force
+      coupling_force_term, ///< point force
+      reaction_term,       ///< a constraint's or wall's force
+      contact_term,        ///< a wall's work
+      wall_term,           ///< a wall's force on a body
+      n_terms
+    };
+    /// A DoF's terms of the sums at t_n (v^n = vn), by Term (the last three 0).
+    struct DofTerms
+    {
+      std::array<double, n_terms> value;
+    };
+    DofTerms dof_terms(unsigned int r, double vn) const;
+    /// This rank's largest |term| of each kind in this step (then the largest of all ranks).
+    struct TermBounds
+    {
+      std::array<double, n_terms> bound{};
+      void                        include(const DofTerms &t);
+    } bounds;
+    /// The constraints' and walls' terms of this step (enforce_constraints()), added once the
+    /// grids are known: the Term, the component (reaction) or body (wall), the value.
+    struct ConstraintTerm
+    {
+      Term         term;
+      unsigned int index;
+      double       value;
+    };
+    std::vector<ConstraintTerm> constraint_terms;
     EnergyAccount       energies;
     double              previous_external_power = 0.0, previous_damping_power = 0.0;
     double              previous_coupling_power = 0.0;

@@ -56,6 +56,7 @@ add_dependencies(loop_test sphfem)
 sphfem_test(checkpoint_test run/checkpoint_test.cc LIBRARIES sphfem_run)
 sphfem_test(state_registry_test base/state_registry_test.cc LIBRARIES sphfem_base)
 sphfem_test(exact_sum_test base/exact_sum_test.cc LIBRARIES sphfem_base)
+sphfem_test(folded_sum_test base/folded_sum_test.cc LIBRARIES sphfem_base)
 sphfem_test(cases_test cases/cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 sphfem_test(penetration_test cases/penetration_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 sphfem_test(borvik_test cases/borvik_test.cc MPI LIBRARIES sphfem_app LABELS regression)
@@ -112,5 +113,5 @@ sphfem_test(long_cases_test cases/long_cases_test.cc MPI LIBRARIES sphfem_app LA
 # 17 minutes more to build with the sanitizers on 2 cores: they do not fit CI's 30 minutes.
 set(SPHFEM_SANITIZE_TESTS kernel_test neighbour_search_test verlet_list_test riemann_contact_test pair_kernels_test boundaries_test
     axisymmetric_test solid_waves_test eos_test strength_test riemann_exact_test scene_test
-    checkpoint_test state_registry_test solid_element_test exact_sum_test)
+    checkpoint_test state_registry_test solid_element_test exact_sum_test folded_sum_test)
 add_custom_target(sanitize_tests DEPENDS ${SPHFEM_SANITIZE_TESTS})

@@ -1,15 +1,15 @@
 // The hybrid on MPI (coupling/hybrid_solver.h): whole runs under mpirun on 1, 2 and 3 ranks,
 // the particles of the SPH zone distributed (sph/distribution.h) and the FE region partitioned
-// by p4est, independently; the interface layer on every rank. Every summary figure agrees to
-// 1e-12 relative; the figures that are themselves round-off measures of the conservation
-// (energy_error, final_energy_error, momentum_error, interface_energy: fractions of the energy
-// or momentum scale) to 1e-12 of that scale: the FE's sums at the partition's edges (p4est)
-// change their order with the rank count, the particles' sums do not. On the plane wave
-// (elastic FE region, force returned at the zone's face), the paper's case with Johnson-Cook
-// strength and fracture in the zone (r-z, contact, failed particles) and the oscillating plate
-// (the layer's own stress: the pairs of two interface particles, the kernel-corrected velocity
-// gradient of the layer). Checkpoints continue on another rank count (2 to 1, 2, 3; 1 to 2).
-// More ranks than the zone has particles are refused in one line before anything is written.
+// by p4est, independently; the interface layer on every rank. The same state bit for bit (its
+// checksum) and every summary figure to 1e-12 relative, the conservation errors (energy_error,
+// momentum_error, interface_energy: round-off measures) included: the particles' sums are
+// exact, the FE's folded (base/folded_sum.h), so both are the same bits on any partition. On
+// the plane wave (elastic FE region, force returned at the zone's face), the paper's case with
+// Johnson-Cook strength and fracture in the zone (r-z, contact, failed particles) and the
+// oscillating plate (the layer's own stress: the pairs of two interface particles, the
+// kernel-corrected velocity gradient of the layer). Checkpoints continue on another rank count
+// (2 to 1, 2, 3; 1 to 2). More ranks than the zone has particles are refused in one line before
+// anything is written.
 #include "../mpi_run.h"
 
 #include <gtest/gtest.h>
@@ -21,11 +21,10 @@ namespace
 {
   using namespace sphfem::testing_support;
 
-  /// Every figure of b as in a (see above); the FE's state is not compared bit for bit.
+  /// Every figure of b as in a, and the same state (see above).
   void expect_same_hybrid_figures(const Summary &a, const Summary &b, const std::string &what)
   {
-    sphfem::testing_support::expect_same_figures(
-      a, b, what, {"energy_error", "final_energy_error", "momentum_error", "interface_energy"}, false);
+    sphfem::testing_support::expect_same_figures(a, b, what);
   }
 
   /// The scene on 1, 2 and 3 ranks: the same figures; returns the one-rank summary.

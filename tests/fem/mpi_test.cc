@@ -1,5 +1,6 @@
 // MPI: the FEM engine gives the same answer on 1, 2 and 3 ranks (p4est partitions the mesh
-// differently each time; only the order of floating-point sums may change), to 1e-12 relative.
+// differently each time): the linear engine the same state bit for bit, the large-deformation
+// solid to 1e-10 relative.
 // Runs the binary under mpirun on the plane-wave scene (a 2D strip with tractions and gauges)
 // and on the r-z cylinder (axis-free, damping, three gauges), and compares summary.json figures.
 #include <gtest/gtest.h>
@@ -49,9 +50,17 @@ namespace
     return std::stod(m[1]);
   }
 
+  std::string checksum_of(const std::string &json)
+  {
+    std::smatch m;
+    return std::regex_search(json, m, std::regex("\"state_checksum\": \"([0-9a-f]+)\"")) ? m[1].str() : "";
+  }
+
+  /// The figures `keys` on 2 and 3 ranks as on 1 to `tolerance` relative, and with
+  /// `same_state` the same state checksum (the state bit for bit).
   void expect_same(const std::string &scene, const std::string &tag,
                    const std::vector<std::string> &keys, const double tolerance = 1e-12,
-                   const std::string &extra = "")
+                   const std::string &extra = "", const bool same_state = false)
   {
     const std::string one = run_on(1, scene, tag, extra);
     ASSERT_FALSE(one.empty());
@@ -62,6 +71,11 @@ namespace
         ASSERT_FALSE(many.empty());
         EXPECT_NEAR(number(many, "n_ranks"), n, 0.0);
         EXPECT_NEAR(number(many, "n_steps"), number(one, "n_steps"), 0.0);
+        if (same_state)
+          {
+            EXPECT_FALSE(checksum_of(one).empty());
+            EXPECT_EQ(checksum_of(many), checksum_of(one)) << "the state on " << n << " ranks";
+          }
         for (const auto &key : keys)
           {
             const double a = number(one, key), b = number(many, key);
@@ -71,18 +85,22 @@ namespace
   }
 } // namespace
 
+// The linear engine: the same state bit for bit (K u in a partition-independent order, the
+// accounts' sums folded: base/folded_sum.h), so the energies and the energy error too.
 TEST(Mpi, PlaneWaveIsIndependentOfTheRankCount)
 {
   expect_same("plane_wave/fem.prm", "plane_wave",
               {"wave_speed", "peak_velocity_gauge_1", "peak_velocity_gauge_2", "kinetic_energy",
-               "strain_energy", "external_work"});
+               "strain_energy", "external_work", "energy_error"},
+              1e-12, "", true);
 }
 
 TEST(Mpi, AxisymmetricCylinderIsIndependentOfTheRankCount)
 {
   expect_same("lame/fem.prm", "lame",
               {"lame_inner_displacement", "kinetic_energy", "strain_energy", "external_work",
-               "damping_loss"});
+               "damping_loss", "energy_error"},
+              1e-12, "", true);
 }
 
 // The large-deformation solid on the Taylor bars (the copper benchmark and the OFHC test with
