@@ -217,5 +217,19 @@ namespace sphfem::base
 #else
   using Pack2                = double;
   constexpr bool have_pack2  = false;
+  // The two-lane loops sit in `if constexpr (have_pack2)` branches, which a function that is not
+  // a template still compiles: these let them compile (one lane), and they never run.
+  inline double load_pair(const double *p)
+  {
+    return p[0];
+  }
+  inline void store_pair(double *p, const double a)
+  {
+    p[0] = a;
+  }
+  inline bool any_nonzero(const double a)
+  {
+    return a != 0.0;
+  }
 #endif
 } // namespace sphfem::base

@@ -778,7 +778,7 @@ namespace sphfem::fem
                   momentum_xy.add(momentum, mv);
                 else
                   {
-                    const Pack2 y(component[r], component[r + 1]); // 0: x, 1: y
+                    const Pack2 y = base::from_lanes<Pack2>(component[r], component[r + 1]); // 0: x, 1: y
                     momentum_pair[0].add(momentum, base::select_greater(y, 0.5, 0.0, mv));
                     momentum_pair[1].add(momentum, base::select_greater(y, 0.5, mv, 0.0));
                   }

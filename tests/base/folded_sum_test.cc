@@ -94,7 +94,7 @@ TEST(FoldedSum, IsTheSameBitsInAnyOrderAndSplitting)
       FoldedSum<Pack2> pairs;
       FoldedSum<>      rest;
       for (unsigned int i = 0; i + 1 < n - 1; i += 2)
-        pairs.add(grid, Pack2(x[i + 1], x[i]));
+        pairs.add(grid, sphfem::base::from_lanes<Pack2>(x[i + 1], x[i]));
       rest.add(grid, x[n - 1]);
       if ((n - 1) % 2 == 1)
         rest.add(grid, x[n - 2]);
