@@ -67,6 +67,9 @@ namespace sphfem::analysis
                                reference != "penetration" &&
                                reference != "interface-wave" && reference != "taylor-bar" &&
                                !(reference == "oscillating-plate" && !fem_mode);
+    if (scene.mode == "adaptive" && reference != "none" && reference != "penetration")
+      file.fail("Analysis/Reference", "Mode = adaptive has the references none and penetration, not '" +
+                                        reference + "'");
     if (hybrid_mode && reference != "none" && reference != "penetration" &&
         reference != "interface-wave" && reference != "oscillating-plate")
       file.fail("Analysis/Reference", "Mode = hybrid has the references none, penetration, "

@@ -1,4 +1,5 @@
 #include <app/run_scene.h>
+#include <coupling/adaptive_solver.h>
 #include <coupling/hybrid_solver.h>
 #include <fem/solid_solver.h>
 #include <fem/solver.h>
@@ -19,6 +20,8 @@ namespace sphfem::app
       return std::make_unique<fem::SolidSolver>(scene, scene.fem, records);
     if (scene.mode == "fem")
       return std::make_unique<fem::Solver>(scene, scene.fem, records);
+    if (scene.mode == "adaptive")
+      return std::make_unique<coupling::AdaptiveSolver>(scene, scene.sph, scene.fem, scene.hybrid, records);
     if (scene.mode == "hybrid")
       return std::make_unique<coupling::HybridSolver>(scene, scene.sph, scene.fem, scene.hybrid, records);
     if (scene.dimension == 1)

@@ -158,7 +158,7 @@ namespace sphfem::base
     const std::filesystem::path path(name);
     const std::string           stem   = path.stem().string();
     const std::string           folder = path.parent_path().filename().string();
-    if ((stem == "sph" || stem == "fem" || stem == "hybrid") && !folder.empty() && folder != ".")
+    if ((stem == "sph" || stem == "fem" || stem == "hybrid" || stem == "adaptive") && !folder.empty() && folder != ".")
       return folder + "_" + stem;
     return stem;
   }

@@ -12,65 +12,67 @@ namespace sphfem::coupling
   namespace
   {
     using Vector2 = dealii::Tensor<1, 2>;
+  } // namespace
 
-    /// Splits every body at the SPH zone: the pieces outside it become box meshes whose faces
-    /// on the zone's edge are free (the interface particles carry the SPH zone's forces there).
-    std::vector<fem::Block> fem_blocks(const scene::Scene &scene, const HybridParameters &hybrid)
-    {
-      std::vector<fem::Block> blocks;
-      const auto &            lo = hybrid.zone_lower, &hi = hybrid.zone_upper;
-      for (unsigned int b = 0; b < scene.bodies.size(); ++b)
-        {
-          const auto &body   = scene.bodies[b];
-          bool        inside = false, outside = false;
-          for (const auto &x : scene::fill_body(scene, b))
-            (hybrid.in_zone(x) ? inside : outside) = true;
-          if (!outside)
-            continue;
-          std::vector<std::pair<std::array<double, 2>, std::array<double, 2>>> boxes;
-          const std::array<double, 2> lower{{body.lower_corner[0], body.lower_corner[1]}};
-          const std::array<double, 2> upper{{body.upper_corner[0], body.upper_corner[1]}};
-          if (!inside)
-            boxes.emplace_back(lower, upper);
-          else
-            for (unsigned int k = 0; k < 2; ++k)
-              if (!(lo[k] <= lower[k] && hi[k] >= upper[k]))
-                {
-                  if (lo[k] > lower[k])
-                    {
-                      auto u = upper;
-                      u[k]   = lo[k];
-                      boxes.emplace_back(lower, u);
-                    }
-                  if (hi[k] < upper[k])
-                    {
-                      auto l = lower;
-                      l[k]   = hi[k];
-                      boxes.emplace_back(l, upper);
-                    }
-                }
-          for (const auto &[l, u] : boxes)
-            {
-              fem::Block block;
-              block.body              = b;
-              block.mesh.element_size = body.spacing;
-              for (unsigned int d = 0; d < 2; ++d)
-                {
-                  block.mesh.lower[d] = l[d];
-                  block.mesh.upper[d] = u[d];
-                  const bool at_lower = std::abs(l[d] - lower[d]) < 1e-12 * (1.0 + std::abs(lower[d]));
-                  const bool at_upper = std::abs(u[d] - upper[d]) < 1e-12 * (1.0 + std::abs(upper[d]));
-                  block.mesh.lower_faces[d] =
-                    at_lower ? fem::face_type_from_string(body.lower_faces[d]) : fem::FaceType::free;
-                  block.mesh.upper_faces[d] =
-                    at_upper ? fem::face_type_from_string(body.upper_faces[d]) : fem::FaceType::free;
-                }
-              blocks.push_back(block);
-            }
-        }
-      return blocks;
-    }
+  // The hybrid's interface particles carry the SPH zone's forces on the free faces at the zone.
+  std::vector<fem::Block> blocks_outside_zone(const scene::Scene &scene, const HybridParameters &hybrid)
+  {
+    std::vector<fem::Block> blocks;
+    const auto &            lo = hybrid.zone_lower, &hi = hybrid.zone_upper;
+    for (unsigned int b = 0; b < scene.bodies.size(); ++b)
+      {
+        const auto &body   = scene.bodies[b];
+        bool        inside = false, outside = false;
+        for (const auto &x : scene::fill_body(scene, b))
+          (hybrid.in_zone(x) ? inside : outside) = true;
+        if (!outside)
+          continue;
+        std::vector<std::pair<std::array<double, 2>, std::array<double, 2>>> boxes;
+        const std::array<double, 2> lower{{body.lower_corner[0], body.lower_corner[1]}};
+        const std::array<double, 2> upper{{body.upper_corner[0], body.upper_corner[1]}};
+        if (!inside)
+          boxes.emplace_back(lower, upper);
+        else
+          for (unsigned int k = 0; k < 2; ++k)
+            if (!(lo[k] <= lower[k] && hi[k] >= upper[k]))
+              {
+                if (lo[k] > lower[k])
+                  {
+                    auto u = upper;
+                    u[k]   = lo[k];
+                    boxes.emplace_back(lower, u);
+                  }
+                if (hi[k] < upper[k])
+                  {
+                    auto l = lower;
+                    l[k]   = hi[k];
+                    boxes.emplace_back(l, upper);
+                  }
+              }
+        for (const auto &[l, u] : boxes)
+          {
+            fem::Block block;
+            block.body              = b;
+            block.mesh.element_size = body.spacing;
+            for (unsigned int d = 0; d < 2; ++d)
+              {
+                block.mesh.lower[d] = l[d];
+                block.mesh.upper[d] = u[d];
+                const bool at_lower = std::abs(l[d] - lower[d]) < 1e-12 * (1.0 + std::abs(lower[d]));
+                const bool at_upper = std::abs(u[d] - upper[d]) < 1e-12 * (1.0 + std::abs(upper[d]));
+                block.mesh.lower_faces[d] =
+                  at_lower ? fem::face_type_from_string(body.lower_faces[d]) : fem::FaceType::free;
+                block.mesh.upper_faces[d] =
+                  at_upper ? fem::face_type_from_string(body.upper_faces[d]) : fem::FaceType::free;
+              }
+            blocks.push_back(block);
+          }
+      }
+    return blocks;
+  }
 
+  namespace
+  {
     /**
      * The interface layer's elements share the stress flux with the SPH pairs that reach into
      * them (coupling/interface_layer.h): the weight of an element by its depth below the zone's
@@ -132,7 +134,7 @@ namespace sphfem::coupling
     , parameters(parameters)
     , records(records)
     , sph_scheme(sph_parameters.scheme.describe())
-    , blocks(fem_blocks(scene, parameters))
+    , blocks(blocks_outside_zone(scene, parameters))
     , engine(fem::make_engine(scene, fem_parameters, blocks,
                               stiffness_weight(scene, sph_parameters, parameters, blocks)))
     , particles(scene, sph_parameters, [&parameters](const scene::Point3 &x) { return parameters.in_zone(x); })

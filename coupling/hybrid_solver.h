@@ -29,6 +29,10 @@
 
 namespace sphfem::coupling
 {
+  /// Every body split at the SPH zone: the pieces outside it as box meshes at the particle
+  /// spacing, their faces on the zone's edge free (all of every body where the zone is empty).
+  std::vector<fem::Block> blocks_outside_zone(const scene::Scene &scene, const HybridParameters &hybrid);
+
   class HybridSolver : public run::Solver
   {
   public:

@@ -44,11 +44,49 @@ namespace sphfem::coupling
           "layer; fe does a net work on the interface over a long oscillation (the hybrid "
           "oscillating plate's motion grows 5 % every half period with it).",
           Selection("fe|sph"));
+    r.add("Particles per element edge", particles_per_edge,
+          "Mode = adaptive: an element that converts becomes n x n particles (-), 1 to 8, at the "
+          "centres of its n x n sub-squares (coupling/conversion.h).",
+          Integer(1, 8));
+    r.add("Tie converted particles", tie_converted,
+          "Mode = adaptive: a particle made next to elements that remain is tied to the face it was "
+          "cut from (a spring of the contact's stiffness in every direction: the face carries "
+          "tension and shear) until it fails or moves its radius away; false: contact only "
+          "(compression, and friction per FEM/Friction coefficient). Experimental: on the "
+          "paper's case it did not bring the run closer to pure SPH and one run of four went "
+          "unstable (README).",
+          Bool());
     r.leave_subsection();
   }
 
   void HybridParameters::check_settings(const scene::Scene &scene, const base::SceneFile &file) const
   {
+    if (scene.mode == "adaptive")
+      {
+        // The fixed zone is optional (both corners equal: none, the run starts all-FE).
+        const bool none = zone_lower == zone_upper;
+        for (unsigned int k = 0; k < 2 && !none; ++k)
+          if (!(zone_upper[k] > zone_lower[k]))
+            file.fail("Hybrid/SPH zone upper corner",
+                      "must be above 'SPH zone lower corner' in every direction (or equal to it: no zone)");
+        // (Values other than the defaults: a printed default scene sets every entry.)
+        const HybridParameters d;
+        for (const auto &[entry, differs] :
+             {std::pair<const char *, bool>{"Hybrid/Interface layer", layer_thickness != d.layer_thickness},
+              {"Hybrid/Force return", force_return != d.force_return},
+              {"Hybrid/Interface stress", interface_stress != d.interface_stress}})
+          if (differs)
+            file.fail(entry, "is an entry of Mode = hybrid (the adaptive hybrid joins particles and "
+                             "elements by contact)");
+        return;
+      }
+    {
+      const HybridParameters d;
+      if (particles_per_edge != d.particles_per_edge)
+        file.fail("Hybrid/Particles per element edge", "is an entry of Mode = adaptive");
+      if (tie_converted != d.tie_converted)
+        file.fail("Hybrid/Tie converted particles", "is an entry of Mode = adaptive");
+    }
     if (scene.mode != "hybrid")
       return;
     sph::check_one_rank(scene, file);
@@ -67,6 +105,26 @@ namespace sphfem::coupling
 
   void HybridParameters::check_bodies(const scene::Scene &scene, const base::SceneFile &file) const
   {
+    if (scene.mode == "adaptive")
+      {
+        // What lies outside the zone is meshed as boxes at the body's spacing.
+        for (unsigned int b = 0; b < scene.bodies.size(); ++b)
+          {
+            // Any element may become particles: the whole body lies in the particles' domain.
+            const auto &body    = scene.bodies[b];
+            const auto  points  = scene::fill_body(scene, b);
+            bool        outside = false;
+            for (const auto &x : points)
+              outside = outside || !in_zone(x);
+            sph::check_inside_domain(scene, file, b, points);
+            if (outside && body.shape != "box")
+              file.fail(body.path("Shape"), "the adaptive hybrid meshes a body outside its SPH zone, so it "
+                                            "must be a box (it is a " + body.shape + ")");
+            if (body.fixed)
+              file.fail(body.path("Fixed"), "the adaptive hybrid clamps its elements with fixed faces, not 'Fixed'");
+          }
+        return;
+      }
     if (scene.mode != "hybrid")
       return;
     bool any_outside = false;

@@ -3,7 +3,7 @@
  * @file coupling/parameters.h
  * The hybrid's entries (subsection Hybrid): where the bodies are SPH particles (the SPH zone),
  * the interface layer's thickness, where its forces go back and where its stress comes from;
- * and the rules of a hybrid scene: the zone must cross every body it cuts from face to face on
+ * the adaptive hybrid's conversion; and the rules of a hybrid scene: the zone must cross every body it cuts from face to face on
  * the body's lattice, and what lies outside it must be an elastic solid box.
  */
 #include <scene/scene.h>
@@ -20,6 +20,8 @@ namespace sphfem::coupling
     double              layer_thickness  = 1.0; ///< in kernel supports 2 h
     std::string         force_return     = "face";
     std::string         interface_stress = "fe";
+    unsigned int        particles_per_edge = 1; ///< Mode = adaptive: a converted element's n
+    bool                tie_converted      = false; ///< Mode = adaptive: tie new particles to the solid
 
     void declare(base::ParameterRegistry &registry, const scene::Scene &scene) override;
     void check_settings(const scene::Scene &scene, const base::SceneFile &file) const override;

@@ -41,7 +41,9 @@ namespace sphfem::fem::contact
       unsigned int a, b, c, d;
     };
     std::vector<Seg> seg(segments.size());
-    double           h = 0.0;
+    double           h = 0.0, max_radius = 0.0;
+    for (const auto &n : nodes)
+      max_radius = std::max(max_radius, n.radius);
     for (unsigned int k = 0; k < segments.size(); ++k)
       {
         const auto &s = segments[k];
@@ -63,7 +65,7 @@ namespace sphfem::fem::contact
     for (unsigned int k = 0; k < segments.size(); ++k)
       {
         const auto & xa = nodes[seg[k].a].x, &xb = nodes[seg[k].b].x;
-        const double grow = 0.5 * segments[k].thickness;
+        const double grow = 0.5 * segments[k].thickness + max_radius;
         const long   x0   = std::floor((std::min(xa[0], xb[0]) - grow) * inv_h);
         const long   x1   = std::floor((std::max(xa[0], xb[0]) + grow) * inv_h);
         const long   y0   = std::floor((std::min(xa[1], xb[1]) - grow) * inv_h);
@@ -79,6 +81,8 @@ namespace sphfem::fem::contact
     const double k_factor = p.stiffness_factor / (p.initial_dt * p.initial_dt);
     for (unsigned int s = 0; s < nodes.size(); ++s)
       {
+        if (!nodes[s].slave)
+          continue;
         const auto &        xs     = nodes[s].x;
         const std::uint64_t bucket = key(std::floor(xs[0] * inv_h), std::floor(xs[1] * inv_h));
         const auto          first  = std::lower_bound(grid.begin(), grid.end(), std::make_pair(bucket, 0u));
@@ -102,7 +106,7 @@ namespace sphfem::fem::contact
             const double xi = std::clamp((dx * tx + dy * ty) / len2, -end_tolerance, 1.0 + end_tolerance);
             if (xi <= -end_tolerance || xi >= 1.0 + end_tolerance)
               continue;
-            const double gap = (dx * ty - dy * tx) / std::sqrt(len2);
+            const double gap = (dx * ty - dy * tx) / std::sqrt(len2) - nodes[s].radius;
             if (gap >= 0.0 || gap <= -0.5 * segments[k].thickness)
               continue;
             if (best == std::numeric_limits<unsigned int>::max() || -gap < -best_gap)

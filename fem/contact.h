@@ -31,6 +31,9 @@
  *   given. A node out of contact loses its allowance.
  * - Coulomb friction (optional): f_t = min(mu f_n, m* |v_t| / dt) against the relative
  *   tangential velocity v_t, split over the nodes as the normal force.
+ * - Particles as nodes (coupling/particle_contact.h): a node with a radius r touches a segment
+ *   when its centre is r from it, g = (x_s - x_a) . n - r; nodes that are no slaves only carry
+ *   the segments.
  * - Determinism: nodes are taken in the order of their id, segments in the order of (cell,
  *   edge); the search grid is built from the same data on every rank, so every rank computes
  *   the same forces to the last bit.
@@ -46,6 +49,12 @@ namespace sphfem::fem::contact
     unsigned int          body = 0;
     std::array<double, 2> x{{0.0, 0.0}}, v{{0.0, 0.0}};
     double                mass = 0.0; ///< lumped (per radian in r-z)
+    /// A particle as a node (coupling/particle_contact.h): it touches a surface at this
+    /// distance from its centre (the gap is measured from there); 0 for a mesh node.
+    double radius = 0.0;
+    /// false: only a segment's end (its mass and reaction), never a slave (the particle
+    /// contact's mesh nodes, whose contact among themselves is the solid's own)
+    bool slave = true;
   };
 
   struct Segment

@@ -75,10 +75,19 @@ namespace sphfem::fem
           "Erosion: an element whose stable step falls under this fraction of the initial "
           "smallest one erodes (-), in [0, 1); 0: none.",
           non_negative);
+    r.add("Erosion damage", erosion_damage,
+          "Erosion: the Johnson-Cook damage D at which an element erodes (-), in [0, 1]; 0: "
+          "none (Erosion on failure takes D = 1).",
+          non_negative);
+    r.add("Erosion pressure", erosion_pressure,
+          "Erosion: the pressure (compression) at which an element erodes (Pa), >= 0; 0: none.",
+          non_negative);
   }
 
   bool uses_solid(const scene::Scene &scene, const Parameters &parameters)
   {
+    if (scene.mode == "adaptive")
+      return true; // the adaptive hybrid's FE is the large-deformation solid
     if (scene.mode != "fem" || parameters.fem.solid == "linear")
       return false;
     if (parameters.fem.solid == "large-deformation")
@@ -156,6 +165,10 @@ namespace sphfem::fem
         out.emplace_back("FEM/Erosion plastic strain");
       if (e.erosion_time_step != d.erosion_time_step)
         out.emplace_back("FEM/Erosion time step");
+      if (e.erosion_damage != d.erosion_damage)
+        out.emplace_back("FEM/Erosion damage");
+      if (e.erosion_pressure != d.erosion_pressure)
+        out.emplace_back("FEM/Erosion pressure");
       return out;
     }
   } // namespace
@@ -173,9 +186,12 @@ namespace sphfem::fem
     if (fem.contact == "penalty" && !(fem.contact_stiffness > 0.0 && fem.contact_stiffness <= 1.0))
       file.fail("FEM/Contact stiffness", "must be in (0, 1] (got " + std::to_string(fem.contact_stiffness) + ")");
     if (!fem.erosion)
-      for (const char *entry : {"FEM/Erosion on failure", "FEM/Erosion plastic strain", "FEM/Erosion time step"})
+      for (const char *entry : {"FEM/Erosion on failure", "FEM/Erosion plastic strain", "FEM/Erosion time step",
+                                "FEM/Erosion damage", "FEM/Erosion pressure"})
         if (is_active(entry))
           file.fail(entry, "applies when FEM/Erosion = true (it is false)");
+    if (fem.erosion_damage > 1.0)
+      file.fail("FEM/Erosion damage", "must be in [0, 1] (got " + std::to_string(fem.erosion_damage) + ")");
     if (fem.erosion_time_step >= 1.0)
       file.fail("FEM/Erosion time step", "must be < 1 (got " + std::to_string(fem.erosion_time_step) + ")");
     if (fem.erosion && fem.erosion_on_failure && file.is_set("FEM/Erosion on failure"))
@@ -217,10 +233,11 @@ namespace sphfem::fem
 
   void Parameters::check_bodies(const scene::Scene &scene, const base::SceneFile &file) const
   {
-    if (scene.mode == "hybrid")
+    if (scene.mode == "hybrid" || scene.mode == "adaptive")
       {
         // The hybrid meshes its FE region at the particle spacing (the interface layer sits on
-        // the lattice): a graded mesh would be ignored, so it is refused.
+        // the lattice; the adaptive hybrid's particles are cut from its elements): a graded
+        // mesh would be ignored, so it is refused.
         for (unsigned int k = 0; k < scene.bodies.size(); ++k)
           {
             const auto &b = scene.bodies[k];

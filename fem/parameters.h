@@ -34,6 +34,8 @@ namespace sphfem::fem
     bool        erosion_on_failure     = true;
     double      erosion_plastic_strain = 0.0;
     double      erosion_time_step      = 0.0;
+    double      erosion_damage         = 0.0;
+    double      erosion_pressure       = 0.0;
 
     void declare(base::ParameterRegistry &registry);
   };

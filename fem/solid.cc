@@ -20,10 +20,8 @@ namespace sphfem::fem
 
   namespace
   {
-    /// The 2 x 2 Gauss points and the centre, with their weights.
-    constexpr double gauss = 0.57735026918962576451;
-    constexpr std::array<double, 4> gauss_xi{{-gauss, gauss, gauss, -gauss}};
-    constexpr std::array<double, 4> gauss_eta{{-gauss, -gauss, gauss, gauss}};
+    using solid::gauss_eta;
+    using solid::gauss_xi;
 
     /// Hourglass base vector of the counter-clockwise nodes.
     constexpr std::array<double, 4> hourglass_base{{1.0, -1.0, 1.0, -1.0}};
@@ -281,6 +279,17 @@ namespace sphfem::fem
 
   void ExplicitSolid::erode(const unsigned int c)
   {
+    if (parameters.erosion.convert)
+      {
+        // Converted now (an inverted element: no forces of its own); hand_over() books it.
+        eroded[c] = 2;
+        pending.emplace_back(c, false);
+        if (c < n_owned_cells)
+          ++local_converted_count;
+        for (unsigned int i = 0; i < 8; ++i)
+          cell_force[8 * c + i] = 0.0;
+        return;
+      }
     eroded[c] = 1;
     if (c < n_owned_cells)
       {
@@ -295,9 +304,12 @@ namespace sphfem::fem
       cell_force[8 * c + i] = 0.0;
   }
 
-  void ExplicitSolid::contact_forces(const double dt)
+  void ExplicitSolid::gather_surface(std::vector<contact::Node> &nodes, std::vector<contact::Segment> &segments,
+                                     std::vector<unsigned int> &mine) const
   {
-    const auto start = std::chrono::steady_clock::now();
+    nodes.clear();
+    segments.clear();
+    mine.clear();
     // This rank's part of the surfaces: its owned surface and free nodes, its owned cells'
     // surface edges.
     auto surface_edge = [&](const unsigned int c, const unsigned int k) {
@@ -305,13 +317,14 @@ namespace sphfem::fem
       return !eroded[c] && (p < 0 || eroded[p]);
     };
     std::vector<double>       node_data, segment_data;
-    std::vector<unsigned int> mine; // owned_nodes index of each node sent
     for (unsigned int i = 0; i < owned_nodes.size(); ++i)
       {
         const auto &n    = owned_nodes[i];
         bool        free = true, on_surface = false;
         for (const unsigned int c : n.cells)
           free = free && eroded[c];
+        if (mass[n.x] == 0.0)
+          continue; // all its cells converted: not part of the solid any more
         for (const auto &[c, k] : n.edges)
           on_surface = on_surface || surface_edge(c, k);
         if (!free && !on_surface)
@@ -342,8 +355,6 @@ namespace sphfem::fem
                                  double(e.body), len > 0.0 ? std::min(std::abs(area) / len, std::sqrt(std::abs(area))) : 0.0});
           }
     // Everyone's, in the canonical order.
-    std::vector<contact::Node>    nodes;
-    std::vector<contact::Segment> segments;
     {
       const auto part = all_gather_doubles(node_data, communicator);
       for (std::size_t j = 0; j + 7 <= part.size(); j += 7)
@@ -375,6 +386,21 @@ namespace sphfem::fem
     std::sort(segments.begin(), segments.end(), [](const auto &a, const auto &b) {
       return a.cell < b.cell || (a.cell == b.cell && a.edge < b.edge);
     });
+  }
+
+  void ExplicitSolid::contact_surface(std::vector<contact::Node> &nodes, std::vector<contact::Segment> &segments) const
+  {
+    std::vector<unsigned int> mine;
+    gather_surface(nodes, segments, mine);
+  }
+
+  void ExplicitSolid::contact_forces(const double dt)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<contact::Node>    nodes;
+    std::vector<contact::Segment> segments;
+    std::vector<unsigned int>     mine; // owned_nodes index of each node sent
+    gather_surface(nodes, segments, mine);
     const contact::Parameters cp{parameters.contact.stiffness_factor, parameters.contact.friction, initial_dt};
     std::vector<double> allowance(nodes.size(), -1.0);
     for (unsigned int i = 0; i < nodes.size(); ++i)
@@ -538,6 +564,8 @@ namespace sphfem::fem
               erodes = erodes || (erosion.on_failure && s.failed) ||
                        (erosion.plastic_strain > 0.0 && s.plastic_strain >= erosion.plastic_strain) ||
                        (erosion.dt_ratio > 0.0 && dt_point < erosion.dt_ratio * initial_point_dt) ||
+                       (erosion.damage > 0.0 && s.damage >= erosion.damage) ||
+                       (erosion.pressure > 0.0 && s.pressure >= erosion.pressure) ||
                        !std::isfinite(dt_point);
             // Forces -int sigma grad N (+ the hoop term in r-z).
             const double sp  = s.pressure + s.viscosity;
@@ -556,7 +584,16 @@ namespace sphfem::fem
             density_sum += s.density;
             sound_sum += s.sound_speed;
           }
-        if (erodes)
+        // Conversion: the element keeps its forces for this step's second half kick and leaves
+        // at its end (hand_over()); the next step's stable step is not its.
+        const bool converts = erodes && erosion.convert;
+        if (converts)
+          {
+            pending.emplace_back(c, true);
+            if (owned)
+              ++local_converted_count;
+          }
+        else if (erodes)
           {
             erode(c);
             continue;
@@ -564,7 +601,7 @@ namespace sphfem::fem
         if (owned)
           {
             local_internal += cell_internal;
-            if (cell_dt < dt_min)
+            if (cell_dt < dt_min && !converts)
               {
                 dt_min  = cell_dt;
                 dt_cell = c;
@@ -680,7 +717,8 @@ namespace sphfem::fem
     std::vector<double> sums{kinetic, local_internal, local_viscous, local_hourglass, 0.0,
                              local_wall_loss, local_impulse[0], local_impulse[1], mom[0], mom[1]};
     sums.insert(sums.end(), wall_impulse.begin(), wall_impulse.end());
-    sums.insert(sums.end(), {local_contact, local_eroded, local_eroded_mass, double(local_eroded_count)});
+    sums.insert(sums.end(), {local_contact, local_eroded, local_eroded_mass, double(local_eroded_count),
+                             double(local_converted_count), local_external_work});
     const std::size_t body_sums = sums.size();
     sums.resize(body_sums + 2 * n_bodies, 0.0);
     for (unsigned int l = 0; l < n_owned; ++l)
@@ -691,9 +729,13 @@ namespace sphfem::fem
     energies.eroded += sums[tail + 1];
     eroded_mass_total += sums[tail + 2];
     eroded_count += static_cast<unsigned int>(sums[tail + 3] + 0.5);
+    step_converted = static_cast<unsigned int>(sums[tail + 4] + 0.5);
+    step_external_work  = sums[tail + 5];
+    local_external_work = 0.0;
+    converted_count += step_converted;
     body_contact.assign(sums.begin() + body_sums, sums.end());
     local_contact = local_eroded = local_eroded_mass = 0.0;
-    local_eroded_count = 0;
+    local_eroded_count = local_converted_count = 0;
     energies.kinetic  = sums[0];
     energies.internal = sums[1];
     energies.viscous += sums[2];
@@ -711,18 +753,27 @@ namespace sphfem::fem
 
   void ExplicitSolid::step(const double dt)
   {
+    begin_step(dt);
+    end_step();
+  }
+
+  void ExplicitSolid::constrain()
+  {
+    for (const unsigned int l : constrained)
+      {
+        local_impulse[partitioner->local_to_global(l) % 2] -= mass[l] * velocity.local_element(l);
+        velocity.local_element(l) = 0.0;
+      }
+  }
+
+  void ExplicitSolid::begin_step(const double dt)
+  {
     const double h = 0.5 * dt;
-    std::vector<double> body_impulse(n_bodies, 0.0);
+    step_dt        = dt;
+    auto &body_impulse = step_body_impulse;
+    body_impulse.assign(n_bodies, 0.0);
     // Kick to v^{n+1/2}; constraints; walls.
-    for (unsigned int l = 0; l < n_owned; ++l)
-      velocity.local_element(l) += h * force[l] * inverse_mass[l];
-    auto constrain = [&]() {
-      for (const unsigned int l : constrained)
-        {
-          local_impulse[partitioner->local_to_global(l) % 2] -= mass[l] * velocity.local_element(l);
-          velocity.local_element(l) = 0.0;
-        }
-    };
+    half_kick(h);
     constrain();
     for (unsigned int k = 0; k < wall_dofs.size(); ++k)
       {
@@ -737,7 +788,7 @@ namespace sphfem::fem
             // step's velocity (what the internal energy books), less what the node keeps. A
             // node resting on the wall loses only what the last kick gave it.
             const double v_new = (w.plane - x) / dt;
-            const double f     = force[w.local];
+            const double f     = force[w.local] + (external.empty() ? 0.0 : external[w.local]);
             const double v_n   = v - h * f * inverse_mass[w.local];
             const double dp    = mass[w.local] * (v_new - v);
             local_impulse[partitioner->local_to_global(w.local) % 2] += dp;
@@ -753,12 +804,17 @@ namespace sphfem::fem
     // Drift.
     for (unsigned int l = 0; l < n_local; ++l)
       position.local_element(l) += dt * velocity.local_element(l);
+  }
+
+  void ExplicitSolid::end_step()
+  {
+    const double dt = step_dt, h = 0.5 * dt;
+    auto &body_impulse = step_body_impulse;
     // Stresses and forces at n+1.
     element_loop(dt);
     // Kick to v^{n+1}; a node the wall stopped in this step keeps no velocity into it (the
     // wall's reaction acts in both half kicks).
-    for (unsigned int l = 0; l < n_owned; ++l)
-      velocity.local_element(l) += h * force[l] * inverse_mass[l];
+    half_kick(h);
     constrain();
     for (unsigned int k = 0; k < wall_dofs.size(); ++k)
       {
@@ -777,6 +833,10 @@ namespace sphfem::fem
     last_dt = dt;
     ++step_count;
     finish_step(dt);
+    last_converted.clear();
+    if (step_converted > 0)
+      hand_over();
+    pending.clear();
   }
 
   double ExplicitSolid::wall_force(const unsigned int body) const
@@ -911,6 +971,8 @@ namespace sphfem::fem
           }
         for (unsigned int q = 0; q < n_qp; ++q)
           m += point_mass[c * n_qp + q];
+        if (eroded[c] == 2)
+          m = 0.0; // its mass left with its particles
         mine.insert(mine.end(), {double(e.index), x, y, vx, vy, m, double(e.body), eroded[c] ? 1.0 : 0.0});
       }
     std::vector<std::pair<unsigned int, CellSample>> all;
@@ -990,7 +1052,7 @@ namespace sphfem::fem
         for (unsigned int q = 0; q < n_qp; ++q)
           {
             pack(points[c * n_qp + q], p);
-            p.back() = eroded[c] ? 1.0 : 0.0;
+            p.back() = double(eroded[c]);
           }
         p.insert(p.end(), {cells[c].hourglass[0], cells[c].hourglass[1], double(cells[c].index)});
       }
@@ -1018,7 +1080,9 @@ namespace sphfem::fem
     s.accounts.insert(s.accounts.end(), wall_impulse.begin(), wall_impulse.end());
     s.accounts.insert(s.accounts.end(), {energies.contact, energies.eroded, eroded_mass_total,
                                          double(eroded_count), initial_dt, initial_point_dt,
-                                         worst_penetration});
+                                         worst_penetration, energies.converted, converted_mass_total,
+                                         double(converted_count), momenta.converted[0],
+                                         momenta.converted[1]});
     s.reason = {stable.reason};
     return s;
   }
@@ -1029,7 +1093,7 @@ namespace sphfem::fem
     const unsigned long n_dofs_total  = dof_handler.n_dofs();
     const unsigned long n_cells_total = triangulation.n_global_active_cells();
     if (s.position.size() != n_dofs_total || s.points.size() != n_cells_total * per_cell ||
-        s.accounts.size() != 23 + n_bodies || s.contact.size() != n_dofs_total || s.reason.size() != 1)
+        s.accounts.size() != 28 + n_bodies || s.contact.size() != n_dofs_total || s.reason.size() != 1)
       throw std::runtime_error("the solid's state does not fit this mesh");
     for (unsigned int l = 0; l < n_owned; ++l)
       {
@@ -1055,7 +1119,7 @@ namespace sphfem::fem
         const unsigned int c = it->second;
         for (unsigned int q = 0; q < n_qp; ++q)
           unpack(d + q * n_point_fields, points[c * n_qp + q]);
-        eroded[c] = d[n_point_fields - 1] != 0.0 ? 1 : 0;
+        eroded[c] = static_cast<char>(d[n_point_fields - 1] + 0.5);
         cells[c].hourglass = {{d[n_qp * n_point_fields], d[n_qp * n_point_fields + 1]}};
       }
     position.update_ghost_values();
@@ -1080,7 +1144,7 @@ namespace sphfem::fem
     const auto &a = s.accounts;
     current_time  = a[0];
     last_dt       = a[1];
-    energies      = {a[2], a[3], a[4], a[5], a[6], 0.0, 0.0, a[7]};
+    energies      = {a[2], a[3], a[4], a[5], a[6], 0.0, 0.0, 0.0, a[7]};
     momenta.momentum = Vector2({a[8], a[9]});
     momenta.initial  = Vector2({a[10], a[11]});
     momenta.impulse  = Vector2({a[12], a[13]});
@@ -1096,6 +1160,13 @@ namespace sphfem::fem
     initial_dt        = t[4];
     initial_point_dt  = t[5];
     worst_penetration = t[6];
+    energies.converted   = t[7];
+    converted_mass_total = t[8];
+    converted_count      = static_cast<unsigned int>(t[9] + 0.5);
+    momenta.converted    = Vector2({t[10], t[11]});
+    last_converted.clear();
+    if (converted_count > 0)
+      assemble_mass();
   }
 
   void ExplicitSolid::inject_nan()
@@ -1161,4 +1232,163 @@ namespace sphfem::fem
     data = Utilities::MPI::broadcast(communicator, data, first);
     return {text[0], text[1], Point<2>(data[0], data[1]), static_cast<unsigned int>(data[2])};
   }
+  void ExplicitSolid::half_kick(const double h)
+  {
+    if (external.empty())
+      {
+        for (unsigned int l = 0; l < n_owned; ++l)
+          velocity.local_element(l) += h * force[l] * inverse_mass[l];
+        return;
+      }
+    for (unsigned int l = 0; l < n_owned; ++l)
+      {
+        const double v = velocity.local_element(l);
+        velocity.local_element(l) += h * (force[l] + external[l]) * inverse_mass[l];
+        local_external_work += h * external[l] * 0.5 * (v + velocity.local_element(l)) * (inverse_mass[l] > 0.0);
+      }
+  }
+
+  void ExplicitSolid::set_external_forces(const std::vector<std::pair<unsigned long, Vector2>> &forces)
+  {
+    external.clear();
+    if (forces.empty())
+      return;
+    external.assign(n_owned, 0.0);
+    for (const auto &[id, f] : forces)
+      {
+        const auto it = std::lower_bound(owned_nodes.begin(), owned_nodes.end(), id,
+                                         [](const OwnedNode &n, const unsigned long i) { return n.id < i; });
+        if (it == owned_nodes.end() || it->id != id)
+          continue;
+        external[it->x] += f[0];
+        external[it->y] += f[1];
+      }
+  }
+
+  void ExplicitSolid::assemble_mass()
+  {
+    // cell_force holds the forces of the next step: the masses go through a copy.
+    std::vector<double> saved_cell_force = cell_force, saved_force = force;
+    std::fill(cell_force.begin(), cell_force.end(), 0.0);
+    for (unsigned int c = 0; c < cells.size(); ++c)
+      {
+        if (eroded[c] == 2)
+          continue;
+        for (unsigned int q = 0; q < n_qp; ++q)
+          {
+            const double xi = n_qp == 1 ? 0.0 : gauss_xi[q], eta = n_qp == 1 ? 0.0 : gauss_eta[q];
+            for (unsigned int k = 0; k < 4; ++k)
+              {
+                // As setup(): rho V N_k, N_k = (1 + xi_k xi)(1 + eta_k eta) / 4.
+                const double n = 0.25 * (1.0 + solid::node_xi[k] * xi) * (1.0 + solid::node_eta[k] * eta);
+                for (unsigned int d = 0; d < 2; ++d)
+                  cell_force[8 * c + 2 * k + d] += point_mass[c * n_qp + q] * n;
+              }
+          }
+      }
+    assemble_forces();
+    for (unsigned int l = 0; l < n_owned; ++l)
+      {
+        mass[l]         = force[l];
+        inverse_mass[l] = mass[l] > 0.0 ? 1.0 / mass[l] : 0.0;
+        if (mass[l] == 0.0)
+          velocity.local_element(l) = 0.0;
+      }
+    cell_force = std::move(saved_cell_force);
+    force      = std::move(saved_force);
+  }
+
+  void ExplicitSolid::hand_over()
+  {
+    // The records of the owned cells converted in this step, to every rank.
+    velocity.update_ghost_values();
+    std::vector<double> mine;
+    double              internal = 0.0, internal_counted = 0.0, mass_out = 0.0; // owned cells
+    for (const auto &[c, counted] : pending)
+      {
+        eroded[c] = 2;
+        for (unsigned int i = 0; i < 8; ++i)
+          cell_force[8 * c + i] = 0.0;
+        if (c >= n_owned_cells)
+          continue;
+        for (unsigned int q = 0; q < n_qp; ++q)
+          {
+            const double e_q = point_mass[c * n_qp + q] * points[c * n_qp + q].energy;
+            internal += e_q;
+            internal_counted += counted ? e_q : 0.0;
+            mass_out += point_mass[c * n_qp + q];
+          }
+        const Cell &e = cells[c];
+        mine.insert(mine.end(), {double(e.index), double(e.body)});
+        for (unsigned int k = 0; k < 4; ++k)
+          mine.insert(mine.end(), {position.local_element(e.dofs[2 * k]), position.local_element(e.dofs[2 * k + 1]),
+                                   velocity.local_element(e.dofs[2 * k]), velocity.local_element(e.dofs[2 * k + 1])});
+        for (unsigned int k = 0; k < 4; ++k)
+          {
+            double share = 0.0; // as assemble_mass()
+            for (unsigned int q = 0; q < n_qp; ++q)
+              {
+                const double xi = n_qp == 1 ? 0.0 : gauss_xi[q], eta = n_qp == 1 ? 0.0 : gauss_eta[q];
+                share += point_mass[c * n_qp + q] * 0.25 * (1.0 + solid::node_xi[k] * xi) *
+                         (1.0 + solid::node_eta[k] * eta);
+              }
+            mine.push_back(share);
+          }
+        for (unsigned int q = 0; q < n_qp; ++q)
+          {
+            pack(points[c * n_qp + q], mine);
+            mine.back() = point_mass[c * n_qp + q];
+          }
+      }
+    const unsigned int per_record = 2 + 16 + 4 + n_qp * n_point_fields;
+    const std::vector<double> all = all_gather_doubles(mine, communicator);
+    for (std::size_t r = 0; r + per_record <= all.size(); r += per_record)
+      {
+        const double *   d = all.data() + r;
+        ConvertedElement e;
+        e.index = static_cast<unsigned int>(d[0]);
+        e.body  = static_cast<unsigned int>(d[1]);
+        for (unsigned int k = 0; k < 4; ++k)
+          {
+            e.corner[k]   = Point<2>(d[2 + 4 * k], d[3 + 4 * k]);
+            e.velocity[k] = Vector2({d[4 + 4 * k], d[5 + 4 * k]});
+            e.node_mass[k] = d[18 + k];
+          }
+        e.points.resize(n_qp);
+        for (unsigned int q = 0; q < n_qp; ++q)
+          {
+            unpack(d + 22 + q * n_point_fields, e.points[q]);
+            e.point_mass.push_back(d[22 + q * n_point_fields + n_point_fields - 1]);
+          }
+        last_converted.push_back(std::move(e));
+      }
+    std::sort(last_converted.begin(), last_converted.end(),
+              [](const auto &a, const auto &b) { return a.index < b.index; });
+
+    // The masses and the next step's forces without them (the contact's stay as evaluated);
+    // what the nodes' mass carried away is booked as converted.
+    assemble_mass();
+    assemble_forces();
+    for (unsigned int l = 0; l < n_owned; ++l)
+      force[l] += contact_force[l];
+    const double kinetic_before = energies.kinetic;
+    const Vector2 momentum_before = momenta.momentum;
+    double kinetic = 0.0, mom[2] = {0.0, 0.0};
+    for (unsigned int l = 0; l < n_owned; ++l)
+      {
+        const double v = velocity.local_element(l);
+        kinetic += 0.5 * mass[l] * v * v;
+        mom[partitioner->local_to_global(l) % 2] += mass[l] * v;
+      }
+    std::vector<double> sums{kinetic, mom[0], mom[1], internal, internal_counted, mass_out};
+    Utilities::MPI::sum(sums, communicator, sums);
+    energies.kinetic    = sums[0];
+    momenta.momentum    = Vector2({sums[1], sums[2]});
+    energies.internal -= sums[4];
+    energies.converted += kinetic_before - energies.kinetic + sums[3];
+    converted_mass_total += sums[5];
+    momenta.converted += momentum_before - momenta.momentum;
+    velocity.update_ghost_values();
+  }
+
 } // namespace sphfem::fem

@@ -40,7 +40,19 @@
  *   of the live elements. Its mass stays at its nodes (the lumped masses do not change, so mass
  *   and momentum are exact); a node whose elements have all eroded flies on as a free mass
  *   point and stays a contact node. Its internal energy at erosion is booked as eroded energy
- *   (the nodes keep the kinetic energy), and its edges open to the contact surfaces.
+ *   (the nodes keep the kinetic energy), and its edges open to the contact surfaces. Further
+ *   criteria: a damage D or a pressure p reached.
+ * - Conversion (optional, `Erosion::convert`): an element that meets the erosion criteria leaves
+ *   the solid with its mass, to become particles (coupling/conversion.h). It finishes the step
+ *   in which it met them (its forces act in the second half kick, so the step's energy
+ *   identity holds as in any other step; an element that inverts converts at once, with no
+ *   forces, as it would erode), and leaves at its end with its state of that time: its record
+ *   (corners, their velocities, the lumped mass it gave each corner, its points) goes to every
+ *   rank (converted()), the lumped masses are summed again from the remaining cells and the
+ *   next step's forces assembled without it; the next stable step is not its. The
+ *   solid books what left: the internal energy of its points and the kinetic energy and
+ *   momentum its corners' mass carried (the energy account and the momentum balance hold to
+ *   round-off across a conversion); its edges open to the contact surfaces.
  * - MPI: p4est partitions the cells; each rank computes its own and its ghost cells (the ghost
  *   cells to the same bits as their owners), sums at each of its nodes the forces of the node's
  *   cells in the order of their global index, and one ghost exchange a step brings the new
@@ -100,6 +112,11 @@ namespace sphfem::fem
       bool   on_failure     = true; ///< a failed point (damage D >= 1) erodes its element
       double plastic_strain = 0.0;  ///< erode at this equivalent plastic strain (0: never)
       double dt_ratio       = 0.0;  ///< erode when the element's step < ratio x the initial (0: never)
+      double damage         = 0.0;  ///< erode at this Johnson-Cook damage D (0: never)
+      double pressure       = 0.0;  ///< erode at this pressure p (Pa, compression; 0: never)
+      /// Convert instead of erode: the element leaves the solid with its mass (see
+      /// ExplicitSolid::converted()).
+      bool convert = false;
     } erosion;
   };
 
@@ -112,15 +129,37 @@ namespace sphfem::fem
     double wall_loss = 0.0; ///< kinetic energy taken by the rigid walls so far
     double contact   = 0.0; ///< work done against the contact forces so far
     double eroded    = 0.0; ///< internal energy of the eroded elements when they eroded
+    /// Kinetic (their nodes' share) and internal energy of the converted elements when they
+    /// left the solid
+    double converted     = 0.0;
     double initial_total = 0.0;
     double total() const
     {
-      return kinetic + internal + hourglass + wall_loss + contact + eroded;
+      return kinetic + internal + hourglass + wall_loss + contact + eroded + converted;
     }
     double balance() const
     {
       return total() - initial_total;
     }
+  };
+
+  /**
+   * An element that left the solid by conversion (`SolidParameters::Erosion::convert`), as it
+   * was at the end of the step in which it met the criterion: its corners now (counter-clockwise),
+   * their velocities, the lumped mass each corner gave up (its share of the element's mass:
+   * sum_q m_q N_k(xi_q)), and its material points with their masses (per radian in r-z). The
+   * solid no longer holds any of it: the momentum sum_k node_mass_k v_k, the kinetic energy
+   * sum_k node_mass_k |v_k|^2 / 2 and the internal energy sum_q m_q e_q are booked as converted.
+   */
+  struct ConvertedElement
+  {
+    unsigned int                        index = 0; ///< global (coarse) cell index
+    unsigned int                        body  = 0;
+    std::array<dealii::Point<2>, 4>     corner;
+    std::array<dealii::Tensor<1, 2>, 4> velocity;
+    std::array<double, 4>               node_mass{{0.0, 0.0, 0.0, 0.0}};
+    std::vector<solid::PointState>      points;
+    std::vector<double>                 point_mass;
   };
 
   class ExplicitSolid
@@ -138,6 +177,11 @@ namespace sphfem::fem
     /// Initial velocity at every node (constrained components are set to zero); then the
     /// accounts start. Collective.
     void set_initial_velocity(const std::function<Vector2(const dealii::Point<2> &, unsigned int)> &v);
+    /// The initial stable step (the contact stiffness refers to it).
+    double initial_step() const
+    {
+      return initial_dt;
+    }
     /// The stable step of the present state, and the cell that sets it.
     const base::TimeStep &stable_time_step() const
     {
@@ -145,6 +189,28 @@ namespace sphfem::fem
     }
     /// One step of length dt. Collective.
     void step(double dt);
+    /// The step in two halves, for a coupling whose forces depend on the positions at t_{n+1}
+    /// (step() is both): the first half kick (with the external forces of t_n) and the
+    /// drift; then, after set_external_forces() with the forces at t_{n+1} if any, the forces
+    /// at t_{n+1}, the second half kick and the accounts. Collective.
+    void begin_step(double dt);
+    void end_step();
+
+    /// The live surfaces as the contact sees them (fem/contact.h): the surface and free nodes
+    /// (those with mass) in id order, the surface segments in (cell, edge) order, on every
+    /// rank. Collective.
+    void contact_surface(std::vector<contact::Node> &nodes, std::vector<contact::Segment> &segments) const;
+    /// External forces on nodes (coarse vertex id, force: N, or N/rad in r-z; ids a rank does
+    /// not own are left to their owner) for the following steps, until set again (empty:
+    /// none): they act in both half kicks; their work goes to the kinetic energy and is
+    /// external_work(), not part of the energy account.
+    void set_external_forces(const std::vector<std::pair<unsigned long, Vector2>> &forces);
+    /// The external forces' work in the last step (sum of dt/2 f . vbar over both half kicks,
+    /// vbar the kick's mean velocity), all ranks.
+    double external_work() const
+    {
+      return step_external_work;
+    }
 
     const SolidEnergy &energy() const
     {
@@ -154,6 +220,7 @@ namespace sphfem::fem
     struct Momentum
     {
       Vector2 momentum, initial, impulse;
+      Vector2 converted;   ///< handed to the particles with the converted elements' mass
       double  scale = 0.0; ///< sum of m |v| at t = 0
     };
     const Momentum &momentum() const
@@ -199,6 +266,21 @@ namespace sphfem::fem
     double eroded_mass() const
     {
       return eroded_mass_total;
+    }
+    /// Converted elements so far and their mass (per radian in r-z), all ranks.
+    unsigned int n_converted() const
+    {
+      return converted_count;
+    }
+    double converted_mass() const
+    {
+      return converted_mass_total;
+    }
+    /// The elements the last step converted, on every rank, in the order of their global
+    /// index (the same on any number of ranks); empty after a step that converted none.
+    const std::vector<ConvertedElement> &converted() const
+    {
+      return last_converted;
     }
     /// The last step's contact: node-segment pairs in contact, deepest penetration (m), and the
     /// wall time the contact (search, forces, gather) took over the run (s, this rank).
@@ -279,11 +361,27 @@ namespace sphfem::fem
     void   finish_step(double dt);
     /// force[l] = the sum of the cell forces at owned DoF l, in the cells' global order.
     void   assemble_forces();
+    /// This rank's surface nodes (`mine`: their owned_nodes indices) and everyone's nodes and
+    /// segments, sorted.
+    void   gather_surface(std::vector<contact::Node> &nodes, std::vector<contact::Segment> &segments,
+                          std::vector<unsigned int> &mine) const;
+    /// v += h (force + external) / m over the owned DoFs, the external work booked.
+    void   half_kick(double h);
+    /// The constrained DoFs' velocities to zero, their impulse booked.
+    void   constrain();
     /// Adds the contact forces of the present configuration to `force` and books their work
     /// over the step dt (collective).
     void   contact_forces(double dt);
-    /// Erodes cell c: books its internal energy (owned cells) and zeroes its forces.
+    /// Erodes cell c: books its internal energy (owned cells) and zeroes its forces; with
+    /// conversion, marks it converted (2) and books its internal energy as converted.
     void   erode(unsigned int c);
+    /// After a step that converted cells (collective): their records on every rank
+    /// (last_converted), the lumped masses without them, the kinetic energy and momentum they
+    /// took booked as converted.
+    void   hand_over();
+    /// The lumped mass of the owned DoFs from the cells that are not converted, summed as
+    /// setup() sums it (the same bits where nothing converted); a node without mass stops.
+    void   assemble_mass();
     bool   axisymmetric() const
     {
       return parameters.geometry == Geometry::axisymmetric;
@@ -320,7 +418,7 @@ namespace sphfem::fem
     std::vector<Cell>                cells;
     // Contact and erosion.
     std::vector<int>                         edge_partner; ///< 4 a cell: the local cell across, or -1
-    std::vector<char>                        eroded;       ///< per cell
+    std::vector<char>                        eroded;       ///< per cell: 0 live, 1 eroded, 2 converted
     struct OwnedNode
     {
       unsigned int id, x, y; ///< vertex id, local DoFs
@@ -343,6 +441,18 @@ namespace sphfem::fem
     unsigned int                     eroded_count = 0, last_contacts = 0;
     double                           local_contact = 0.0, local_eroded = 0.0, local_eroded_mass = 0.0;
     unsigned int                     local_eroded_count = 0;
+    // Conversion.
+    /// Local cells converted in this step; true: it took part in the step (its internal
+    /// energy is in this step's sum), false: it converted when it inverted.
+    std::vector<std::pair<unsigned int, bool>> pending;
+    std::vector<ConvertedElement>    last_converted;
+    double                           converted_mass_total = 0.0;
+    unsigned int                     converted_count = 0, step_converted = 0;
+    unsigned int                     local_converted_count = 0;
+    std::vector<double>              external; ///< owned DoFs (empty: none)
+    double                           step_dt = 0.0; ///< between begin_step() and end_step()
+    std::vector<double>              step_body_impulse;
+    double                           local_external_work = 0.0, step_external_work = 0.0;
     std::vector<solid::PointState>   points;       ///< n_qp per cell
     std::vector<double>              point_mass;   ///< per point (per radian in r-z)
     std::vector<double>              point_volume; ///< current, per point

@@ -33,6 +33,10 @@ namespace sphfem::fem::solid
   /// Reference coordinates of the counter-clockwise nodes.
   inline constexpr std::array<double, 4> node_xi{{-1.0, 1.0, 1.0, -1.0}};
   inline constexpr std::array<double, 4> node_eta{{-1.0, -1.0, 1.0, 1.0}};
+  /// The 2 x 2 Gauss points of the full element, in the order of its points.
+  inline constexpr double                gauss = 0.57735026918962576451;
+  inline constexpr std::array<double, 4> gauss_xi{{-gauss, gauss, gauss, -gauss}};
+  inline constexpr std::array<double, 4> gauss_eta{{-gauss, -gauss, gauss, gauss}};
 
   /// The bilinear quadrilateral at one reference point.
   struct QuadPoint

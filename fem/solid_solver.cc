@@ -56,6 +56,8 @@ namespace sphfem::fem
     p.erosion.on_failure       = parameters.fem.erosion_on_failure;
     p.erosion.plastic_strain   = parameters.fem.erosion_plastic_strain;
     p.erosion.dt_ratio         = parameters.fem.erosion_time_step;
+    p.erosion.damage           = parameters.fem.erosion_damage;
+    p.erosion.pressure         = parameters.fem.erosion_pressure;
     return p;
   }
 
@@ -141,7 +143,7 @@ namespace sphfem::fem
     // Axial momentum in r-z (the hoop stresses act radially), both components in plane strain.
     const auto &m = solid->momentum();
     for (unsigned int d = scene.axisymmetric() ? 1 : 0; d < 2; ++d)
-      worst_momentum = std::max(worst_momentum, std::abs(m.momentum[d] - m.initial[d] - m.impulse[d]) /
+      worst_momentum = std::max(worst_momentum, std::abs(m.momentum[d] + m.converted[d] - m.initial[d] - m.impulse[d]) /
                                                   std::max(m.scale, 1e-300));
     if (solid->stable_time_step().dt < min_dt)
       {
@@ -202,7 +204,7 @@ namespace sphfem::fem
 
   std::string SolidSolver::checkpoint_format() const
   {
-    return "sphfem FEM solid checkpoint 3"; // 3: the nodes by vertex index (any rank count)
+    return "sphfem FEM solid checkpoint 4"; // 3: the nodes by vertex index (any rank count); 4: conversion's accounts
   }
 
   void SolidSolver::register_state(base::StateRegistry &registry)

@@ -60,8 +60,11 @@ namespace sphfem::scene
     r.add("Mode", mode,
           "sph: everything in particles; fem: the bodies are meshed with finite elements "
           "(linear elastodynamics, 2D); hybrid: SPH inside 'Hybrid/SPH zone', finite elements "
-          "outside, joined by an interface particle layer (2D).",
-          Selection("sph|fem|hybrid"));
+          "outside, joined by an interface particle layer (2D); adaptive: the large-deformation "
+          "FE solid outside an optional 'Hybrid/SPH zone', whose elements that meet the FEM/Erosion "
+          "criteria become particles (conversion), particles and elements in contact (2D, one "
+          "rank).",
+          Selection("sph|fem|hybrid|adaptive"));
     r.add("Geometry", geometry,
           "2D geometry: plane (plane strain for solids) or axisymmetric (x = r >= 0, y = z; "
           "SPH masses are per radian, the domain's lower x boundary is the axis).",

@@ -362,6 +362,13 @@ namespace sphfem::sph
   template <int dim>
   std::string ParticleSystem<dim>::snapshot_text() const
   {
+    return snapshot_text("", {});
+  }
+
+  template <int dim>
+  std::string ParticleSystem<dim>::snapshot_text(const std::string &field,
+                                                 const std::function<double(unsigned int)> &value) const
+  {
     const auto &        p = all_particles();
     const unsigned int  n = p.n_real;
     std::vector<double> xyz(3 * n, 0.0);
@@ -391,7 +398,15 @@ namespace sphfem::sph
         dmg.values.push_back(p.damage[i]);
         fail.values.push_back(p.failed[i]);
       }
-    return base::vtu_points(xyz, {rho, pres, e, vel, h, m, id, body, sxx, eps, vm, temp, dmg, fail});
+    std::vector<base::PointField> fields{rho, pres, e, vel, h, m, id, body, sxx, eps, vm, temp, dmg, fail};
+    if (value)
+      {
+        base::PointField extra{field, 1, {}};
+        for (unsigned int i = 0; i < n; ++i)
+          extra.values.push_back(value(p.id[i]));
+        fields.push_back(extra);
+      }
+    return base::vtu_points(xyz, fields);
   }
 
   template <int dim>
@@ -528,10 +543,33 @@ namespace sphfem::sph
   }
 
   template <int dim>
+  void ParticleSystem<dim>::add_particles(const ParticleData<dim> &fresh)
+  {
+    if (mpi)
+      throw std::runtime_error("particles made during a run (conversion) are not distributed on MPI yet: run on one rank");
+    if (fresh.n_real == 0)
+      return;
+    AssertThrow(particles.size() == particles.n_real, dealii::ExcInternalError()); // no ghosts between steps
+    for (unsigned int i = 0; i < fresh.n_real; ++i)
+      {
+        particles.add(fresh.position[i], fresh.velocity[i], fresh.mass[i], fresh.density[i],
+                      fresh.internal_energy[i], fresh.material[i], fresh.body[i]);
+        particles.id.back()             = fresh.id[i];
+        particles.deviator.back()       = fresh.deviator[i];
+        particles.plastic_strain.back() = fresh.plastic_strain[i];
+        particles.temperature.back()    = fresh.temperature[i];
+        particles.damage.back()         = fresh.damage[i];
+        particles.failed.back()         = fresh.failed[i];
+      }
+    integrator.extend_external_forces(particles.n_real);
+    integrator.initialize(particles);
+  }
+
+  template <int dim>
   void ParticleSystem<dim>::scatter_from_checkpoint()
   {
     const unsigned int n = stored.n_real;
-    if (n != n_of_scene)
+    if (growing ? n < n_of_scene : n != n_of_scene)
       throw std::runtime_error("the checkpoint has " + std::to_string(n) + " particles, the scene " +
                                std::to_string(n_of_scene));
     if (stored.position.size() != n || stored.density.size() != n || stored.id.size() != n ||

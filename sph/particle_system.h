@@ -69,6 +69,36 @@ namespace sphfem::sph
     {
       integrator.step(particles, dt);
     }
+    /// The step in two halves (sph/time_integrator.h): kick and drift, then evaluation and kick.
+    void begin_step(const double dt)
+    {
+      integrator.begin(particles, dt);
+    }
+    void end_step()
+    {
+      integrator.finish(particles);
+    }
+
+    /**
+     * Particles made during the run (the adaptive hybrid's converted elements: real particles
+     * with their whole state and unique ids, coupling/conversion.h), appended between steps;
+     * then the rates of all particles are evaluated again at the present state, the new
+     * particles' and their neighbours' (the next half kick uses them; a checkpoint holds them,
+     * so a restart continues bit for bit). One rank only (std::runtime_error on MPI).
+     */
+    void add_particles(const ParticleData<dim> &fresh);
+    /// A run that adds particles: a checkpoint may hold more than the scene makes.
+    void allow_added_particles()
+    {
+      growing = true;
+    }
+    /// An external force on each real particle (N, or N/rad in r-z; empty: none), in this
+    /// order of the particles, until set again: it acts in the half kicks that follow
+    /// (sph/time_integrator.h); particles added later get none.
+    void set_external_forces(std::vector<Vector<dim>> forces)
+    {
+      integrator.set_external_forces(std::move(forces));
+    }
 
     /// The guard: "" if every particle is physical, else the first bad one, where it is and
     /// what is wrong (a non-finite value, density <= 0, negative gas energy, far outside).
@@ -80,6 +110,8 @@ namespace sphfem::sph
     /// The particles as a VTU snapshot (density, pressure, velocity, deviator, ...): on MPI
     /// all of them (collective).
     std::string snapshot_text() const;
+    /// The same with one more point field, `value(id)` for each particle.
+    std::string snapshot_text(const std::string &field, const std::function<double(unsigned int)> &value) const;
     /// All real particles: this rank's, or on MPI every rank's in id order (collective).
     const ParticleData<dim> &all_particles() const;
     /// The Shepard average around x over all ranks (2D; see shepard_sample()).
@@ -155,6 +187,7 @@ namespace sphfem::sph
     KickDriftKick<dim>                      integrator;
     ParticleData<dim>                       particles;
     unsigned int                            n_of_scene; ///< the particles the scene makes
+    bool                                    growing = false; ///< allow_added_particles()
     typename KickDriftKick<dim>::State      saved;      ///< the integrator's, for checkpoints
     std::unique_ptr<ParticleDistribution<dim>> mpi;     ///< on more than one rank
     /// The checkpoint's particles (id order) and neighbour-list search positions and

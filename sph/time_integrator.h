@@ -37,6 +37,26 @@ namespace sphfem::sph
       fixed_body = fixed;
     }
 
+    /// External forces on the real particles for the next steps (empty: none): they act in
+    /// both half kicks and in the evaluation's prediction, as the particles' own forces; their
+    /// work goes to the kinetic energy only (external_work()). A reorder permutes them.
+    void set_external_forces(std::vector<Vector<dim>> forces)
+    {
+      external = std::move(forces);
+    }
+    /// Zero external forces for particles appended since they were set.
+    void extend_external_forces(const unsigned int n)
+    {
+      if (!external.empty())
+        external.resize(n, Vector<dim>());
+    }
+    /// The external forces' work in the last step (sum over the particles of dt/2 vbar . f in
+    /// each half kick, vbar the mean velocity of the kick: exactly the kinetic energy they gave).
+    double external_work() const
+    {
+      return step_external_work;
+    }
+
     /// Evaluates the rates of the initial state.
     void initialize(ParticleData<dim> &particles)
     {
@@ -50,7 +70,22 @@ namespace sphfem::sph
 
     void step(ParticleData<dim> &particles, const double dt)
     {
+      begin(particles, dt);
+      finish(particles);
+    }
+
+    /// The step in two halves (step() is both), for a coupling whose forces depend on the
+    /// positions at t_{n+1}: the first half kick (with the external forces of t_n) and the
+    /// drift; then, after set_external_forces() with those of t_{n+1}, the evaluation and the
+    /// second half kick.
+    void begin(ParticleData<dim> &particles, const double dt)
+    {
       const unsigned int n = particles.n_real;
+      step_dt              = dt;
+      step_external_work   = 0.0;
+      AssertThrow(external.empty() || external.size() == n,
+                  dealii::ExcMessage("external forces for another number of particles"));
+      external_power.resize(external.size());
       kick(particles, 0.5 * dt);
       base::parallel_for(n, [&](const unsigned int i) { particles.position[i] += dt * particles.velocity[i]; }, 4096);
       hold(particles);
@@ -63,6 +98,15 @@ namespace sphfem::sph
           impulse[d] += reflected[d].value();
       }
       boundaries.wrap(particles);
+    }
+
+    void finish(ParticleData<dim> &particles)
+    {
+      const unsigned int n  = particles.n_real;
+      const double       dt = step_dt;
+      AssertThrow(external.empty() || external.size() == n,
+                  dealii::ExcMessage("external forces for another number of particles"));
+      external_power.resize(external.size());
 
       // Predict v, rho, e to the end of the step for the evaluation; keep the half-step values.
       v_half   = particles.velocity;
@@ -72,6 +116,8 @@ namespace sphfem::sph
         s_half = particles.deviator;
       base::parallel_for(n, [&](const unsigned int i) {
           particles.velocity[i] += (0.5 * dt / particles.mass[i]) * rates.force[i];
+          if (!external.empty())
+            particles.velocity[i] += (0.5 * dt / particles.mass[i]) * external[i];
           particles.density[i] = pade(particles.density[i], rates.density_rate[i], 0.5 * dt);
           particles.internal_energy[i] += 0.5 * dt * rates.energy_rate[i];
         }, 2048);
@@ -213,6 +259,8 @@ namespace sphfem::sph
         return;
       particles.permute(order);
       hydro.reset_neighbour_list(); // its pairs name the particles by their old numbers
+      if (external.size() == order.size())
+        sph::permute(external, order);
       sph::permute(rates.force, order);
       sph::permute(rates.work, order);
       sph::permute(rates.density_rate, order);
@@ -233,14 +281,24 @@ namespace sphfem::sph
     {
       impulse += dt * rates.wall_force;
       impulse_axis += dt * rates.axis_force;
+      const bool with_external = !external.empty();
       base::parallel_for(particles.n_real, [&](const unsigned int i) {
           const Vector<dim> v_old = particles.velocity[i];
           particles.velocity[i] += (dt / particles.mass[i]) * rates.force[i];
+          if (with_external)
+            particles.velocity[i] += (dt / particles.mass[i]) * external[i];
           const Vector<dim> v_bar = 0.5 * (v_old + particles.velocity[i]);
+          // The internal energy takes the internal forces' work only; an external force's is
+          // kinetic energy, booked as its work.
           particles.internal_energy[i] -=
             dt * (v_bar * rates.force[i] - rates.work[i]) / particles.mass[i];
+          if (with_external)
+            external_power[i] = dt * (v_bar * external[i]);
           particles.density[i] = pade(particles.density[i], rates.density_rate[i], dt);
         }, 2048);
+      if (with_external)
+        for (unsigned int i = 0; i < particles.n_real; ++i)
+          step_external_work += external_power[i];
       hold(particles);
       if (hydro.has_strength())
         advance_deviators(particles, dt);
@@ -329,6 +387,9 @@ namespace sphfem::sph
     RiemannHydro<dim> &      hydro;
     WallGhosts<dim>          boundaries;
     Rates<dim>               rates;
+    std::vector<Vector<dim>> external;        ///< set_external_forces()
+    std::vector<double>      external_power;  ///< per particle, the kick's
+    double                   step_external_work = 0.0, step_dt = 0.0;
     std::vector<Vector<dim>> v_half;
     std::vector<double>      rho_half, e_half;
     std::vector<materials::Deviator> s_half;

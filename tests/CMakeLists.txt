@@ -98,6 +98,8 @@ set_tests_properties(Convergence.SmokeStudiesWriteTablesOrdersAndPlots PROPERTIE
   ENVIRONMENT DEAL_II_NUM_THREADS=1)
 
 sphfem_test(interface_layer_test coupling/interface_layer_test.cc MPI LIBRARIES sphfem_app)
+sphfem_test(conversion_test coupling/conversion_test.cc MPI LIBRARIES sphfem_coupling)
+sphfem_test(particle_contact_test coupling/particle_contact_test.cc LIBRARIES sphfem_coupling)
 sphfem_test(hybrid_cases_test cases/hybrid_cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 sphfem_test(contact_test fem/contact_test.cc MPI LIBRARIES sphfem_fem)
 # The scene reader under fuzzing: mutated shipped scenes read and run in-process for two steps.

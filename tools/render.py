@@ -47,6 +47,7 @@ LABELS = {
     "temperature": ("temperature", "K"),
     "damage": ("damage", "-"),
     "body": ("body", "-"),
+    "converted_at": ("converted at (adaptive)", "$\\mu$s"),
 }
 
 
@@ -120,6 +121,8 @@ def field_values(fields, name):
     values = fields[name]
     if name in ("pressure", "von_mises"):
         return [a * 1e-9 for a in values]
+    if name == "converted_at":  # the scene's own particles (-1) are not drawn
+        return [a * 1e6 if a >= 0.0 else float("nan") for a in values]
     return values
 
 

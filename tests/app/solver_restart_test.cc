@@ -114,6 +114,38 @@ TEST(HybridRestart, WithOwnInterfaceStressEndsBitForBitIdentical)
                            "hybrid_own", {"gauges.csv", "history.csv"});
 }
 
+// The adaptive hybrid (cases/paper_penetration/adaptive.prm, 0.4 us, a checkpoint every
+// 0.15 us, with ties): elements convert before the checkpoint and after it; the continued run
+// has the particles made before it (more than the scene's, which are none), their rates, the
+// contact's allowances, ties and last forces, and the accounts, and ends bit for bit as the
+// uninterrupted run.
+TEST(AdaptiveRestart, AcrossConversionsEndsBitForBitIdentical)
+{
+  const std::string scene = cases + "paper_penetration/adaptive.prm --quiet --set 'Time/End time=4e-7' "
+                                    "--set 'Output/Checkpoint interval=1.5e-7' --set 'Output/Picture times=' "
+                                    "--set 'Hybrid/Tie converted particles=true'";
+  expect_restart_identical(scene, "adaptive", {"history.csv", "particles.pvd", "mesh.pvd"});
+  // Conversions on both sides of the checkpoint (history.csv: time, ..., n_converted, error).
+  const fs::path        ref = fs::path(testing::TempDir()) / "solver_restart_adaptive_reference";
+  std::istringstream    csv(read_file(ref / "history.csv"));
+  std::string           line;
+  double                before = -1.0, last = -1.0;
+  std::getline(csv, line);
+  while (std::getline(csv, line))
+    {
+      std::vector<double> row;
+      std::stringstream   cells(line);
+      for (std::string c; std::getline(cells, c, ',');)
+        row.push_back(std::stod(c));
+      ASSERT_EQ(row.size(), 8u) << line;
+      if (row[0] <= 1.5e-7)
+        before = row[6];
+      last = row[6];
+    }
+  EXPECT_GT(before, 0.0);
+  EXPECT_GT(last, before);
+}
+
 TEST(FemRestart, AnotherScenesCheckpointIsRefused)
 {
   const fs::path ref = fresh("refused_reference");
