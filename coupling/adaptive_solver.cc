@@ -292,18 +292,7 @@ namespace sphfem::coupling
   void AdaptiveSolver::register_state(base::StateRegistry &registry)
   {
     particles.register_state(registry);
-    registry.before_writing([this]() { solid_state = solid->state(); });
-    registry.add("solid/n_ranks", solid_state.n_ranks);
-    registry.add("solid/n_steps", solid_state.n_steps);
-    registry.add("solid/position", solid_state.position);
-    registry.add("solid/velocity", solid_state.velocity);
-    registry.add("solid/force", solid_state.force);
-    registry.add("solid/contact", solid_state.contact);
-    registry.add("solid/contact_allowance", solid_state.allowance);
-    registry.add("solid/points", solid_state.points);
-    registry.add("solid/accounts", solid_state.accounts);
-    registry.add("solid/reason", solid_state.reason);
-    registry.after_reading([this]() { solid->restore(solid_state); });
+    fem::register_solid_state(registry, *solid, solid_state);
     registry.add("initial_energy", initial_energy);
     registry.add("initial_momentum_x", initial_momentum[0]);
     registry.add("initial_momentum_y", initial_momentum[1]);

@@ -207,9 +207,9 @@ namespace sphfem::fem
     return "sphfem FEM solid checkpoint 4"; // 3: the nodes by vertex index (any rank count); 4: conversion's accounts
   }
 
-  void SolidSolver::register_state(base::StateRegistry &registry)
+  void register_solid_state(base::StateRegistry &registry, ExplicitSolid &solid, ExplicitSolid::State &saved)
   {
-    registry.before_writing([this]() { saved = solid->state(); });
+    registry.before_writing([&solid, &saved]() { saved = solid.state(); });
     registry.add("solid/n_ranks", saved.n_ranks);
     registry.add("solid/n_steps", saved.n_steps);
     registry.add("solid/position", saved.position);
@@ -220,7 +220,12 @@ namespace sphfem::fem
     registry.add("solid/points", saved.points);
     registry.add("solid/accounts", saved.accounts);
     registry.add("solid/reason", saved.reason);
-    registry.after_reading([this]() { solid->restore(saved); });
+    registry.after_reading([&solid, &saved]() { solid.restore(saved); });
+  }
+
+  void SolidSolver::register_state(base::StateRegistry &registry)
+  {
+    register_solid_state(registry, *solid, saved);
     registry.add("worst_balance", worst_balance);
     registry.add("worst_momentum", worst_momentum);
     registry.add("min_dt", min_dt);

@@ -24,6 +24,9 @@ namespace sphfem::fem
   /// The solid's materials and parameters from the scene (tests build solids with them too).
   std::vector<solid::Material> solid_materials(const scene::Scene &scene, const std::vector<Block> &blocks);
   SolidParameters              solid_parameters(const scene::Scene &scene, const Parameters &parameters);
+  /// The solid's state in a checkpoint (group solid/): `saved` is filled before writing and
+  /// restored into `solid` after reading.
+  void register_solid_state(base::StateRegistry &registry, ExplicitSolid &solid, ExplicitSolid::State &saved);
 
   class SolidSolver : public run::Solver
   {
