@@ -406,18 +406,7 @@ namespace sphfem::coupling
   {
     analysis::Record record;
     analysis::ParticleSample sample = sph::penetration_sample(particles.data());
-    for (const auto &c : solid->cell_samples())
-      {
-        if (c.mass == 0.0)
-          continue; // converted: its particles are in the sample
-        const unsigned int body = blocks[c.body].body;
-        sample.r.push_back(c.centre[0]);
-        sample.z.push_back(c.centre[1]);
-        sample.v_r.push_back(c.velocity[0]);
-        sample.v_z.push_back(c.velocity[1]);
-        sample.mass.push_back(c.mass);
-        sample.body.push_back(c.eroded ? analysis::ParticleSample::eroded_body(body) : body);
-      }
+    fem::append_cell_samples(*solid, blocks, sample); // converted cells: their particles are in it
     record.particles = sample;
     return record;
   }

@@ -167,12 +167,46 @@ namespace sphfem::coupling
             ++out.n_tied;
           }
       }
-    // The mesh nodes (not slaves), then the particles in id order, with ids above every
-    // vertex id.
+    // Only the segments a particle can reach take part (the search's result is the same: a
+    // particle touches a segment only within half its thickness plus the particle's radius,
+    // and of several the same one acts): those whose box, grown so, meets the particles' box.
+    double            x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300, max_radius = 0.0;
+    for (unsigned int i = 0; i < n; ++i)
+      if (!tied[i])
+        {
+          x_lo       = std::min(x_lo, particles.position[i][0]);
+          x_hi       = std::max(x_hi, particles.position[i][0]);
+          y_lo       = std::min(y_lo, particles.position[i][1]);
+          y_hi       = std::max(y_hi, particles.position[i][1]);
+          max_radius = std::max(max_radius, radius(particles, i, axisymmetric));
+        }
+    std::vector<fem::contact::Segment> near;
+    std::vector<unsigned long>         near_ids; // the ends of the segments kept
+    for (const auto &s : segments)
+      {
+        const fem::contact::Node *a = find_node(mesh_nodes, s.ends[0]), *b = find_node(mesh_nodes, s.ends[1]);
+        if (!a || !b)
+          continue;
+        const double grow = 0.5 * s.thickness + max_radius;
+        if (std::min(a->x[0], b->x[0]) - grow > x_hi || std::max(a->x[0], b->x[0]) + grow < x_lo ||
+            std::min(a->x[1], b->x[1]) - grow > y_hi || std::max(a->x[1], b->x[1]) + grow < y_lo)
+          continue;
+        near.push_back(s);
+        near_ids.push_back(a->id);
+        near_ids.push_back(b->id);
+      }
+    std::sort(near_ids.begin(), near_ids.end());
+    near_ids.erase(std::unique(near_ids.begin(), near_ids.end()), near_ids.end());
+    // Their ends (not slaves), then the particles in id order, with ids above every vertex id.
     const unsigned long offset = mesh_nodes.empty() ? 0ul : mesh_nodes.back().id + 1;
-    std::vector<fem::contact::Node> nodes = mesh_nodes;
-    for (auto &node : nodes)
-      node.slave = false;
+    std::vector<fem::contact::Node> nodes;
+    nodes.reserve(near_ids.size() + n);
+    for (const unsigned long id : near_ids)
+      {
+        nodes.push_back(*find_node(mesh_nodes, id));
+        nodes.back().slave = false;
+      }
+    const std::size_t n_mesh = nodes.size();
     std::vector<unsigned int> order(n);
     std::iota(order.begin(), order.end(), 0u);
     std::sort(order.begin(), order.end(),
@@ -192,12 +226,18 @@ namespace sphfem::coupling
         const auto it = allowance.find(particles.id[i]);
         last.push_back(it == allowance.end() ? -1.0 : it->second);
       }
-    const auto result = fem::contact::node_to_segment(nodes, segments, parameters, dt, last);
+    const auto result = fem::contact::node_to_segment(nodes, near, parameters, dt, last);
     out.n_contacts      = result.n_contacts;
     out.max_penetration = result.max_penetration;
+    std::size_t next = 0; // the next of the kept ends, in id order as mesh_nodes
     for (std::size_t k = 0; k < mesh_nodes.size(); ++k)
       {
-        dealii::Tensor<1, 2> f({result.force[k][0], result.force[k][1]});
+        dealii::Tensor<1, 2> f;
+        if (next < n_mesh && nodes[next].id == mesh_nodes[k].id)
+          {
+            f = dealii::Tensor<1, 2>({result.force[next][0], result.force[next][1]});
+            ++next;
+          }
         if (const auto t = tie_reaction.find(mesh_nodes[k].id); t != tie_reaction.end())
           f += t->second;
         if (f[0] != 0.0 || f[1] != 0.0)
@@ -205,7 +245,7 @@ namespace sphfem::coupling
       }
     for (unsigned int j = 0; j < n; ++j)
       {
-        const std::size_t  k = mesh_nodes.size() + j;
+        const std::size_t  k = n_mesh + j;
         const unsigned int i = order[j];
         out.particle_force[i][0] += result.force[k][0];
         out.particle_force[i][1] += result.force[k][1];

@@ -4,17 +4,21 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 
 namespace sphfem::fem::contact
 {
   namespace
   {
-    /// The node with id `id` in the sorted `nodes`.
+    /// The node with id `id` in the sorted `nodes`; nodes.size() if it is not among them (a
+    /// cell's interior node: no slave may take its index, else the next node in id order would
+    /// be taken for a corner of the cell and never touch the segment).
     unsigned int find(const std::vector<Node> &nodes, const unsigned long id)
     {
       const auto it = std::lower_bound(nodes.begin(), nodes.end(), id,
                                        [](const Node &n, const unsigned long i) { return n.id < i; });
-      return static_cast<unsigned int>(it - nodes.begin());
+      return it != nodes.end() && it->id == id ? static_cast<unsigned int>(it - nodes.begin()) :
+                                                 static_cast<unsigned int>(nodes.size());
     }
 
     /// How far past its ends (in segment lengths) a segment still takes a node.
@@ -49,6 +53,8 @@ namespace sphfem::fem::contact
         const auto &s = segments[k];
         seg[k]        = {find(nodes, s.ends[0]), find(nodes, s.ends[1]), find(nodes, s.others[0]),
                   find(nodes, s.others[1])};
+        if (seg[k].a >= nodes.size() || seg[k].b >= nodes.size())
+          throw std::runtime_error("contact: a segment's end is not among the nodes");
         const auto &xa = nodes[seg[k].a].x, &xb = nodes[seg[k].b].x;
         h += std::hypot(xb[0] - xa[0], xb[1] - xa[1]);
       }

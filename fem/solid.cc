@@ -282,7 +282,8 @@ namespace sphfem::fem
     if (parameters.erosion.convert)
       {
         // Converted now (an inverted element: no forces of its own); hand_over() books it.
-        eroded[c] = 2;
+        eroded[c]     = 2;
+        surface.valid = false;
         pending.emplace_back(c, false);
         if (c < n_owned_cells)
           ++local_converted_count;
@@ -290,7 +291,8 @@ namespace sphfem::fem
           cell_force[8 * c + i] = 0.0;
         return;
       }
-    eroded[c] = 1;
+    eroded[c]     = 1;
+    surface.valid = false;
     if (c < n_owned_cells)
       {
         for (unsigned int q = 0; q < n_qp; ++q)
@@ -316,44 +318,59 @@ namespace sphfem::fem
       const int p = edge_partner[4 * c + k];
       return !eroded[c] && (p < 0 || eroded[p]);
     };
-    std::vector<double>       node_data, segment_data;
-    for (unsigned int i = 0; i < owned_nodes.size(); ++i)
+    if (!surface.valid)
       {
-        const auto &n    = owned_nodes[i];
-        bool        free = true, on_surface = false;
-        for (const unsigned int c : n.cells)
-          free = free && eroded[c];
-        if (mass[n.x] == 0.0)
-          continue; // all its cells converted: not part of the solid any more
-        for (const auto &[c, k] : n.edges)
-          on_surface = on_surface || surface_edge(c, k);
-        if (!free && !on_surface)
-          continue;
+        surface.nodes.clear();
+        surface.edges.clear();
+        for (unsigned int i = 0; i < owned_nodes.size(); ++i)
+          {
+            const auto &n    = owned_nodes[i];
+            bool        free = true, on_surface = false;
+            for (const unsigned int c : n.cells)
+              free = free && eroded[c];
+            if (mass[n.x] == 0.0)
+              continue; // all its cells converted: not part of the solid any more
+            for (const auto &[c, k] : n.edges)
+              on_surface = on_surface || surface_edge(c, k);
+            if (free || on_surface)
+              surface.nodes.push_back(i);
+          }
+        for (unsigned int c = 0; c < n_owned_cells; ++c)
+          for (unsigned int k = 0; k < 4; ++k)
+            if (surface_edge(c, k))
+              surface.edges.push_back(4 * c + k);
+        surface.valid = true;
+      }
+    std::vector<double> node_data, segment_data;
+    node_data.reserve(7 * surface.nodes.size());
+    segment_data.reserve(8 * surface.edges.size());
+    for (const unsigned int i : surface.nodes)
+      {
+        const auto &n = owned_nodes[i];
         mine.push_back(i);
         node_data.insert(node_data.end(),
                          {double(n.id), double(dof_body[n.x]), position.local_element(n.x),
                           position.local_element(n.y), velocity.local_element(n.x),
                           velocity.local_element(n.y), mass[n.x]});
       }
-    for (unsigned int c = 0; c < n_owned_cells; ++c)
-      for (unsigned int k = 0; k < 4; ++k)
-        if (surface_edge(c, k))
+    for (const unsigned int ck : surface.edges)
+      {
+        const unsigned int    c = ck / 4, k = ck % 4;
+        const auto &          e = cells[c];
+        std::array<double, 4> x, y;
+        for (unsigned int j = 0; j < 4; ++j)
           {
-            const auto &          e = cells[c];
-            std::array<double, 4> x, y;
-            for (unsigned int j = 0; j < 4; ++j)
-              {
-                x[j] = position.local_element(e.dofs[2 * j]);
-                y[j] = position.local_element(e.dofs[2 * j + 1]);
-              }
-            const unsigned int b    = (k + 1) % 4;
-            const double       area = 0.5 * ((x[2] - x[0]) * (y[3] - y[1]) - (x[3] - x[1]) * (y[2] - y[0]));
-            const double       len  = std::hypot(x[b] - x[k], y[b] - y[k]);
-            segment_data.insert(segment_data.end(),
-                                {double(e.index), double(k), double(e.vertex[k]), double(e.vertex[b]),
-                                 double(e.vertex[(k + 2) % 4]), double(e.vertex[(k + 3) % 4]),
-                                 double(e.body), len > 0.0 ? std::min(std::abs(area) / len, std::sqrt(std::abs(area))) : 0.0});
+            x[j] = position.local_element(e.dofs[2 * j]);
+            y[j] = position.local_element(e.dofs[2 * j + 1]);
           }
+        const unsigned int b    = (k + 1) % 4;
+        const double       area = 0.5 * ((x[2] - x[0]) * (y[3] - y[1]) - (x[3] - x[1]) * (y[2] - y[0]));
+        const double       len  = std::hypot(x[b] - x[k], y[b] - y[k]);
+        segment_data.insert(segment_data.end(),
+                            {double(e.index), double(k), double(e.vertex[k]), double(e.vertex[b]),
+                             double(e.vertex[(k + 2) % 4]), double(e.vertex[(k + 3) % 4]),
+                             double(e.body), len > 0.0 ? std::min(std::abs(area) / len, std::sqrt(std::abs(area))) : 0.0});
+      }
     // Everyone's, in the canonical order.
     {
       const auto part = all_gather_doubles(node_data, communicator);
@@ -1089,6 +1106,7 @@ namespace sphfem::fem
 
   void ExplicitSolid::restore(const State &s)
   {
+    surface.valid = false;
     const unsigned int per_cell = n_qp * n_point_fields + 3;
     const unsigned long n_dofs_total  = dof_handler.n_dofs();
     const unsigned long n_cells_total = triangulation.n_global_active_cells();
@@ -1267,6 +1285,7 @@ namespace sphfem::fem
 
   void ExplicitSolid::assemble_mass()
   {
+    surface.valid = false; // nodes whose mass goes to zero leave the surface
     // cell_force holds the forces of the next step: the masses go through a copy.
     std::vector<double> saved_cell_force = cell_force, saved_force = force;
     std::fill(cell_force.begin(), cell_force.end(), 0.0);
@@ -1304,6 +1323,7 @@ namespace sphfem::fem
     velocity.update_ghost_values();
     std::vector<double> mine;
     double              internal = 0.0, internal_counted = 0.0, mass_out = 0.0; // owned cells
+    surface.valid = false;
     for (const auto &[c, counted] : pending)
       {
         eroded[c] = 2;

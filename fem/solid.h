@@ -419,6 +419,15 @@ namespace sphfem::fem
     // Contact and erosion.
     std::vector<int>                         edge_partner; ///< 4 a cell: the local cell across, or -1
     std::vector<char>                        eroded;       ///< per cell: 0 live, 1 eroded, 2 converted
+    /// The surface's topology as gather_surface() last found it (this rank's surface and free
+    /// nodes as indices into owned_nodes, its owned cells' surface edges as 4 c + k); it changes
+    /// only when a cell erodes or converts or the masses are summed again, which clear `valid`.
+    struct SurfaceTopology
+    {
+      bool                      valid = false;
+      std::vector<unsigned int> nodes, edges;
+    };
+    mutable SurfaceTopology surface;
     struct OwnedNode
     {
       unsigned int id, x, y; ///< vertex id, local DoFs

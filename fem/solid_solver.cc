@@ -207,6 +207,23 @@ namespace sphfem::fem
     return "sphfem FEM solid checkpoint 4"; // 3: the nodes by vertex index (any rank count); 4: conversion's accounts
   }
 
+  void append_cell_samples(const ExplicitSolid &solid, const std::vector<Block> &blocks,
+                           analysis::ParticleSample &sample)
+  {
+    for (const auto &c : solid.cell_samples())
+      {
+        if (c.mass == 0.0)
+          continue;
+        const unsigned int body = blocks[c.body].body;
+        sample.r.push_back(c.centre[0]);
+        sample.z.push_back(c.centre[1]);
+        sample.v_r.push_back(c.velocity[0]);
+        sample.v_z.push_back(c.velocity[1]);
+        sample.mass.push_back(c.mass);
+        sample.body.push_back(c.eroded ? analysis::ParticleSample::eroded_body(body) : body);
+      }
+  }
+
   void register_solid_state(base::StateRegistry &registry, ExplicitSolid &solid, ExplicitSolid::State &saved)
   {
     registry.before_writing([&solid, &saved]() { saved = solid.state(); });
@@ -309,16 +326,7 @@ namespace sphfem::fem
     // The cells as samples (the penetration analysis): an eroded cell of the target is no
     // longer part of it (it joins no cluster); the projectile keeps its eroded mass.
     analysis::ParticleSample cells;
-    for (const auto &c : solid->cell_samples())
-      {
-        const unsigned int body = blocks[c.body].body;
-        cells.r.push_back(c.centre[0]);
-        cells.z.push_back(c.centre[1]);
-        cells.v_r.push_back(c.velocity[0]);
-        cells.v_z.push_back(c.velocity[1]);
-        cells.mass.push_back(c.mass);
-        cells.body.push_back(c.eroded ? analysis::ParticleSample::eroded_body(body) : body);
-      }
+    append_cell_samples(*solid, blocks, cells);
     record.cells = cells;
     return record;
   }

@@ -27,6 +27,12 @@ namespace sphfem::fem
   /// The solid's state in a checkpoint (group solid/): `saved` is filled before writing and
   /// restored into `solid` after reading.
   void register_solid_state(base::StateRegistry &registry, ExplicitSolid &solid, ExplicitSolid::State &saved);
+  /// The solid's cells as samples of the penetration analysis (centroid, velocity, mass, the
+  /// scene body of their block; an eroded cell under ParticleSample::eroded_body()), appended
+  /// to `sample`; cells without mass (converted into particles, which the sample holds
+  /// already) are left out.
+  void append_cell_samples(const ExplicitSolid &solid, const std::vector<Block> &blocks,
+                           analysis::ParticleSample &sample);
 
   class SolidSolver : public run::Solver
   {

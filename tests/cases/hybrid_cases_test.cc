@@ -125,19 +125,21 @@ TEST(HybridPenetration, WidePlateAgreesWithPureSph)
 }
 
 // The adaptive hybrid (cases/paper_penetration/adaptive.prm): the paper's case with
-// Johnson-Cook strength and fracture, started all-FE; the elements that flow (plastic strain
-// 0.3), fail or collapse become particles. Against pure SPH of the same scene and spacing
-// (sph.prm with the same material): both perforate; the mass that converted is the particles'
-// to round-off; energy (the FE solid's contact at impact: 1.6e-3, as FEM-only) and momentum
-// (2e-4; pure SPH has 3.4e-5 here) within 2e-3 and 1e-3. The hole radius within 5 % of pure
-// SPH's (measured 0.267 mm against 0.269 mm); the residual velocity within 15 % (measured
-// 462 m/s against 409 m/s: the 5 % is not reached; README, the adaptive hybrid).
+// Johnson-Cook strength and fracture, started all-FE; the elements that fail or collapse
+// become particles. Both perforate; the mass that converted is the particles' to round-off;
+// energy (the FE solid's contact at impact: 1.6e-3, as FEM-only) and momentum within 2e-3 and
+// 1e-3. Against FEM-only of the same scene (fem.prm: the same elements, which erode where
+// these convert): residual velocity and hole radius within 3 % (measured -0.7 % and 0.0 %).
+// Against pure SPH at the same spacing (sph.prm with the same material): within 10 %
+// (measured +7.1 % and -7.4 %; sph.prm itself moves by +5.4 % and -10 % from 10 to 5 um, and
+// at 5 um the two agree within 1.1 %: tests/cases/long_cases_test.cc, label long).
 TEST(AdaptivePenetration, PaperCaseStartedAllFe)
 {
   const auto sph = run_case("paper_penetration/sph.prm",
                             {"Output/Picture times=", "Materials/steel/Strength=johnson-cook",
                              "Materials/steel/Failure=johnson-cook"},
                             "paper_sph_jc");
+  const auto fem      = run_case("paper_penetration/fem.prm", {"Output/Picture times="}, "paper_fem_jc");
   const auto adaptive = run_case("paper_penetration/adaptive.prm", {"Output/Picture times="}, "paper_adaptive");
   EXPECT_NEAR(sph.number("perforated"), 1.0, 0.5);
   EXPECT_NEAR(adaptive.number("perforated"), 1.0, 0.5);
@@ -148,7 +150,11 @@ TEST(AdaptivePenetration, PaperCaseStartedAllFe)
   EXPECT_NEAR(adaptive.number("sph_mass"), adaptive.number("converted_mass"), 1e-12 * adaptive.number("converted_mass"));
   EXPECT_LT(adaptive.number("energy_error"), 2e-3);
   EXPECT_LT(adaptive.number("momentum_error"), 1e-3);
-  EXPECT_NEAR(adaptive.number("hole_radius"), sph.number("hole_radius"), 0.05 * sph.number("hole_radius"));
-  EXPECT_NEAR(adaptive.number("residual_velocity"), sph.number("residual_velocity"),
-              0.15 * sph.number("residual_velocity"));
+  for (const auto &[reference, tolerance] : {std::make_pair(&fem, 0.03), std::make_pair(&sph, 0.10)})
+    {
+      EXPECT_NEAR(adaptive.number("hole_radius"), reference->number("hole_radius"),
+                  tolerance * reference->number("hole_radius"));
+      EXPECT_NEAR(adaptive.number("residual_velocity"), reference->number("residual_velocity"),
+                  tolerance * reference->number("residual_velocity"));
+    }
 }

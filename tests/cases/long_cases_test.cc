@@ -1,4 +1,4 @@
-// Long regression runs (label long: about 7 CPU minutes; not in the README's test command, which
+// Long regression runs (label long: about 12 CPU minutes; not in the README's test command, which
 // must fit CI's 30 minutes on 2 cores): ctest --test-dir build -L long.
 #include <tests/run_case.h>
 
@@ -51,5 +51,27 @@ TEST(OscillatingPlate, PeriodInAllThreeModes)
   EXPECT_GT(hybrid.number("tip_last_peak_velocity"), 0.9 * hybrid.number("tip_peak_velocity"));
   EXPECT_LT(hybrid.number("tip_peak_velocity"), 1.02 * 0.01);
   EXPECT_NEAR(hybrid.number("n_particles_in_fem_region"), 0.0, 0.5);
+}
+
+// The issue's check 1 (issue 20) at 5 um, where pure SPH has come most of the way it moves
+// (10 -> 5 um: residual velocity 408.7 -> 430.8 m/s, hole radius 0.269 -> 0.242 mm): the
+// adaptive hybrid started all-FE (cases/paper_penetration/adaptive.prm) within 5 % of pure SPH
+// (sph.prm with the same material) at the same spacing, on the residual velocity and the hole
+// radius (measured +1.1 % and +0.1 %; at 10 um +7.1 % and -7.4 %).
+TEST(AdaptivePenetration, PaperCaseAtFiveMicronsAgreesWithSph)
+{
+  const std::vector<std::string> fine = {"Output/Picture times=", "Bodies/plate/Spacing=5e-6",
+                                         "Bodies/projectile/Spacing=5e-6"};
+  std::vector<std::string> sph_overrides = fine;
+  sph_overrides.insert(sph_overrides.end(),
+                       {"Materials/steel/Strength=johnson-cook", "Materials/steel/Failure=johnson-cook"});
+  const auto sph      = run_case("paper_penetration/sph.prm", sph_overrides, "paper_sph_5um");
+  const auto adaptive = run_case("paper_penetration/adaptive.prm", fine, "paper_adaptive_5um");
+  EXPECT_NEAR(adaptive.number("perforated"), 1.0, 0.5);
+  EXPECT_NEAR(adaptive.number("residual_velocity"), sph.number("residual_velocity"),
+              0.05 * sph.number("residual_velocity"));
+  EXPECT_NEAR(adaptive.number("hole_radius"), sph.number("hole_radius"), 0.05 * sph.number("hole_radius"));
+  EXPECT_LT(adaptive.number("energy_error"), 2e-3);
+  EXPECT_LT(adaptive.number("momentum_error"), 1e-3);
 }
 

@@ -93,6 +93,29 @@ TEST(Contact, PenaltyForceOnOneNode)
   EXPECT_NEAR(sum_x, 0.0, 1e-12 * k * 1e-7);
 }
 
+// The segment's cell's other two nodes are interior nodes of the mesh, not in the gathered
+// surface: a slave whose id follows theirs (here the next id after both) is still a slave of
+// the segment (it is no corner of the segment's cell), and takes the same force as the node of
+// the first test.
+TEST(Contact, CellNodesOffTheSurfaceExcludeNoOtherNode)
+{
+  std::vector<contact::Node> nodes{node(1, 0, 0.0, 0.0, 2.0), node(2, 0, 1e-5, 0.0, 2.0),
+                                   node(7, 1, 0.25e-5, -1e-7, 1.0)};
+  contact::Segment s;
+  s.cell      = 0;
+  s.edge      = 2;
+  s.ends      = {{2, 1}};
+  s.others    = {{5, 6}}; // interior: not among the nodes; 7 is the next id after both
+  s.body      = 0;
+  s.thickness = 1e-5;
+  const contact::Parameters p{0.5, 0.0, 1e-9};
+  const std::vector<double> in_contact(nodes.size(), 0.0);
+  const auto                r = contact::node_to_segment(nodes, {s}, p, 1e-9, in_contact);
+  ASSERT_EQ(r.n_contacts, 1u);
+  const double k = 0.5 * (2.0 / 3.0) / 1e-18;
+  EXPECT_NEAR(r.force[2][1], k * 1e-7, 1e-9 * k * 1e-7);
+}
+
 // Two identical steel bars, 10 mm long, roller sides (one-dimensional strain), one at
 // v0 = 10 m/s onto the other at rest, in penalty contact: the contact stress is
 // rho c_d v0 / 2 (c_d = 5856.4 m/s: 229.9 MPa), the contact lasts 2 L / c_d (3.415 us), and the
