@@ -256,13 +256,16 @@ namespace sphfem::analysis
         a = parent[a] = parent[parent[a]];
       return a;
     };
+    // (Graded cells reach as far as 1.5 times the larger of the two's sizes.)
+    const bool   sized  = sample.size.size() == sample.r.size();
     const double reach2 = 2.25 * spacing * spacing;
     for (unsigned int a = 0; a < n_plate; ++a)
       for (unsigned int b = a + 1; b < n_plate; ++b)
         {
           const double dr = sample.r[plate[a]] - sample.r[plate[b]];
           const double dz = sample.z[plate[a]] - sample.z[plate[b]];
-          if (dr * dr + dz * dz < reach2)
+          const double s  = sized ? std::max(sample.size[plate[a]], sample.size[plate[b]]) : 0.0;
+          if (dr * dr + dz * dz < std::max(reach2, 2.25 * s * s))
             parent[root(a)] = root(b);
         }
     std::vector<unsigned int> cluster_size(n_plate, 0);

@@ -21,7 +21,8 @@
  * - penetration (x = r, y = z, the projectile moving along -z or +z into the plate): figures of
  *   the crater and the projectile, with no reference values (the founding paper gives
  *   pictures only). The plate that remains is the largest cluster of plate particles, two being
- *   connected when closer than 1.5 spacings (an ejected plug, spall and spray are not the plate).
+ *   connected when closer than 1.5 spacings (1.5 times the larger one's size where graded FE cells
+ *   are coarser; an ejected plug, spall and spray are not the plate).
  *   `residual_velocity` (the projectile's centre-of-mass velocity along its initial direction),
  *   `projectile_head_radius` (its largest r), `hole_radius` (the smallest r of the remaining
  *   plate; 0: the plate still reaches to within one spacing of the axis), `crater_lip_height`

@@ -26,6 +26,9 @@ namespace sphfem::analysis
   {
     std::vector<double>       r, z, v_r, v_z, mass;
     std::vector<unsigned int> body;
+    /// A sample's own size (m) where it may be coarser than its body's spacing (graded FE
+    /// cells: the longest edge; 0: at the spacing); empty: every sample at it.
+    std::vector<double> size;
     /// The body index an eroded FE cell of body b carries (it belongs to no body's shape).
     static unsigned int eroded_body(const unsigned int b)
     {

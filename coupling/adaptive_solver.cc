@@ -16,6 +16,30 @@ namespace sphfem::coupling
   {
     using Vector2 = dealii::Tensor<1, 2>;
 
+    /// The solid's blocks: every body as meshed in Mode = fem (graded boxes too) where the run
+    /// starts all-FE; with a fixed SPH zone, the pieces outside it, uniform at the spacing.
+    std::vector<fem::Block> adaptive_blocks(const scene::Scene &scene, const fem::Parameters &fem,
+                                            const HybridParameters &hybrid)
+    {
+      bool zone_empty = true;
+      for (unsigned int b = 0; b < scene.bodies.size() && zone_empty; ++b)
+        for (const auto &x : scene::fill_body(scene, b))
+          if (hybrid.in_zone(x))
+            {
+              zone_empty = false;
+              break;
+            }
+      if (zone_empty)
+        return fem::body_blocks(scene, fem);
+      for (unsigned int b = 0; b < scene.bodies.size(); ++b)
+        for (const double g : fem.bodies[b].grading)
+          if (g != 1.0)
+            throw base::InputError(scene.scene_file + ": " + scene.bodies[b].path("Grading") +
+                                   ": with a fixed SPH zone the elements are uniform at the spacing "
+                                   "(graded meshes start all-FE: equal zone corners)");
+      return blocks_outside_zone(scene, hybrid);
+    }
+
     /// The solid's parameters: the FE's, with conversion instead of erosion.
     fem::SolidParameters adaptive_solid_parameters(const scene::Scene &scene, const fem::Parameters &fem)
     {
@@ -33,7 +57,7 @@ namespace sphfem::coupling
     , parameters(parameters)
     , records(records)
     , sph_scheme(sph_parameters.scheme.describe())
-    , blocks(blocks_outside_zone(scene, parameters))
+    , blocks(adaptive_blocks(scene, fem_parameters, parameters))
     , particles(scene, sph_parameters, [&parameters](const scene::Point3 &x) { return parameters.in_zone(x); })
     , n_scene_particles(particles.data().n_real)
     , axisymmetric(scene.axisymmetric())

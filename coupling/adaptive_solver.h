@@ -3,7 +3,8 @@
  * @file coupling/adaptive_solver.h
  * The adaptive hybrid (Mode = adaptive, issue 20) in the run loop (run/solver.h): the bodies
  * start as elements of the large-deformation solid (fem/solid.h: plasticity, damage, its own
- * contact) outside an optional fixed SPH zone ('Hybrid/SPH zone'; empty: all-FE), and an
+ * contact) outside an optional fixed SPH zone ('Hybrid/SPH zone'; empty: all-FE, and then the
+ * bodies are meshed as in Mode = fem, graded boxes too; with a zone, uniform at the spacing), and an
  * element that meets the FE's erosion criteria (FEM/Erosion ...: plastic strain, damage,
  * pressure, time-step shrinkage, inversion) is converted instead of eroded: it becomes
  * n x n particles ('Hybrid/Particles per element edge') that carry its mass, momentum,

@@ -27,14 +27,34 @@ namespace sphfem::fem
     return it->second;
   }
 
-  std::vector<double>
-  graded_steps(const double length, const double h_min, const double ratio, const bool fine_at_upper)
+  std::vector<double> graded_steps(const double length, const double h_min, const double ratio,
+                                   const bool fine_at_upper, const double fine_length)
   {
     std::vector<double> steps;
     if (ratio <= 1.0 + 1e-12)
       {
         const unsigned int n = std::max(1u, static_cast<unsigned int>(std::lround(length / h_min)));
         steps.assign(n, length / n);
+        return steps;
+      }
+    // The uniform region at the fine end, then the graded rest from h_min * ratio on.
+    const long n_fine = fine_length > 0.0 ?
+                          std::min(std::lround(fine_length / h_min), static_cast<long>(length / h_min)) :
+                          0;
+    if (n_fine > 0)
+      {
+        const double rest = length - n_fine * h_min;
+        std::vector<double> graded;
+        if (rest > 1e-9 * length)
+          graded = graded_steps(rest, h_min * ratio, ratio, false);
+        if (!graded.empty() && graded.front() < 0.5 * h_min) // a sliver: the fine region takes it
+          graded.clear();
+        steps.assign(n_fine, h_min);
+        if (graded.empty())
+          steps.back() += rest;
+        steps.insert(steps.end(), graded.begin(), graded.end());
+        if (fine_at_upper)
+          std::reverse(steps.begin(), steps.end());
         return steps;
       }
     double sum = 0.0, h = h_min;
@@ -127,7 +147,7 @@ namespace sphfem::fem
             std::vector<std::vector<double>> steps(2);
             for (unsigned int d = 0; d < 2; ++d)
               steps[d] = graded_steps(body.upper[d] - body.lower[d], body.element_size,
-                                      body.grading[d], body.fine_at_upper[d]);
+                                      body.grading[d], body.fine_at_upper[d], body.fine_length[d]);
             GridGenerator::subdivided_hyper_rectangle(*block, steps, Point<2>(body.lower[0], body.lower[1]),
                                                       Point<2>(body.upper[0], body.upper[1]),
                                                       /*colorize=*/true);

@@ -51,6 +51,7 @@ namespace sphfem::fem
     double                  element_size = 0.1;    ///< finest element edge (m)
     std::array<double, 2>   grading{{1.0, 1.0}};   ///< ratio of neighbouring element sizes
     std::array<bool, 2>     fine_at_upper{{false, false}};
+    std::array<double, 2>   fine_length{{0.0, 0.0}};   ///< uniform at element_size from the fine end (m)
     std::array<FaceType, 2> lower_faces{{FaceType::free, FaceType::free}};
     std::array<FaceType, 2> upper_faces{{FaceType::free, FaceType::free}};
     // gmsh
@@ -92,8 +93,12 @@ namespace sphfem::fem
                              const FaceCondition &)> &traction_face = {});
 
   /// Element sizes of a graded 1D subdivision of [0, length]: the finest is about `h_min`, the
-  /// next ones grow by `ratio`; the sizes are scaled to sum to `length` exactly.
-  std::vector<double> graded_steps(double length, double h_min, double ratio, bool fine_at_upper);
+  /// next ones grow by `ratio`; the sizes are scaled to sum to `length` exactly. With
+  /// `fine_length` > 0 the first round(fine_length / h_min) elements are exactly `h_min` (a
+  /// uniform region at the fine end) and the growth starts after them with h_min * ratio; only
+  /// the graded ones are scaled.
+  std::vector<double> graded_steps(double length, double h_min, double ratio, bool fine_at_upper,
+                                   double fine_length = 0.0);
 
   /**
    * Builds the coarse mesh of all bodies into `triangulation` (which must be empty) and returns

@@ -127,6 +127,10 @@ namespace sphfem::fem
     r.add("Fine end", b.fine_end,
           "FEM box: per direction, the face where the graded elements are finest: lower|upper.",
           List(Selection("lower|upper"), 1, 3, ","));
+    r.add("Fine length", b.fine_length,
+          "FEM box, graded: per direction, how far from the 'Fine end' the elements stay at "
+          "'Spacing' before they grow (m), >= 0 (0: they grow from the first).",
+          coordinates);
   }
 
   void Parameters::complete(const scene::Scene &scene, const base::SceneFile &file)
@@ -139,6 +143,7 @@ namespace sphfem::fem
         };
         fill("Grading", bodies[k].grading);
         fill("Fine end", bodies[k].fine_end);
+        fill("Fine length", bodies[k].fine_length);
       }
   }
 
@@ -233,21 +238,46 @@ namespace sphfem::fem
 
   void Parameters::check_bodies(const scene::Scene &scene, const base::SceneFile &file) const
   {
-    if (scene.mode == "hybrid" || scene.mode == "adaptive")
+    // A box's grading entries: one per direction, ratios >= 1, lengths >= 0.
+    const auto check_grading = [&](const scene::BodyParameters &b, const BodyMeshEntries &mesh) {
+      if (mesh.fine_end.size() != scene.dimension)
+        file.fail(b.path("Fine end"), "expected one value per direction");
+      if (mesh.grading.size() != scene.dimension)
+        file.fail(b.path("Grading"), "expected one ratio per direction");
+      for (const double g : mesh.grading)
+        if (!(g >= 1.0))
+          file.fail(b.path("Grading"), "ratios must be >= 1 (got " + std::to_string(g) + ")");
+      if (mesh.fine_length.size() != scene.dimension)
+        file.fail(b.path("Fine length"), "expected one length per direction");
+      for (const double l : mesh.fine_length)
+        if (!(l >= 0.0))
+          file.fail(b.path("Fine length"), "lengths must be >= 0 (got " + std::to_string(l) + ")");
+    };
+    if (scene.mode == "hybrid")
       {
         // The hybrid meshes its FE region at the particle spacing (the interface layer sits on
-        // the lattice; the adaptive hybrid's particles are cut from its elements): a graded
-        // mesh would be ignored, so it is refused.
+        // the lattice): a graded mesh would be ignored, so it is refused.
         for (unsigned int k = 0; k < scene.bodies.size(); ++k)
           {
             const auto &b = scene.bodies[k];
             for (const double g : bodies[k].grading)
               if (g != 1.0)
                 file.fail(b.path("Grading"), "the hybrid's FE region is uniform at the particle "
-                                             "spacing; Grading is for Mode = fem");
-            if (file.is_set(b.path("Fine end")))
-              file.fail(b.path("Fine end"), "the hybrid's FE region is not graded; Fine end is for "
-                                            "Mode = fem");
+                                             "spacing; Grading is for Mode = fem or adaptive");
+            for (const char *entry : {"Fine end", "Fine length"})
+              if (file.is_set(b.path(entry)))
+                file.fail(b.path(entry), std::string("the hybrid's FE region is not graded; ") + entry +
+                                           " is for Mode = fem or adaptive");
+          }
+        return;
+      }
+    if (scene.mode == "adaptive")
+      {
+        // Graded boxes (the adaptive hybrid refuses them with a fixed SPH zone: its split
+        // blocks are uniform).
+        for (unsigned int k = 0; k < scene.bodies.size(); ++k)
+          {
+            check_grading(scene.bodies[k], bodies[k]);
           }
         return;
       }
@@ -289,13 +319,7 @@ namespace sphfem::fem
                 file.fail(b.path("Mesh boundaries"), e.what());
               }
           }
-        if (mesh.fine_end.size() != scene.dimension)
-          file.fail(b.path("Fine end"), "expected one value per direction");
-        if (mesh.grading.size() != scene.dimension)
-          file.fail(b.path("Grading"), "expected one ratio per direction");
-        for (const double g : mesh.grading)
-          if (!(g >= 1.0))
-            file.fail(b.path("Grading"), "ratios must be >= 1 (got " + std::to_string(g) + ")");
+        check_grading(b, mesh);
         if (scene.axisymmetric() && b.shape == "box" && b.lower_corner[0] < 0.0)
           file.fail(b.path("Lower corner"), "axisymmetric bodies lie at r = x >= 0");
       }

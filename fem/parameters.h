@@ -47,6 +47,7 @@ namespace sphfem::fem
     std::string              mesh_boundaries;
     std::vector<double>      grading{1.0};
     std::vector<std::string> fine_end{"lower"};
+    std::vector<double>      fine_length{0.0};
   };
 
   struct Parameters : scene::Entries

@@ -32,6 +32,7 @@ namespace sphfem::fem
           mesh.upper[d]         = b.upper_corner[d];
           mesh.grading[d]       = meshing.grading[d];
           mesh.fine_at_upper[d] = meshing.fine_end[d] == "upper";
+          mesh.fine_length[d]   = meshing.fine_length[d];
           mesh.lower_faces[d]   = face_type_from_string(b.lower_faces[d]);
           mesh.upper_faces[d]   = face_type_from_string(b.upper_faces[d]);
         }

@@ -125,6 +125,8 @@ namespace sphfem::fem
               e.dofs[2 * k + c] = partitioner->global_to_local(dofs[fe.component_to_system_index(c, ccw[k])]);
           e.body  = cell->material_id();
           e.index = cell->id().get_coarse_cell_id();
+          for (unsigned int k = 0; k < 4; ++k) // its longest edge
+            e.size = std::max(e.size, cell->vertex(ccw[k]).distance(cell->vertex(ccw[(k + 1) % 4])));
           for (unsigned int k = 0; k < 4; ++k)
             e.vertex[k] = cell->vertex_index(ccw[k]);
           (cell->is_locally_owned() ? cells : ghost_cells).push_back(e);
@@ -990,11 +992,11 @@ namespace sphfem::fem
           m += point_mass[c * n_qp + q];
         if (eroded[c] == 2)
           m = 0.0; // its mass left with its particles
-        mine.insert(mine.end(), {double(e.index), x, y, vx, vy, m, double(e.body), eroded[c] ? 1.0 : 0.0});
+        mine.insert(mine.end(), {double(e.index), x, y, vx, vy, m, double(e.body), eroded[c] ? 1.0 : 0.0, e.size});
       }
     std::vector<std::pair<unsigned int, CellSample>> all;
     for (const auto &part : Utilities::MPI::gather(communicator, mine, 0))
-      for (std::size_t k = 0; k + 8 <= part.size(); k += 8)
+      for (std::size_t k = 0; k + 9 <= part.size(); k += 9)
         {
           CellSample s;
           s.centre   = Point<2>(part[k + 1], part[k + 2]);
@@ -1002,6 +1004,7 @@ namespace sphfem::fem
           s.mass     = part[k + 5];
           s.body     = static_cast<unsigned int>(part[k + 6]);
           s.eroded   = part[k + 7] != 0.0;
+          s.size     = part[k + 8];
           all.emplace_back(static_cast<unsigned int>(part[k]), s);
         }
     // In the cells' global order (the same on any number of ranks).

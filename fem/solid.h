@@ -308,6 +308,7 @@ namespace sphfem::fem
       dealii::Point<2> centre;
       Vector2          velocity;
       double           mass = 0.0;
+      double           size = 0.0; ///< its longest edge, initially (m): graded meshes
       unsigned int     body = 0;
       bool             eroded = false;
     };
@@ -352,6 +353,7 @@ namespace sphfem::fem
       std::array<unsigned int, 4> vertex{{0, 0, 0, 0}}; ///< the corners' coarse vertex ids
       std::array<double, 2>       hourglass{{0.0, 0.0}}; ///< the hourglass force (stiffness: its state; viscous: the last, for the work)
       double                      length = 0.0;
+      double                      size   = 0.0; ///< its longest edge, initially (m)
     };
     void   setup(const std::vector<BodyMesh> &bodies);
     /// The element loop over this rank's and its ghost cells: point updates over dt (dt = 0:

@@ -210,6 +210,7 @@ namespace sphfem::fem
   void append_cell_samples(const ExplicitSolid &solid, const std::vector<Block> &blocks,
                            analysis::ParticleSample &sample)
   {
+    sample.size.resize(sample.r.size(), 0.0); // what it holds already: at the spacing
     for (const auto &c : solid.cell_samples())
       {
         if (c.mass == 0.0)
@@ -221,6 +222,7 @@ namespace sphfem::fem
         sample.v_z.push_back(c.velocity[1]);
         sample.mass.push_back(c.mass);
         sample.body.push_back(c.eroded ? analysis::ParticleSample::eroded_body(body) : body);
+        sample.size.push_back(c.size);
       }
   }
 

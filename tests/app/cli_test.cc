@@ -380,9 +380,13 @@ TEST(CommandLine, ScenesThatMisbehavedAreRefusedInOneLine)
   expect_input_error(plate, "    set Density        = 7900\n    set Grading = 1.1, 1\n  end\n  subsection projectile",
                      "hybrid_grading", "Bodies/plate/Grading",
                      "the hybrid's FE region is uniform at the particle spacing; Grading is for "
-                     "Mode = fem", hybrid);
+                     "Mode = fem or adaptive", hybrid);
   expect_input_error(plate, "    set Density        = 7900\n    set Fine end = upper, lower\n  end\n  subsection projectile",
-                     "hybrid_fine_end", "Bodies/plate/Fine end", ".*Fine end is for Mode = fem", hybrid);
+                     "hybrid_fine_end", "Bodies/plate/Fine end", ".*Fine end is for Mode = fem or adaptive", hybrid);
+  expect_input_error("    set Spacing        = 1e-5         # (m) 100 x 10 elements\n",
+                     "    set Spacing        = 1e-5\n    set Fine length = -1e-3, 0\n",
+                     "fem_fine_length", "Bodies/plate/Fine length", "lengths must be >= 0 \\(got -0.001000\\)",
+                     shipped("paper_penetration/fem.prm"));
   expect_input_error(plate, "    set Density        = 7900\n    set Position noise = 0.1\n  end\n  subsection projectile",
                      "hybrid_noise", "Bodies/plate/Position noise",
                      "the hybrid's particles sit on the lattice of its FE nodes .*", hybrid);

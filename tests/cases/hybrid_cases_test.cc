@@ -158,3 +158,26 @@ TEST(AdaptivePenetration, PaperCaseStartedAllFe)
                   tolerance * reference->number("residual_velocity"));
     }
 }
+
+// The wide plate in the adaptive hybrid (cases/wide_plate/adaptive.prm): the plate graded
+// (uniform to r = 0.6 mm, then 10 % a column: 96 columns for 400), all-FE, conversion where
+// the mesh collapses. It perforates; the penetration analysis takes the graded cells for one
+// plate (their reach is their own size), so the plug is the disc under the projectile,
+// rho pi R^2 t = 9.93e-8 kg (measured 1.004e-7; 7.9e-6 when the coarse columns came apart),
+// and the plate keeps all but the plug (measured 0.3 % ejected); energy and momentum as in
+// the paper's case. (Against pure SPH: +4.2 % at 10 um, +1.2 % at 5 um, README.)
+TEST(AdaptivePenetration, WidePlateGradedFarField)
+{
+  const auto s = run_case("wide_plate/adaptive.prm", {"Output/Picture times="}, "wide_adaptive");
+  EXPECT_NEAR(s.number("perforated"), 1.0, 0.5);
+  EXPECT_NEAR(s.number("n_cells"), 96.0 * 10.0 + 20.0 * 40.0, 0.5);
+  const double disc = 7900.0 * M_PI * 2e-4 * 2e-4 * 1e-4;
+  EXPECT_NEAR(s.number("plug_mass"), disc, 0.2 * disc);
+  EXPECT_LT(s.number("plate_mass_ejected_fraction"), 0.01);
+  // The hole: wider than the projectile (0.2 mm), by less than half its radius (measured 0.251 mm).
+  EXPECT_GT(s.number("hole_radius"), 2e-4);
+  EXPECT_LT(s.number("hole_radius"), 3e-4);
+  EXPECT_LT(s.number("energy_error"), 2e-3);
+  EXPECT_LT(s.number("momentum_error"), 1e-3);
+}
+

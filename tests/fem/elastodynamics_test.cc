@@ -175,6 +175,25 @@ TEST(Mesh, GradedStepsFillTheLengthAndGrow)
   EXPECT_NEAR(reversed.back(), steps.front(), 1e-15);
   const auto uniform = fem::graded_steps(1.0, 0.1, 1.0, false);
   EXPECT_EQ(uniform.size(), 10u);
+  // A uniform region of 0.2 at the fine end (20 elements of exactly 0.01), then the growth
+  // from 0.011 on, filling the length.
+  const auto fine = fem::graded_steps(1.0, 0.01, 1.1, false, 0.2);
+  double     fine_sum = 0.0;
+  for (const double s : fine)
+    fine_sum += s;
+  EXPECT_NEAR(fine_sum, 1.0, 1e-13);
+  for (unsigned int k = 0; k < 20; ++k)
+    EXPECT_NEAR(fine[k], 0.01, 1e-15);
+  EXPECT_NEAR(fine[20], 0.011, 0.002);
+  for (std::size_t k = 21; k + 1 < fine.size(); ++k)
+    EXPECT_NEAR(fine[k] / fine[k - 1], 1.1, 1e-12);
+  const auto fine_reversed = fem::graded_steps(1.0, 0.01, 1.1, true, 0.2);
+  EXPECT_NEAR(fine_reversed.back(), 0.01, 1e-15);
+  EXPECT_NEAR(fine_reversed[fine_reversed.size() - 21], fine[20], 1e-15);
+  // A uniform region longer than the length: all uniform.
+  const auto all_fine = fem::graded_steps(0.1, 0.01, 1.1, false, 0.5);
+  ASSERT_EQ(all_fine.size(), 10u);
+  EXPECT_NEAR(all_fine.back(), 0.01, 1e-15);
 }
 
 // The step from the smallest element and c_L must lie below the central-difference bound
