@@ -150,8 +150,12 @@ namespace sphfem::coupling
       }
     const fem::contact::Parameters cp{fem_parameters.fem.contact_stiffness, fem_parameters.fem.friction_coefficient,
                                       solid->initial_step()};
+    // The contact radius of a particle at no less than its material's reference density.
+    std::vector<double> reference_density;
+    for (const auto &m : scene.materials)
+      reference_density.push_back(m.reference_density);
     const ParticleContact contact =
-      particle_contact(nodes, segments, particles.data(), axisymmetric, cp, dt, allowance, &ties);
+      particle_contact(nodes, segments, particles.data(), axisymmetric, cp, dt, allowance, &ties, reference_density);
     n_ties_broken += contact.n_ties_broken;
     allowance               = contact.allowance;
     max_contacts            = std::max(max_contacts, contact.n_contacts);

@@ -8,11 +8,16 @@ namespace sphfem::coupling
 {
   namespace
   {
-    /// A particle's contact radius: half the side of its area in the plane of the particles.
-    double radius(const sph::ParticleData<2> &p, const unsigned int i, const bool axisymmetric)
+    /// A particle's contact radius: half the side of its area in the plane of the particles,
+    /// at its density or, where `reference_density` (per material) is given, at no less than
+    /// its material's reference density.
+    double radius(const sph::ParticleData<2> &p, const unsigned int i, const bool axisymmetric,
+                  const std::vector<double> &reference_density = {})
     {
-      const double area = axisymmetric ? p.mass[i] / (p.density[i] * std::max(std::abs(p.position[i][0]), 1e-300)) :
-                                         p.mass[i] / p.density[i];
+      const double rho  = reference_density.empty() ? p.density[i] :
+                                                      std::max(p.density[i], reference_density[p.material[i]]);
+      const double area = axisymmetric ? p.mass[i] / (rho * std::max(std::abs(p.position[i][0]), 1e-300)) :
+                                         p.mass[i] / rho;
       return 0.5 * std::sqrt(area);
     }
 
@@ -103,7 +108,8 @@ namespace sphfem::coupling
                                    const sph::ParticleData<2> &particles, const bool axisymmetric,
                                    const fem::contact::Parameters &parameters, const double dt,
                                    const std::map<unsigned int, double> &allowance,
-                                   std::map<unsigned int, Tie> *ties)
+                                   std::map<unsigned int, Tie> *ties,
+                                   const std::vector<double> &reference_density)
   {
     ParticleContact out;
     const unsigned int n = particles.n_real;
@@ -141,7 +147,7 @@ namespace sphfem::coupling
             Face f;
             bool holds = !particles.failed[i] && seg != segments.end() && seg->cell == t->second.cell &&
                          seg->edge == t->second.edge && face_of(mesh_nodes, *seg, f);
-            const double r = radius(particles, i, axisymmetric), xi = t->second.xi;
+            const double r = radius(particles, i, axisymmetric, reference_density), xi = t->second.xi;
             double       dx = 0.0, dy = 0.0;
             if (holds)
               {
@@ -178,7 +184,7 @@ namespace sphfem::coupling
           x_hi       = std::max(x_hi, particles.position[i][0]);
           y_lo       = std::min(y_lo, particles.position[i][1]);
           y_hi       = std::max(y_hi, particles.position[i][1]);
-          max_radius = std::max(max_radius, radius(particles, i, axisymmetric));
+          max_radius = std::max(max_radius, radius(particles, i, axisymmetric, reference_density));
         }
     std::vector<fem::contact::Segment> near;
     std::vector<unsigned long>         near_ids; // the ends of the segments kept
@@ -220,7 +226,7 @@ namespace sphfem::coupling
         node.x      = {{particles.position[i][0], particles.position[i][1]}};
         node.v      = {{particles.velocity[i][0], particles.velocity[i][1]}};
         node.mass   = particles.mass[i];
-        node.radius = radius(particles, i, axisymmetric);
+        node.radius = radius(particles, i, axisymmetric, reference_density);
         node.slave  = !tied[i];
         nodes.push_back(node);
         const auto it = allowance.find(particles.id[i]);

@@ -7,7 +7,13 @@
  *
  * - Each particle is a slave node of radius r = sqrt(A) / 2 (A its area in the plane of the
  *   particles: m / rho, or m / (rho r) in r-z), so it touches a segment when its centre is r
- *   from it, as a converted element's particles touch the face they were cut from. The mesh
+ *   from it, as a converted element's particles touch the face they were cut from. With the
+ *   materials' reference densities given, rho is no less than its material's: failed
+ *   material that the particles spread thin (debris, density down to 1e-3 of the solid's) is
+ *   fragments of solid, and a radius that followed it would grow without bound, touch faces
+ *   tens of spacings away, and push the particle out by a penetration no approach made (the
+ *   adaptive paper case at 2.5 um went unstable so: a failed particle at 2.6 kg/m^3, radius
+ *   137 um, driven to 4.7 km/s). The mesh
  *   nodes only carry the segments (their contact among themselves is the solid's own).
  * - The force f_n = k max(0, -g - a), k = f_s m* / dt0^2 (m* the reduced mass of the particle
  *   and the segment point, dt0 the solid's initial step), on the particle +f_n n, on the
@@ -61,14 +67,17 @@ namespace sphfem::coupling
    * The contact forces between the real particles and the solid's surface (`nodes` sorted by
    * id, `segments` by cell and edge: fem::ExplicitSolid::contact_surface()) at the present
    * configuration; `allowance` as the last evaluation returned it; `dt` the coming step. The
-   * particle at index i gets particle_force[i].
+   * particle at index i gets particle_force[i]. `reference_density` per material (the
+   * particles' material indices): the floor of the density in a particle's radius (empty:
+   * none).
    */
   ParticleContact particle_contact(const std::vector<fem::contact::Node> &   nodes,
                                    const std::vector<fem::contact::Segment> &segments,
                                    const sph::ParticleData<2> &particles, bool axisymmetric,
                                    const fem::contact::Parameters &parameters, double dt,
                                    const std::map<unsigned int, double> &allowance,
-                                   std::map<unsigned int, Tie> *ties = nullptr);
+                                   std::map<unsigned int, Tie> *ties = nullptr,
+                                   const std::vector<double> &reference_density = {});
 
   /**
    * Ties the particles of ids `fresh` (just made by conversion) each to a surface segment of

@@ -1,3 +1,5 @@
+#include <base/parallel.h>
+
 #include <fem/contact.h>
 
 #include <algorithm>
@@ -24,10 +26,6 @@ namespace sphfem::fem::contact
     /// How far past its ends (in segment lengths) a segment still takes a node.
     constexpr double end_tolerance = 1e-6;
 
-    std::uint64_t key(const long ix, const long iy)
-    {
-      return (static_cast<std::uint64_t>(ix + (1L << 30)) << 32) ^ static_cast<std::uint64_t>(iy + (1L << 30));
-    }
   } // namespace
 
   Result node_to_segment(const std::vector<Node> &nodes, const std::vector<Segment> &segments,
@@ -64,64 +62,125 @@ namespace sphfem::fem::contact
 
     // A bucket grid of cell size twice the mean segment length: each segment in the buckets
     // its box (grown by half its thickness) touches (a long one in several, at most 64 a
-    // direction), as a list sorted by bucket and segment.
-    std::vector<std::pair<std::uint64_t, unsigned int>> grid; // (bucket, segment), sorted
-    grid.reserve(4 * segments.size());
-    const double inv_h = 1.0 / h;
+    // direction), stored by bucket (a dense array over the segments' range, each bucket's
+    // segments in their order). Where that range would need too many buckets (a node flung
+    // far), the buckets grow: a bucket then holds more candidates, and the result is the same,
+    // since a segment that can touch a node always lists in the node's bucket.
+    struct Range
+    {
+      long x0, x1, y0, y1;
+    };
+    std::vector<Range>  range(segments.size());
+    std::vector<double> grow(segments.size());
+    std::vector<char>   listed(segments.size(), 0);
+    const double        inv_h = 1.0 / h;
     for (unsigned int k = 0; k < segments.size(); ++k)
       {
         const auto & xa = nodes[seg[k].a].x, &xb = nodes[seg[k].b].x;
-        const double grow = 0.5 * segments[k].thickness + max_radius;
-        const long   x0   = std::floor((std::min(xa[0], xb[0]) - grow) * inv_h);
-        const long   x1   = std::floor((std::max(xa[0], xb[0]) + grow) * inv_h);
-        const long   y0   = std::floor((std::min(xa[1], xb[1]) - grow) * inv_h);
-        const long   y1   = std::floor((std::max(xa[1], xb[1]) + grow) * inv_h);
-        if (x1 - x0 > 64 || y1 - y0 > 64)
-          continue; // a segment hundreds of elements long is a wreck, not a surface
-        for (long ix = x0; ix <= x1; ++ix)
-          for (long iy = y0; iy <= y1; ++iy)
-            grid.emplace_back(key(ix, iy), k);
+        grow[k] = 0.5 * segments[k].thickness + max_radius;
+        const long x0 = std::floor((std::min(xa[0], xb[0]) - grow[k]) * inv_h);
+        const long x1 = std::floor((std::max(xa[0], xb[0]) + grow[k]) * inv_h);
+        const long y0 = std::floor((std::min(xa[1], xb[1]) - grow[k]) * inv_h);
+        const long y1 = std::floor((std::max(xa[1], xb[1]) + grow[k]) * inv_h);
+        // a segment hundreds of elements long is a wreck, not a surface
+        listed[k] = x1 - x0 <= 64 && y1 - y0 <= 64;
       }
-    std::sort(grid.begin(), grid.end());
+    double       bucket = h;
+    long         gx0 = 0, gy0 = 0, n_x = 0, n_y = 0;
+    const double max_buckets = std::max(1.0 * (1 << 20), 16.0 * segments.size());
+    for (;;)
+      {
+        const double inv_b = 1.0 / bucket;
+        long         lx = std::numeric_limits<long>::max(), ly = lx, ux = std::numeric_limits<long>::min(), uy = ux;
+        for (unsigned int k = 0; k < segments.size(); ++k)
+          if (listed[k])
+            {
+              const auto &xa = nodes[seg[k].a].x, &xb = nodes[seg[k].b].x;
+              range[k]       = {static_cast<long>(std::floor((std::min(xa[0], xb[0]) - grow[k]) * inv_b)),
+                          static_cast<long>(std::floor((std::max(xa[0], xb[0]) + grow[k]) * inv_b)),
+                          static_cast<long>(std::floor((std::min(xa[1], xb[1]) - grow[k]) * inv_b)),
+                          static_cast<long>(std::floor((std::max(xa[1], xb[1]) + grow[k]) * inv_b))};
+              lx = std::min(lx, range[k].x0);
+              ux = std::max(ux, range[k].x1);
+              ly = std::min(ly, range[k].y0);
+              uy = std::max(uy, range[k].y1);
+            }
+        if (lx > ux)
+          return result; // no segment is a surface
+        gx0 = lx;
+        gy0 = ly;
+        n_x = ux - lx + 1;
+        n_y = uy - ly + 1;
+        if (double(n_x) * double(n_y) <= max_buckets)
+          break;
+        bucket *= 2.0;
+      }
+    std::vector<unsigned int> start(n_x * n_y + 1, 0), entry;
+    for (unsigned int k = 0; k < segments.size(); ++k)
+      if (listed[k])
+        for (long ix = range[k].x0; ix <= range[k].x1; ++ix)
+          for (long iy = range[k].y0; iy <= range[k].y1; ++iy)
+            ++start[(ix - gx0) * n_y + (iy - gy0) + 1];
+    for (std::size_t b = 1; b < start.size(); ++b)
+      start[b] += start[b - 1];
+    entry.resize(start.back());
+    {
+      std::vector<unsigned int> fill(start.begin(), start.end() - 1);
+      for (unsigned int k = 0; k < segments.size(); ++k)
+        if (listed[k])
+          for (long ix = range[k].x0; ix <= range[k].x1; ++ix)
+            for (long iy = range[k].y0; iy <= range[k].y1; ++iy)
+              entry[fill[(ix - gx0) * n_y + (iy - gy0)]++] = k;
+    }
+
+    // Each slave's nearest penetrated segment, on threads (a search per node), then the
+    // forces in node order.
+    struct Hit
+    {
+      unsigned int segment = std::numeric_limits<unsigned int>::max();
+      double       gap = 0.0, xi = 0.0;
+    };
+    std::vector<Hit> hits(nodes.size());
+    const double     inv_bucket = 1.0 / bucket;
+    base::parallel_for(nodes.size(), [&](const std::size_t s) {
+      if (!nodes[s].slave)
+        return;
+      const auto &xs = nodes[s].x;
+      const double bx = std::floor(xs[0] * inv_bucket) - gx0, by = std::floor(xs[1] * inv_bucket) - gy0;
+      if (!(bx >= 0.0 && bx < n_x && by >= 0.0 && by < n_y))
+        return;
+      const std::size_t b    = static_cast<std::size_t>(bx) * n_y + static_cast<std::size_t>(by);
+      Hit &             best = hits[s];
+      for (unsigned int j = start[b]; j < start[b + 1]; ++j)
+        {
+          const unsigned int k = entry[j];
+          const Seg &        q = seg[k];
+          if (s == q.a || s == q.b || s == q.c || s == q.d)
+            continue;
+          const auto & xa = nodes[q.a].x, &xb = nodes[q.b].x;
+          const double tx = xb[0] - xa[0], ty = xb[1] - xa[1];
+          const double len2 = tx * tx + ty * ty;
+          if (!(len2 > 0.0))
+            continue;
+          const double dx = xs[0] - xa[0], dy = xs[1] - xa[1];
+          // A node on a segment's end (a shared corner) belongs to both segments: a node
+          // between two must not fall through their ends by round-off.
+          const double xi = std::clamp((dx * tx + dy * ty) / len2, -end_tolerance, 1.0 + end_tolerance);
+          if (xi <= -end_tolerance || xi >= 1.0 + end_tolerance)
+            continue;
+          const double gap = (dx * ty - dy * tx) / std::sqrt(len2) - nodes[s].radius;
+          if (gap >= 0.0 || gap <= -0.5 * segments[k].thickness)
+            continue;
+          if (best.segment == std::numeric_limits<unsigned int>::max() || -gap < -best.gap)
+            best = {k, gap, xi};
+        }
+    }, 256);
 
     const double k_factor = p.stiffness_factor / (p.initial_dt * p.initial_dt);
     for (unsigned int s = 0; s < nodes.size(); ++s)
       {
-        if (!nodes[s].slave)
-          continue;
-        const auto &        xs     = nodes[s].x;
-        const std::uint64_t bucket = key(std::floor(xs[0] * inv_h), std::floor(xs[1] * inv_h));
-        const auto          first  = std::lower_bound(grid.begin(), grid.end(), std::make_pair(bucket, 0u));
-        // The nearest penetrated segment.
-        unsigned int best = std::numeric_limits<unsigned int>::max();
-        double       best_gap = 0.0, best_xi = 0.0;
-        for (auto it = first; it != grid.end() && it->first == bucket; ++it)
-          {
-            const unsigned int k = it->second;
-            const Seg &q = seg[k];
-            if (s == q.a || s == q.b || s == q.c || s == q.d)
-              continue;
-            const auto & xa = nodes[q.a].x, &xb = nodes[q.b].x;
-            const double tx = xb[0] - xa[0], ty = xb[1] - xa[1];
-            const double len2 = tx * tx + ty * ty;
-            if (!(len2 > 0.0))
-              continue;
-            const double dx = xs[0] - xa[0], dy = xs[1] - xa[1];
-            // A node on a segment's end (a shared corner) belongs to both segments: a node
-            // between two must not fall through their ends by round-off.
-            const double xi = std::clamp((dx * tx + dy * ty) / len2, -end_tolerance, 1.0 + end_tolerance);
-            if (xi <= -end_tolerance || xi >= 1.0 + end_tolerance)
-              continue;
-            const double gap = (dx * ty - dy * tx) / std::sqrt(len2) - nodes[s].radius;
-            if (gap >= 0.0 || gap <= -0.5 * segments[k].thickness)
-              continue;
-            if (best == std::numeric_limits<unsigned int>::max() || -gap < -best_gap)
-              {
-                best     = k;
-                best_gap = gap;
-                best_xi  = xi;
-              }
-          }
+        const unsigned int best     = hits[s].segment;
+        const double       best_gap = hits[s].gap, best_xi = hits[s].xi;
         if (best == std::numeric_limits<unsigned int>::max())
           continue;
         const Seg &  q  = seg[best];

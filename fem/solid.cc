@@ -1,3 +1,5 @@
+#include <base/parallel.h>
+
 #include <fem/dof_order.h>
 #include <fem/solid.h>
 
@@ -455,13 +457,12 @@ namespace sphfem::fem
 
   void ExplicitSolid::assemble_forces()
   {
-    for (unsigned int l = 0; l < n_owned; ++l)
-      {
-        double f = 0.0;
-        for (unsigned int k = gather_start[l]; k < gather_start[l + 1]; ++k)
-          f += cell_force[gather_entry[k]];
-        force[l] = f;
-      }
+    base::parallel_for(n_owned, [&](const std::size_t l) {
+      double f = 0.0;
+      for (unsigned int k = gather_start[l]; k < gather_start[l + 1]; ++k)
+        f += cell_force[gather_entry[k]];
+      force[l] = f;
+    }, 2048);
   }
 
   void ExplicitSolid::set_initial_velocity(
@@ -497,205 +498,233 @@ namespace sphfem::fem
     const double kappa    = parameters.hourglass_coefficient;
     const bool   hg       = n_qp == 1 && parameters.hourglass != SolidParameters::Hourglass::none;
     const bool   hg_stiff = parameters.hourglass == SolidParameters::Hourglass::stiffness;
-    double       dt_min   = std::numeric_limits<double>::infinity();
-    unsigned int dt_cell  = 0;
     const auto   erosion  = parameters.erosion;
+    cell_outcome.resize(cells.size());
+    point_viscous_work.resize(points.size());
+    // The cells on threads: each updates its own points, hourglass state and forces and leaves
+    // its fate and sums in cell_outcome; erosion, conversion and the sums follow in cell order
+    // below, so the result is the same for any thread count.
+    base::parallel_for(cells.size(), [&](const std::size_t c) {
+      CellOutcome &outcome = cell_outcome[c];
+      outcome              = CellOutcome();
+      if (eroded[c])
+        return; // its forces were zeroed when it eroded
+      Cell &                  e = cells[c];
+      const solid::Material & m = materials[e.body];
+      std::array<double, 4>   x, y, xm, ym, vx, vy;
+      for (unsigned int k = 0; k < 4; ++k)
+        {
+          x[k]  = position.local_element(e.dofs[2 * k]);
+          y[k]  = position.local_element(e.dofs[2 * k + 1]);
+          vx[k] = velocity.local_element(e.dofs[2 * k]);
+          vy[k] = velocity.local_element(e.dofs[2 * k + 1]);
+          xm[k] = x[k] - 0.5 * dt * vx[k];
+          ym[k] = y[k] - 0.5 * dt * vy[k];
+        }
+      if (erosion.enabled && dt > 0.0)
+        {
+          // An element that has inverted (a corner Jacobian <= 0, or one at mid-step) erodes
+          // with the state it had.
+          bool inverted = false;
+          for (unsigned int k = 0; k < 4 && !inverted; ++k)
+            {
+              const unsigned int a = (k + 1) % 4, b = (k + 3) % 4;
+              inverted = !((x[a] - x[k]) * (y[b] - y[k]) - (y[a] - y[k]) * (x[b] - x[k]) > 0.0) ||
+                         !((xm[a] - xm[k]) * (ym[b] - ym[k]) - (ym[a] - ym[k]) * (xm[b] - xm[k]) > 0.0);
+            }
+          if (inverted)
+            {
+              outcome.fate = CellOutcome::inverted;
+              return;
+            }
+        }
+      e.length = solid::element_length(x, y);
+      std::array<double, 4> fx{}, fy{};
+      double                density_sum = 0.0, sound_sum = 0.0;
+      double                cell_internal = 0.0, cell_dt = std::numeric_limits<double>::infinity();
+      bool                  erodes = false;
+      for (unsigned int q = 0; q < n_qp; ++q)
+        {
+          const double xi = n_qp == 1 ? 0.0 : gauss_xi[q], eta = n_qp == 1 ? 0.0 : gauss_eta[q];
+          const double w  = n_qp == 1 ? 4.0 : 1.0;
+          auto &       s  = points[c * n_qp + q];
+          const unsigned int i = c * n_qp + q;
+          // The step's rates on the mid-step configuration.
+          solid::PointRates rates;
+          if (dt > 0.0)
+            {
+              const auto pm = solid::quad_point(xm, ym, xi, eta);
+              double     vr = 0.0;
+              for (unsigned int k = 0; k < 4; ++k)
+                {
+                  rates.l_xx += vx[k] * pm.dndx[k];
+                  rates.l_xy += vx[k] * pm.dndy[k];
+                  rates.l_yx += vy[k] * pm.dndx[k];
+                  rates.l_yy += vy[k] * pm.dndy[k];
+                  vr += pm.n[k] * vx[k];
+                }
+              if (rz)
+                rates.d_zz = vr / pm.x;
+            }
+          // The new configuration.
+          const auto   p      = solid::quad_point(x, y, xi, eta);
+          const double volume = w * p.det_j * (rz ? p.x : 1.0);
+          point_viscous_work[i] = 0.0;
+          if (dt > 0.0)
+            {
+              const auto work = solid::update_point(m, parameters.viscosity, rates, dt,
+                                                    point_mass[i] / volume, e.length, s,
+                                                    solid::element_size(x, y));
+              point_viscous_work[i] = point_mass[i] * work.viscous;
+            }
+          point_volume[i] = volume;
+          cell_internal += point_mass[i] * s.energy;
+          const double dt_point =
+            solid::stable_step(parameters.viscosity, e.length, s.sound_speed, rates.trace());
+          cell_dt = std::min(cell_dt, dt_point);
+          if (erosion.enabled && dt > 0.0)
+            erodes = erodes || (erosion.on_failure && s.failed) ||
+                     (erosion.plastic_strain > 0.0 && s.plastic_strain >= erosion.plastic_strain) ||
+                     (erosion.dt_ratio > 0.0 && dt_point < erosion.dt_ratio * initial_point_dt) ||
+                     (erosion.damage > 0.0 && s.damage >= erosion.damage) ||
+                     (erosion.pressure > 0.0 && s.pressure >= erosion.pressure) ||
+                     !std::isfinite(dt_point);
+          // Forces -int sigma grad N (+ the hoop term in r-z).
+          const double sp  = s.pressure + s.viscosity;
+          const double sxx = s.stress.xx - sp, syy = s.stress.yy - sp, sxy = s.stress.xy;
+          for (unsigned int k = 0; k < 4; ++k)
+            {
+              fx[k] -= volume * (sxx * p.dndx[k] + sxy * p.dndy[k]);
+              fy[k] -= volume * (sxy * p.dndx[k] + syy * p.dndy[k]);
+            }
+          if (rz)
+            {
+              const double szz = s.stress.zz - sp;
+              for (unsigned int k = 0; k < 4; ++k)
+                fx[k] -= w * p.det_j * p.n[k] * szz;
+            }
+          density_sum += s.density;
+          sound_sum += s.sound_speed;
+        }
+      // Conversion: the element keeps its forces for this step's second half kick and leaves
+      // at its end (hand_over()); the next step's stable step is not its.
+      if (erodes && !erosion.convert)
+        {
+          outcome.fate = CellOutcome::erodes;
+          return;
+        }
+      outcome.fate     = erodes ? CellOutcome::converts : CellOutcome::live;
+      outcome.internal = cell_internal;
+      outcome.dt       = cell_dt;
+      if (hg)
+        {
+          // Flanagan-Belytschko: gamma = (h - (h.x) b_x - (h.y) b_y) / 4 at the centre.
+          const auto   p  = solid::quad_point(x, y, 0.0, 0.0);
+          const double area = 4.0 * p.det_j;
+          double       hx = 0.0, hy = 0.0;
+          for (unsigned int k = 0; k < 4; ++k)
+            {
+              hx += hourglass_base[k] * x[k];
+              hy += hourglass_base[k] * y[k];
+            }
+          std::array<double, 4> gamma;
+          double                qx = 0.0, qy = 0.0, bb = 0.0;
+          for (unsigned int k = 0; k < 4; ++k)
+            {
+              gamma[k] = 0.25 * (hourglass_base[k] - hx * p.dndx[k] - hy * p.dndy[k]);
+              qx += gamma[k] * vx[k];
+              qy += gamma[k] * vy[k];
+              bb += p.dndx[k] * p.dndx[k] + p.dndy[k] * p.dndy[k];
+            }
+          const double weight = rz ? p.x : 1.0;
+          double       gx, gy;
+          if (hg_stiff)
+            {
+              // The stored force, rotated with the element's spin, plus the increment.
+              double l_xy = 0.0, l_yx = 0.0;
+              for (unsigned int k = 0; k < 4; ++k)
+                {
+                  l_xy += vx[k] * p.dndy[k];
+                  l_yx += vy[k] * p.dndx[k];
+                }
+              const double t  = 0.25 * (l_xy - l_yx) * dt;
+              const double cs = (1.0 - t * t) / (1.0 + t * t), sn = 2.0 * t / (1.0 + t * t);
+              const double h0 = e.hourglass[0], h1 = e.hourglass[1];
+              const double k_hg = kappa * m.strength.shear_modulus * 0.5 * area * bb * weight;
+              e.hourglass[0] = cs * h0 + sn * h1 + k_hg * dt * qx;
+              e.hourglass[1] = -sn * h0 + cs * h1 + k_hg * dt * qy;
+              gx = e.hourglass[0];
+              gy = e.hourglass[1];
+            }
+          else
+            {
+              const double rho_c = density_sum * sound_sum / (n_qp * n_qp);
+              gx = kappa * rho_c * std::sqrt(area) * weight * qx;
+              gy = kappa * rho_c * std::sqrt(area) * weight * qy;
+            }
+          for (unsigned int k = 0; k < 4; ++k)
+            {
+              fx[k] -= 4.0 * gx * gamma[k];
+              fy[k] -= 4.0 * gy * gamma[k];
+            }
+          // Its work on the step's velocity, booked as hourglass work: the stiffness form's
+          // with its new force; the viscous form's with the mean of its forces at the step's
+          // ends (as the kicks apply them), which it keeps for the next step.
+          if (hg_stiff)
+            outcome.hourglass = 4.0 * dt * (gx * qx + gy * qy);
+          else
+            {
+              outcome.hourglass = 2.0 * dt * ((e.hourglass[0] + gx) * qx + (e.hourglass[1] + gy) * qy);
+              e.hourglass       = {{gx, gy}};
+            }
+        }
+      for (unsigned int k = 0; k < 4; ++k)
+        {
+          cell_force[8 * c + 2 * k]     = fx[k];
+          cell_force[8 * c + 2 * k + 1] = fy[k];
+        }
+    }, 64);
+    // In cell order: erosion and conversion, this rank's sums over its owned cells, the
+    // smallest step (the first cell that has it).
+    double       dt_min  = std::numeric_limits<double>::infinity();
+    unsigned int dt_cell = 0;
     local_internal = local_viscous = local_hourglass = 0.0;
     for (unsigned int c = 0; c < cells.size(); ++c)
       {
-        const bool              owned = c < n_owned_cells;
-        Cell &                  e = cells[c];
-        const solid::Material & m = materials[e.body];
-        if (eroded[c])
-          continue; // its forces were zeroed when it eroded
-        std::array<double, 4>   x, y, xm, ym, vx, vy;
-        for (unsigned int k = 0; k < 4; ++k)
+        const CellOutcome &outcome = cell_outcome[c];
+        const bool         owned   = c < n_owned_cells;
+        if (outcome.fate == CellOutcome::skipped)
+          continue;
+        if (outcome.fate == CellOutcome::inverted)
           {
-            x[k]  = position.local_element(e.dofs[2 * k]);
-            y[k]  = position.local_element(e.dofs[2 * k + 1]);
-            vx[k] = velocity.local_element(e.dofs[2 * k]);
-            vy[k] = velocity.local_element(e.dofs[2 * k + 1]);
-            xm[k] = x[k] - 0.5 * dt * vx[k];
-            ym[k] = y[k] - 0.5 * dt * vy[k];
+            erode(c);
+            continue;
           }
-        if (erosion.enabled && dt > 0.0)
+        if (owned && dt > 0.0)
+          for (unsigned int q = 0; q < n_qp; ++q)
+            local_viscous += point_viscous_work[c * n_qp + q];
+        if (outcome.fate == CellOutcome::erodes)
           {
-            // An element that has inverted (a corner Jacobian <= 0, or one at mid-step) erodes
-            // with the state it had.
-            bool inverted = false;
-            for (unsigned int k = 0; k < 4 && !inverted; ++k)
-              {
-                const unsigned int a = (k + 1) % 4, b = (k + 3) % 4;
-                inverted = !((x[a] - x[k]) * (y[b] - y[k]) - (y[a] - y[k]) * (x[b] - x[k]) > 0.0) ||
-                           !((xm[a] - xm[k]) * (ym[b] - ym[k]) - (ym[a] - ym[k]) * (xm[b] - xm[k]) > 0.0);
-              }
-            if (inverted)
-              {
-                erode(c);
-                continue;
-              }
+            erode(c);
+            continue;
           }
-        e.length = solid::element_length(x, y);
-        std::array<double, 4> fx{}, fy{};
-        double                density_sum = 0.0, sound_sum = 0.0;
-        double                cell_internal = 0.0, cell_dt = std::numeric_limits<double>::infinity();
-        bool                  erodes = false;
-        for (unsigned int q = 0; q < n_qp; ++q)
-          {
-            const double xi = n_qp == 1 ? 0.0 : gauss_xi[q], eta = n_qp == 1 ? 0.0 : gauss_eta[q];
-            const double w  = n_qp == 1 ? 4.0 : 1.0;
-            auto &       s  = points[c * n_qp + q];
-            const unsigned int i = c * n_qp + q;
-            // The step's rates on the mid-step configuration.
-            solid::PointRates rates;
-            if (dt > 0.0)
-              {
-                const auto pm = solid::quad_point(xm, ym, xi, eta);
-                double     vr = 0.0;
-                for (unsigned int k = 0; k < 4; ++k)
-                  {
-                    rates.l_xx += vx[k] * pm.dndx[k];
-                    rates.l_xy += vx[k] * pm.dndy[k];
-                    rates.l_yx += vy[k] * pm.dndx[k];
-                    rates.l_yy += vy[k] * pm.dndy[k];
-                    vr += pm.n[k] * vx[k];
-                  }
-                if (rz)
-                  rates.d_zz = vr / pm.x;
-              }
-            // The new configuration.
-            const auto   p      = solid::quad_point(x, y, xi, eta);
-            const double volume = w * p.det_j * (rz ? p.x : 1.0);
-            if (dt > 0.0)
-              {
-                const auto   work = solid::update_point(m, parameters.viscosity, rates, dt,
-                                                        point_mass[i] / volume, e.length, s,
-                                                        solid::element_size(x, y));
-                if (owned)
-                  local_viscous += point_mass[i] * work.viscous;
-              }
-            point_volume[i] = volume;
-            cell_internal += point_mass[i] * s.energy;
-            const double dt_point =
-              solid::stable_step(parameters.viscosity, e.length, s.sound_speed, rates.trace());
-            cell_dt = std::min(cell_dt, dt_point);
-            if (erosion.enabled && dt > 0.0)
-              erodes = erodes || (erosion.on_failure && s.failed) ||
-                       (erosion.plastic_strain > 0.0 && s.plastic_strain >= erosion.plastic_strain) ||
-                       (erosion.dt_ratio > 0.0 && dt_point < erosion.dt_ratio * initial_point_dt) ||
-                       (erosion.damage > 0.0 && s.damage >= erosion.damage) ||
-                       (erosion.pressure > 0.0 && s.pressure >= erosion.pressure) ||
-                       !std::isfinite(dt_point);
-            // Forces -int sigma grad N (+ the hoop term in r-z).
-            const double sp  = s.pressure + s.viscosity;
-            const double sxx = s.stress.xx - sp, syy = s.stress.yy - sp, sxy = s.stress.xy;
-            for (unsigned int k = 0; k < 4; ++k)
-              {
-                fx[k] -= volume * (sxx * p.dndx[k] + sxy * p.dndy[k]);
-                fy[k] -= volume * (sxy * p.dndx[k] + syy * p.dndy[k]);
-              }
-            if (rz)
-              {
-                const double szz = s.stress.zz - sp;
-                for (unsigned int k = 0; k < 4; ++k)
-                  fx[k] -= w * p.det_j * p.n[k] * szz;
-              }
-            density_sum += s.density;
-            sound_sum += s.sound_speed;
-          }
-        // Conversion: the element keeps its forces for this step's second half kick and leaves
-        // at its end (hand_over()); the next step's stable step is not its.
-        const bool converts = erodes && erosion.convert;
+        const bool converts = outcome.fate == CellOutcome::converts;
         if (converts)
           {
             pending.emplace_back(c, true);
             if (owned)
               ++local_converted_count;
           }
-        else if (erodes)
-          {
-            erode(c);
-            continue;
-          }
         if (owned)
           {
-            local_internal += cell_internal;
-            if (cell_dt < dt_min && !converts)
+            local_internal += outcome.internal;
+            if (outcome.dt < dt_min && !converts)
               {
-                dt_min  = cell_dt;
+                dt_min  = outcome.dt;
                 dt_cell = c;
               }
-          }
-        if (hg)
-          {
-            // Flanagan-Belytschko: gamma = (h - (h.x) b_x - (h.y) b_y) / 4 at the centre.
-            const auto   p  = solid::quad_point(x, y, 0.0, 0.0);
-            const double area = 4.0 * p.det_j;
-            double       hx = 0.0, hy = 0.0;
-            for (unsigned int k = 0; k < 4; ++k)
-              {
-                hx += hourglass_base[k] * x[k];
-                hy += hourglass_base[k] * y[k];
-              }
-            std::array<double, 4> gamma;
-            double                qx = 0.0, qy = 0.0, bb = 0.0;
-            for (unsigned int k = 0; k < 4; ++k)
-              {
-                gamma[k] = 0.25 * (hourglass_base[k] - hx * p.dndx[k] - hy * p.dndy[k]);
-                qx += gamma[k] * vx[k];
-                qy += gamma[k] * vy[k];
-                bb += p.dndx[k] * p.dndx[k] + p.dndy[k] * p.dndy[k];
-              }
-            const double weight = rz ? p.x : 1.0;
-            double       gx, gy;
-            if (hg_stiff)
-              {
-                // The stored force, rotated with the element's spin, plus the increment.
-                double l_xy = 0.0, l_yx = 0.0;
-                for (unsigned int k = 0; k < 4; ++k)
-                  {
-                    l_xy += vx[k] * p.dndy[k];
-                    l_yx += vy[k] * p.dndx[k];
-                  }
-                const double t  = 0.25 * (l_xy - l_yx) * dt;
-                const double cs = (1.0 - t * t) / (1.0 + t * t), sn = 2.0 * t / (1.0 + t * t);
-                const double h0 = e.hourglass[0], h1 = e.hourglass[1];
-                const double k_hg = kappa * m.strength.shear_modulus * 0.5 * area * bb * weight;
-                e.hourglass[0] = cs * h0 + sn * h1 + k_hg * dt * qx;
-                e.hourglass[1] = -sn * h0 + cs * h1 + k_hg * dt * qy;
-                gx = e.hourglass[0];
-                gy = e.hourglass[1];
-              }
-            else
-              {
-                const double rho_c = density_sum * sound_sum / (n_qp * n_qp);
-                gx = kappa * rho_c * std::sqrt(area) * weight * qx;
-                gy = kappa * rho_c * std::sqrt(area) * weight * qy;
-              }
-            for (unsigned int k = 0; k < 4; ++k)
-              {
-                fx[k] -= 4.0 * gx * gamma[k];
-                fy[k] -= 4.0 * gy * gamma[k];
-              }
-            // Its work on the step's velocity, booked as hourglass work: the stiffness form's
-            // with its new force; the viscous form's with the mean of its forces at the step's
-            // ends (as the kicks apply them), which it keeps for the next step.
-            if (hg_stiff)
-              {
-                if (owned)
-                  local_hourglass += 4.0 * dt * (gx * qx + gy * qy);
-              }
-            else
-              {
-                if (owned)
-                  local_hourglass += 2.0 * dt * ((e.hourglass[0] + gx) * qx + (e.hourglass[1] + gy) * qy);
-                e.hourglass = {{gx, gy}};
-              }
-          }
-        for (unsigned int k = 0; k < 4; ++k)
-          {
-            cell_force[8 * c + 2 * k]     = fx[k];
-            cell_force[8 * c + 2 * k + 1] = fy[k];
+            if (hg)
+              local_hourglass += outcome.hourglass;
           }
       }
     assemble_forces();
@@ -1214,8 +1243,10 @@ namespace sphfem::fem
             x[k] = position.local_element(e.dofs[2 * k]);
             y[k] = position.local_element(e.dofs[2 * k + 1]);
           }
-        const Point<2> centre(0.25 * (x[0] + x[1] + x[2] + x[3]), 0.25 * (y[0] + y[1] + y[2] + y[3]));
-        const std::string what = "cell " + std::to_string(e.index);
+        const auto centre = [&]() {
+          return Point<2>(0.25 * (x[0] + x[1] + x[2] + x[3]), 0.25 * (y[0] + y[1] + y[2] + y[3]));
+        };
+        const auto what = [&]() { return "cell " + std::to_string(e.index); };
         for (unsigned int k = 0; k < 4; ++k)
           {
             const unsigned int a = (k + 1) % 4, b = (k + 3) % 4;
@@ -1224,7 +1255,7 @@ namespace sphfem::fem
               {
                 problem = {"is inverted (the corner Jacobian at node " + std::to_string(k) +
                              " is " + std::to_string(j) + " m^2)",
-                           what, centre, e.body};
+                           what(), centre(), e.body};
                 break;
               }
           }
@@ -1233,9 +1264,9 @@ namespace sphfem::fem
             const auto &s = points[c * n_qp + q];
             if (!std::isfinite(s.density + s.energy + s.pressure + s.stress.xx + s.stress.yy +
                                s.stress.zz + s.stress.xy + s.viscosity))
-              problem = {"has a non-finite stress, density or energy (NaN or Inf)", what, centre, e.body};
+              problem = {"has a non-finite stress, density or energy (NaN or Inf)", what(), centre(), e.body};
             else if (!(s.density > 0.0))
-              problem = {"has a density of " + std::to_string(s.density) + " kg/m^3", what, centre,
+              problem = {"has a density of " + std::to_string(s.density) + " kg/m^3", what(), centre(),
                          e.body};
           }
       }

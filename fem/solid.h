@@ -464,6 +464,24 @@ namespace sphfem::fem
     double                           step_dt = 0.0; ///< between begin_step() and end_step()
     std::vector<double>              step_body_impulse;
     double                           local_external_work = 0.0, step_external_work = 0.0;
+    /// What the threaded part of element_loop() found for a cell, for its serial pass.
+    struct CellOutcome
+    {
+      enum Fate : char
+      {
+        skipped,  ///< eroded or converted before
+        inverted, ///< erodes (converts) now, without forces
+        erodes,   ///< meets the criterion without conversion: erodes now
+        converts, ///< meets it with conversion: keeps its forces for this step
+        live
+      };
+      Fate   fate      = skipped;
+      double internal  = 0.0; ///< its points' internal energy
+      double hourglass = 0.0; ///< the hourglass work of the step
+      double dt        = 0.0; ///< its stable step
+    };
+    std::vector<CellOutcome>         cell_outcome;       ///< per cell, the last loop's
+    std::vector<double>              point_viscous_work; ///< per point, the last loop's
     std::vector<solid::PointState>   points;       ///< n_qp per cell
     std::vector<double>              point_mass;   ///< per point (per radian in r-z)
     std::vector<double>              point_volume; ///< current, per point

@@ -268,8 +268,8 @@ namespace sphfem::fem
   void SolidSolver::add_figures(base::Summary &summary, const run::Timings &timings) const
   {
     const double       n_cells = solid->n_cells();
-    // The element loop runs on one thread per rank: a core a rank.
-    const unsigned int n_cores = solid->n_ranks();
+    // The element loop and the contact search run on the threads of each rank.
+    const unsigned int n_cores = solid->n_ranks() * base::n_threads();
     const auto &       e       = solid->energy();
     const auto &       m       = solid->momentum();
     summary.set("n_cells", n_cells);

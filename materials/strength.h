@@ -105,6 +105,15 @@ namespace sphfem::materials
     return 1.0 + c * std::log(std::max(rate_ratio, 1.0));
   }
 
+  /// max(eps, 0)^n, without the power where eps <= 0 and n > 0 (a point that never yielded):
+  /// the same value (0) for less than a tenth of the cost.
+  inline double hardening_power(const double plastic_strain, const double n)
+  {
+    if (plastic_strain <= 0.0 && n > 0.0)
+      return 0.0;
+    return std::pow(std::max(plastic_strain, 0.0), n);
+  }
+
   /// Johnson-Cook flow stress and its hardening slope.
   struct JohnsonCook
   {
@@ -136,7 +145,7 @@ namespace sphfem::materials
     double yield_stress(const double plastic_strain, const double strain_rate,
                         const double temperature) const
     {
-      return (a + b * std::pow(std::max(plastic_strain, 0.0), n)) * factor(strain_rate, temperature);
+      return (a + b * hardening_power(plastic_strain, n)) * factor(strain_rate, temperature);
     }
     /// d sigma_y / d eps_p (with a floor at eps_p = 1e-12 where n < 1 makes it infinite).
     double hardening(const double plastic_strain, const double strain_rate,
@@ -270,7 +279,7 @@ namespace sphfem::materials
     // needs one power, eps^(n - 1) = eps^n / eps (with eps >= 1e-12, as JohnsonCook::hardening).
     const double f  = law.factor(strain_rate, temperature);
     const double q  = trial.von_mises();
-    const double y0 = (law.a + law.b * std::pow(std::max(plastic_strain, 0.0), law.n)) * f;
+    const double y0 = (law.a + law.b * hardening_power(plastic_strain, law.n)) * f;
     if (q <= y0)
       return {trial, 0.0, y0, 0.0};
     auto flow = [&](const double e, double &slope) {

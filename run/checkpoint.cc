@@ -100,7 +100,7 @@ namespace sphfem::run
 
   std::string scene_difference(const std::string &a, const std::string &b)
   {
-    // The lines that matter: outside 'subsection Output', not End time or Max steps.
+    // The lines that matter: outside 'subsection Output', not End time, Max steps or Minimum step ratio.
     auto relevant = [](const std::string &text) {
       std::vector<std::string> out;
       std::istringstream       in(text);
@@ -127,7 +127,7 @@ namespace sphfem::run
               continue;
             }
           if (output_depth > 0 || t.find("End time") != std::string::npos ||
-              t.find("Max steps") != std::string::npos)
+              t.find("Max steps") != std::string::npos || t.find("Minimum step ratio") != std::string::npos)
             continue;
           out.push_back(t);
         }

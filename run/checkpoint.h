@@ -32,8 +32,8 @@ namespace sphfem::run
   std::string checkpoint_format(const std::string &file);
 
   /// Whether two scenes (used_parameters texts) agree on everything but the run's length and
-  /// its output: 'End time', 'Max steps' and the Output subsection. Returns the first differing
-  /// line of `b`, or "" if they agree.
+  /// its output and limits: 'End time', 'Max steps', 'Minimum step ratio' and the Output
+  /// subsection. Returns the first differing line of `b`, or "" if they agree.
   std::string scene_difference(const std::string &a, const std::string &b);
 
   /// The test suite's way of killing a writer half-way through checkpoint number N (the

@@ -68,6 +68,7 @@ namespace sphfem::run
       }
     registry.add("time", time);
     registry.add("n_steps", n_steps);
+    registry.add("first_dt", first_dt);
     registry.add("next_snapshot", next_snapshot);
     registry.add("next_checkpoint", next_checkpoint);
     registry.add("n_checkpoints", n_checkpoints);
@@ -161,6 +162,9 @@ namespace sphfem::run
   {
     const double end_time = parameters.time.end_time;
     last_step             = solver.stable_time_step();
+    stable_step           = last_step;
+    if (first_dt == 0.0)
+      first_dt = last_step.dt;
     if (time + last_step.dt >= end_time)
       last_step = {end_time - time, "end time"};
     const double start = time;
@@ -183,6 +187,11 @@ namespace sphfem::run
       diagnosis << "stopped at step " << step.number << ", t = " << step.time
                 << ": 'Time/Max steps' reached (dt = " << step.dt << ", set by " << last_step.reason
                 << ")";
+    else if (const double ratio = parameters.time.minimum_step_ratio;
+             ratio > 0.0 && stable_step.dt < ratio * first_dt)
+      diagnosis << "unstable at step " << step.number << ", t = " << step.time
+                << ": the stable step fell to " << stable_step.dt << " s, below 'Time/Minimum step ratio' = "
+                << ratio << " times the first step (" << first_dt << " s); set by " << stable_step.reason;
     else
       return;
     // For the diagnosis: the histories so far and the failed state itself (under names no

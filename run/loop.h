@@ -9,7 +9,8 @@
  *   - a new run (Solver::start()) or a restart from a checkpoint (--restart): the loop's own
  *     clock and cadence and the solver's registered state, bit for bit;
  *   - every step: the solver's stable step clipped to the end time, the step, the instability
- *     guard (the solver's check and 'Time/Max steps': the history so far and the failed state
+ *     guard (the solver's check, 'Time/Minimum step ratio' of the first stable step and
+ *     'Time/Max steps': the history so far and the failed state
  *     are written, then InstabilityError, exit 3), snapshots at 'Output/Snapshot interval' and
  *     at the picture times, checkpoints at 'Output/Checkpoint interval', SIGINT / SIGTERM (a
  *     checkpoint, then InterruptedError, exit 128 + signal), the progress line;
@@ -107,10 +108,12 @@ namespace sphfem::run
 
     // The loop's own state (a checkpoint holds it).
     double       time = 0.0, next_snapshot = 0.0, next_checkpoint = 0.0;
+    double       first_dt = 0.0; ///< the run's first stable step (Time/Minimum step ratio)
     unsigned int n_steps = 0, n_checkpoints = 0, n_pictures_done = 0;
 
     base::StateRegistry registry;
     base::TimeStep      last_step{0.0, "none"};
+    base::TimeStep      stable_step{0.0, "none"}; ///< the last step's, before the end time cut it
     std::string         last_checkpoint;
   };
 } // namespace sphfem::run

@@ -10,6 +10,12 @@ namespace sphfem::run
     r.add("End time", end_time, "Simulated end time (s), > 0.", any_double);
     r.add("Max steps", max_steps, "Stop with an error after this many steps (-).",
           Integer(1));
+    r.add("Minimum step ratio", minimum_step_ratio,
+          "Stop with a diagnosis, the failed state kept as for a NaN, when the stable step "
+          "falls below this fraction of the run's first stable step (-), in [0, 1); 0: never. "
+          "A step that collapses by orders of magnitude is a run gone unstable (as LS-DYNA's "
+          "DTMIN), and it would crawl on for hours before a value overflows.",
+          Double(0.0, 1.0));
   }
 
   void OutputParameters::declare(base::ParameterRegistry &r)

@@ -15,6 +15,7 @@ namespace sphfem::run
   {
     double       end_time  = 1.0;
     unsigned int max_steps = 10000000;
+    double       minimum_step_ratio = 1e-4; ///< of the run's first stable step; 0: no limit
 
     void declare(base::ParameterRegistry &registry);
   };

@@ -2,11 +2,13 @@
 // two threads ends in the same state, bit for bit (state_checksum), and with the same figures in
 // summary.json but for the timings. SPH (r-z, Johnson-Cook strength and fracture, shock
 // impedance, axis images; a 2D gas with walls), FEM (tractions; rigid walls and an initial
-// velocity) and the hybrid.
+// velocity), the large-deformation FE solid with contact and erosion, the adaptive hybrid and
+// the hybrid.
 #include <gtest/gtest.h>
 
 #include <tests/run_sphfem.h>
 
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -22,10 +24,20 @@ namespace
     std::string        line, kept;
     for (; std::getline(in, line);)
       if (line.find("wall_time") == std::string::npos && line.find("per_s") == std::string::npos &&
-          line.find("n_threads") == std::string::npos &&
+          line.find("n_threads") == std::string::npos && line.find("wall_share") == std::string::npos &&
+          line.find("seconds") == std::string::npos &&
           line.find("output_directory") == std::string::npos)
         kept += line + "\n";
     return kept;
+  }
+
+  /// The number after "key": in the run's summary.json (NaN if it has none).
+  double summary_number(const std::filesystem::path &dir, const std::string &key)
+  {
+    const std::string text = read_file(dir / "summary.json");
+    const auto        at   = text.find("\"" + key + "\": ");
+    return at == std::string::npos ? std::numeric_limits<double>::quiet_NaN() :
+                                     std::stod(text.substr(at + key.size() + 4));
   }
 
   /// Runs `arguments` on 1 and on 2 threads and expects the same state and figures.
@@ -67,6 +79,23 @@ TEST(Threads, FemIsTheSameOnOneAndTwoThreads)
 {
   expect_thread_independent("fem_traction", cases + "plane_wave/fem.prm");
   expect_thread_independent("fem_walls", cases + "bar_wall/fem.prm");
+}
+
+// The large-deformation solid: the element loop and the contact search on threads, erosion and
+// conversion in cell order after them (fem/solid.cc), by the time the plate has begun to fail.
+TEST(Threads, FemSolidWithContactAndErosionIsTheSameOnOneAndTwoThreads)
+{
+  expect_thread_independent("fem_solid", cases + "paper_penetration/fem.prm --set \"Time/End time=1.2e-6\" "
+                                                 "--set \"Output/Picture times=\"");
+  EXPECT_GT(summary_number(std::filesystem::current_path() / "threads_fem_solid" / "1", "n_eroded_cells"), 100.0);
+}
+
+TEST(Threads, AdaptiveIsTheSameOnOneAndTwoThreads)
+{
+  expect_thread_independent("adaptive", cases + "paper_penetration/adaptive.prm --set \"Time/End time=1.2e-6\" "
+                                                "--set \"Output/Picture times=\"");
+  EXPECT_GT(summary_number(std::filesystem::current_path() / "threads_adaptive" / "1", "n_converted_elements"),
+            100.0);
 }
 
 TEST(Threads, HybridIsTheSameOnOneAndTwoThreads)

@@ -79,6 +79,36 @@ TEST(ParticleContact, PenaltyForceAtTheParticlesRadius)
 // A particle that arrives 0.1 um deep at 10 m/s in a step of 1 ns is allowed the 0.09 um its
 // approach does not explain; a mesh node inside the segment (a node of the solid) gets nothing
 // (its contact is the solid's own).
+// Failed material that the particles spread thin keeps the radius of its material's
+// reference density: the particle of the first test expanded to 1/100 of it (1e8 kg/m^3 for
+// 1e10; radius 50 um by its density) with its centre 48 um above the segment touches it when
+// the radius follows the density (2 um deep: a radius that grows as the particle thins pushes
+// it out by a penetration no approach made), and not with the reference densities given;
+// at 4.9 um it touches by the reference radius (5 um), 0.1 um deep, as before.
+TEST(ParticleContact, ThinnedParticleKeepsItsMaterialsRadius)
+{
+  std::vector<contact::Node>    nodes;
+  std::vector<contact::Segment> segments;
+  surface(nodes, segments);
+  sph::ParticleData<2> p;
+  p.add(sph::Vector<2>({0.25e-5, 48e-6}), sph::Vector<2>(), 1.0, 1e8, 0.0, 0, 1);
+  p.id.back() = 17;
+  const contact::Parameters cp{0.5, 0.0, 1e-9};
+  const std::vector<double> reference{1e10}; // material 0
+  const auto by_density = coupling::particle_contact(nodes, segments, p, false, cp, 1e-9, {{17u, 0.0}});
+  ASSERT_EQ(by_density.n_contacts, 1u);
+  EXPECT_NEAR(by_density.max_penetration, 2e-6, 1e-12);
+  EXPECT_EQ(coupling::particle_contact(nodes, segments, p, false, cp, 1e-9, {{17u, 0.0}}, nullptr, reference)
+              .n_contacts,
+            0u);
+  p.position[0] = sph::Vector<2>({0.25e-5, 4.9e-6});
+  const auto near = coupling::particle_contact(nodes, segments, p, false, cp, 1e-9, {{17u, 0.0}}, nullptr, reference);
+  ASSERT_EQ(near.n_contacts, 1u);
+  EXPECT_NEAR(near.max_penetration, 1e-7, 1e-13);
+  const double k = 0.5 * (2.0 / 3.0) / 1e-18;
+  EXPECT_NEAR(near.particle_force[0][1], k * 1e-7, 1e-6 * k * 1e-7);
+}
+
 TEST(ParticleContact, AllowanceAndMeshNodesAreNoSlaves)
 {
   std::vector<contact::Node>    nodes;

@@ -116,6 +116,36 @@ TEST(Contact, CellNodesOffTheSurfaceExcludeNoOtherNode)
   EXPECT_NEAR(r.force[2][1], k * 1e-7, 1e-9 * k * 1e-7);
 }
 
+// The search grid spans the segments: one segment flung 10 m away would need 1e11 buckets of
+// twice the mean segment length, so the buckets grow until the grid fits. The contacts must
+// not change: the node 0.1 um into the segment at the origin gets the force it gets alone, and
+// a node 0.1 um into the far segment gets the same.
+TEST(Contact, FarFlungSegmentChangesNoContact)
+{
+  std::vector<contact::Node> nodes{node(1, 0, 0.0, 0.0, 2.0),   node(2, 0, 1e-5, 0.0, 2.0),
+                                   node(7, 1, 0.25e-5, -1e-7, 1.0), node(8, 0, 10.0, 10.0, 2.0),
+                                   node(9, 0, 10.0 + 1e-5, 10.0, 2.0), node(10, 1, 10.0 + 0.25e-5, 10.0 - 1e-7, 1.0)};
+  contact::Segment near, far;
+  near.cell      = 0;
+  near.edge      = 2;
+  near.ends      = {{2, 1}};
+  near.others    = {{5, 6}};
+  near.body      = 0;
+  near.thickness = 1e-5;
+  far            = near;
+  far.cell       = 1;
+  far.ends       = {{9, 8}};
+  far.others     = {{11, 12}};
+  const contact::Parameters p{0.5, 0.0, 1e-9};
+  const std::vector<double> in_contact(nodes.size(), 0.0);
+  const auto                r = contact::node_to_segment(nodes, {near, far}, p, 1e-9, in_contact);
+  ASSERT_EQ(r.n_contacts, 2u);
+  const double k = 0.5 * (2.0 / 3.0) / 1e-18;
+  EXPECT_NEAR(r.force[2][1], k * 1e-7, 1e-9 * k * 1e-7);
+  EXPECT_NEAR(r.force[5][1], k * 1e-7, 1e-6 * k * 1e-7); // 1e-7 of 10 m: round-off 1e-9 relative
+  EXPECT_NEAR(r.force[0][1] + r.force[1][1], -k * 1e-7, 1e-9 * k * 1e-7);
+}
+
 // Two identical steel bars, 10 mm long, roller sides (one-dimensional strain), one at
 // v0 = 10 m/s onto the other at rest, in penalty contact: the contact stress is
 // rho c_d v0 / 2 (c_d = 5856.4 m/s: 229.9 MPa), the contact lasts 2 L / c_d (3.415 us), and the

@@ -173,6 +173,37 @@ TEST(RunLoop, GuardStopsWithADiagnosisInEveryMode)
                                                         "steps' reached \\(dt = [0-9.e-]+, set by [^)]+.*\\); "
                                                         "failed state in .*; no checkpoint was written\n$")))
         << mode.name << ": " << m.output;
+
+    }
+}
+
+TEST(RunLoop, CollapsedStepStopsTheRun)
+{
+  // A stable step that falls below 'Time/Minimum step ratio' of the first stops the run as an
+  // instability. With the ratio near 1, the first step in which the impact has shortened it
+  // (compression, a faster sound speed, a distorted element) stops the run, and the line gives
+  // both steps (the fallen one below the ratio times the first) and what set it. The modes
+  // whose step changes with the state: particles, the large-deformation FE solid, the adaptive
+  // hybrid (the linear FE's step is fixed).
+  const std::vector<std::pair<std::string, std::string>> scenes = {
+    {"sph", modes[0].scene},
+    {"fem_solid", cases + "paper_penetration/fem.prm --set 'Time/End time=0.3e-6' --set 'Output/Picture times='"},
+    {"adaptive", cases + "paper_penetration/adaptive.prm --set 'Time/End time=0.3e-6' --set 'Output/Picture times='"}};
+  for (const auto &[name, scene] : scenes)
+    {
+      const fs::path collapse = fresh(name + "_min_step");
+      const Result   s = run_sphfem(scene + " --quiet --set 'Time/Minimum step ratio=0.999' --output " +
+                                  collapse.string());
+      EXPECT_EQ(s.status, 3) << name << ": " << s.output;
+      std::smatch      match;
+      const std::regex fell("^sphfem: unstable at step [0-9]+, t = [0-9.e-]+: the stable step fell to ([0-9.e-]+) "
+                            "s, below 'Time/Minimum step ratio' = 0.999 times the first step \\(([0-9.e-]+) s\\); "
+                            "set by [^;]+; failed state in .*; no checkpoint was written\n$");
+      ASSERT_TRUE(std::regex_match(s.output, match, fell)) << name << ": " << s.output;
+      EXPECT_LT(std::stod(match[1]), 0.999 * std::stod(match[2])) << name;
+      EXPECT_GT(std::stod(match[1]), 0.5 * std::stod(match[2])) << name; // the first such step
+      EXPECT_FALSE(fs::exists(collapse / "summary.json")) << name;
+      EXPECT_TRUE(fs::exists(collapse / "unstable_state.vtu")) << name;
     }
 }
 
