@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 
 using namespace sphfem;
@@ -26,6 +28,21 @@ namespace
     n.mass = mass;
     return n;
   }
+
+  /// The top edge (edge 2) of cell `cell` of body 0, 10 um thick, from node ends[0] to
+  /// ends[1]; `others` the cell's two other nodes.
+  contact::Segment top_edge(const unsigned long cell, const std::array<unsigned long, 2> &ends,
+                            const std::array<unsigned long, 2> &others)
+  {
+    contact::Segment s;
+    s.cell      = cell;
+    s.edge      = 2;
+    s.ends      = ends;
+    s.others    = others;
+    s.body      = 0;
+    s.thickness = 1e-5;
+    return s;
+  }
 } // namespace
 
 // A node 0.1 um inside a segment of another body (the segment's outward normal is +y): the
@@ -38,13 +55,7 @@ TEST(Contact, PenaltyForceOnOneNode)
   std::vector<contact::Node> nodes{node(1, 0, 0.0, 0.0, 2.0), node(2, 0, 1e-5, 0.0, 2.0),
                                    node(3, 0, 0.0, -1e-5, 2.0), node(4, 0, 1e-5, -1e-5, 2.0),
                                    node(5, 1, 0.25e-5, -1e-7, 1.0)};
-  contact::Segment s;
-  s.cell      = 0;
-  s.edge      = 2;
-  s.ends      = {{2, 1}};
-  s.others    = {{3, 4}};
-  s.body      = 0;
-  s.thickness = 1e-5;
+  const contact::Segment s = top_edge(0, {{2, 1}}, {{3, 4}});
   const contact::Parameters p{0.5, 0.0, 1e-9};
   // In contact at the last evaluation, with no allowance (one that had just arrived would be
   // allowed the penetration its approach does not explain: see below).
@@ -101,13 +112,8 @@ TEST(Contact, CellNodesOffTheSurfaceExcludeNoOtherNode)
 {
   std::vector<contact::Node> nodes{node(1, 0, 0.0, 0.0, 2.0), node(2, 0, 1e-5, 0.0, 2.0),
                                    node(7, 1, 0.25e-5, -1e-7, 1.0)};
-  contact::Segment s;
-  s.cell      = 0;
-  s.edge      = 2;
-  s.ends      = {{2, 1}};
-  s.others    = {{5, 6}}; // interior: not among the nodes; 7 is the next id after both
-  s.body      = 0;
-  s.thickness = 1e-5;
+  // The others are interior: not among the nodes; 7 is the next id after both.
+  const contact::Segment s = top_edge(0, {{2, 1}}, {{5, 6}});
   const contact::Parameters p{0.5, 0.0, 1e-9};
   const std::vector<double> in_contact(nodes.size(), 0.0);
   const auto                r = contact::node_to_segment(nodes, {s}, p, 1e-9, in_contact);
@@ -125,17 +131,7 @@ TEST(Contact, FarFlungSegmentChangesNoContact)
   std::vector<contact::Node> nodes{node(1, 0, 0.0, 0.0, 2.0),   node(2, 0, 1e-5, 0.0, 2.0),
                                    node(7, 1, 0.25e-5, -1e-7, 1.0), node(8, 0, 10.0, 10.0, 2.0),
                                    node(9, 0, 10.0 + 1e-5, 10.0, 2.0), node(10, 1, 10.0 + 0.25e-5, 10.0 - 1e-7, 1.0)};
-  contact::Segment near, far;
-  near.cell      = 0;
-  near.edge      = 2;
-  near.ends      = {{2, 1}};
-  near.others    = {{5, 6}};
-  near.body      = 0;
-  near.thickness = 1e-5;
-  far            = near;
-  far.cell       = 1;
-  far.ends       = {{9, 8}};
-  far.others     = {{11, 12}};
+  const contact::Segment near = top_edge(0, {{2, 1}}, {{5, 6}}), far = top_edge(1, {{9, 8}}, {{11, 12}});
   const contact::Parameters p{0.5, 0.0, 1e-9};
   const std::vector<double> in_contact(nodes.size(), 0.0);
   const auto                r = contact::node_to_segment(nodes, {near, far}, p, 1e-9, in_contact);
