@@ -189,7 +189,10 @@ namespace sphfem::fem::solid
     const materials::Deviator old_stress = s.stress;
     if (m.strength.has_strength() && !s.failed)
       {
-        const double        g2 = 2.0 * m.strength.shear_modulus * dt, t3 = trace / 3.0;
+        // (coupled damage: the elastic rate of the stored, damaged deviator is 2 G (1 - D_C D) D')
+        const double g2 = 2.0 * m.strength.shear_modulus * dt *
+                          materials::damage_factor(m.strength, s.damage),
+                     t3 = trace / 3.0;
         materials::Deviator trial = materials::rotate_deviator(s.stress, l.l_xy, l.l_yx, dt);
         trial.xx += g2 * (d_xx - t3);
         trial.yy += g2 * (d_yy - t3);
@@ -198,7 +201,7 @@ namespace sphfem::fem::solid
         s.strain_rate = materials::equivalent_strain_rate(d_xx, d_yy, d_zz, d_xy);
         const auto u  = materials::plastic_correction(m.strength, trial, s.plastic_strain,
                                                       s.strain_rate, s.temperature, s.pressure,
-                                                      new_density, size);
+                                                      new_density, size, s.damage);
         s.stress = u.stress;
         s.plastic_strain += u.plastic_strain_increment;
         s.temperature += u.temperature_increment;

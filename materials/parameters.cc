@@ -93,6 +93,14 @@ namespace sphfem::materials
           "law holds (its calibration); without it a plug is sheared out more cheaply the finer "
           "the spacing (docs/convergence/README.md).",
           non_negative);
+    r.add("Coupled damage", coupled_damage,
+          "johnson-cook failure: the critical damage D_C of continuum damage coupled to the "
+          "stress (-), in [0, 1); 0 (the default): uncoupled, the damage only counts towards "
+          "failure. With D_C > 0 the deviatoric stress is (1 - D_C D) times the undamaged law's "
+          "(D the Johnson-Cook damage: the yield surface and the elastic shear stiffness shrink "
+          "to 1 - D_C of theirs at fracture, D = 1; the pressure is not coupled): the model of "
+          "Borvik et al. (2001), D_C = 0.3 for Weldox 460 E.",
+          non_negative);
     r.add("Johnson-Cook fracture", jc_fracture,
           "johnson-cook failure: 'D1, D2, D3, D4, D5' of eps_f = (D1 + D2 exp(D3 s*))(1 + D4 "
           "ln rate*)(1 + D5 T*), s* = -p / sigma_eq (-); with 'Johnson-Cook rate form' = power "
@@ -138,6 +146,10 @@ namespace sphfem::materials
                                "(elastic-perfectly-plastic, linear-hardening or johnson-cook)");
     if (failure == "plastic-strain")
       positive("Failure strain", failure_strain);
+    if (!(coupled_damage >= 0.0 && coupled_damage < 1.0))
+      file.fail(p + "Coupled damage", "must be in [0, 1), got " + std::to_string(coupled_damage));
+    if (coupled_damage > 0.0 && failure != "johnson-cook")
+      file.fail(p + "Coupled damage", "needs Failure = johnson-cook");
     if (failure_length < 0.0)
       file.fail(p + "Failure length", "must be >= 0 (0: off), got " + std::to_string(failure_length));
     if (minimum_pressure > 0.0)
@@ -182,6 +194,7 @@ namespace sphfem::materials
                                                     Failure::none;
     model.failure_strain = m.failure_strain;
     model.failure_length = m.failure_length;
+    model.coupled_damage = m.coupled_damage;
     model.minimum_pressure = m.minimum_pressure <= -1e30 ? -std::numeric_limits<double>::infinity() :
                                                            m.minimum_pressure;
     model.fracture       = {m.jc_fracture[0], m.jc_fracture[1], m.jc_fracture[2], m.jc_fracture[3],

@@ -43,6 +43,7 @@ namespace sphfem::materials
     double              minimum_pressure = -1e30;
     double              failure_strain   = 0.0;
     double              failure_length   = 0.0;
+    double              coupled_damage   = 0.0;
     std::vector<double> jc_fracture{0.54, 4.89, -3.03, 0.014, 1.12};
 
     /// Declares the entries in the registry's current subsection.

@@ -20,6 +20,14 @@
  * - Failure: a threshold of equivalent plastic strain, or Johnson-Cook fracture (damage
  *   D = sum d eps_p / eps_f(triaxiality, rate, T) reaching 1). A failed point carries no
  *   deviatoric stress (and the caller gives it no tension).
+ * - Coupled damage (optional, with Johnson-Cook fracture; Borvik et al. 2001): the continuum
+ *   damage D_C D grows in proportion to the Johnson-Cook damage, to the critical value D_C at
+ *   fracture (their dD/dt = D_C / eps_f d eps_p/dt), and the deviator a point carries is
+ *   (1 - D_C D) times the effective one, S = (1 - D_C D) S~. The effective S~ follows the
+ *   undamaged laws (elastic rate 2 G D', the yield surface, the triaxiality -p / sigma~_eq of
+ *   the fracture law). A point stores S; damage_factor() is the 1 - D_C D its elastic rate
+ *   takes, plastic_correction() returns S at the new damage. The pressure is not coupled (a
+ *   damaged point keeps its compression; a failed one loses its tension).
  */
 #include <algorithm>
 #include <cmath>
@@ -199,6 +207,9 @@ namespace sphfem::materials
     } failure = Failure::none;
     double              failure_strain = 0.0; ///< plastic_strain
     JohnsonCookFracture fracture;             ///< johnson_cook
+    /// johnson_cook: the critical damage D_C of the coupled damage, in [0, 1): the deviator is
+    /// 1 - D_C D times the undamaged law's (D the Johnson-Cook damage); 0: uncoupled.
+    double coupled_damage = 0.0;
     /// Crack-band regularization (m): a point of size l fails at failure_length / l times the
     /// failure strain of the law (see failure_strain_scale()); 0: off.
     double failure_length = 0.0;
@@ -343,27 +354,47 @@ namespace sphfem::materials
     return model.failure_length > 0.0 && size > 0.0 ? model.failure_length / size : 1.0;
   }
 
+  /// The factor 1 - D_C D on the deviator of a point with Johnson-Cook damage D under coupled
+  /// damage (1 without): S = damage_factor S~, and the elastic rate of S is 2 G damage_factor D'.
+  inline double damage_factor(const StrengthModel &model, const double damage)
+  {
+    return model.coupled_damage > 0.0 ? 1.0 - model.coupled_damage * std::min(damage, 1.0) : 1.0;
+  }
+
+  /**
+   * The plastic correction of the trial deviator S of a point with damage `damage`: under
+   * coupled damage the effective trial S / (1 - D_C D) returns to the undamaged yield surface,
+   * and the deviator returned is the effective one times 1 - D_C (D + dD) (dD this step's damage
+   * increment); the heating is that of the work the coupled stress does, (1 - D_C D) sigma_y
+   * d eps_p.
+   */
   inline PointUpdate plastic_correction(const StrengthModel &model, const Deviator &trial,
                                         const double plastic_strain, const double strain_rate,
                                         const double temperature, const double pressure,
-                                        const double density, const double size = 0.0)
+                                        const double density, const double size = 0.0,
+                                        const double damage = 0.0)
   {
     PointUpdate   u{trial};
     ReturnMapping r;
+    const double  factor = damage_factor(model, damage);
+    if (!(factor > 0.0))
+      return u;
+    const Deviator effective = factor == 1.0 ? trial : trial.scaled(1.0 / factor);
     if (model.kind == StrengthModel::Kind::perfectly_plastic)
-      r = radial_return(trial, model.yield_stress, model.shear_modulus);
+      r = radial_return(effective, model.yield_stress, model.shear_modulus);
     else if (model.kind == StrengthModel::Kind::linear_hardening)
-      r = radial_return(trial, model.yield_stress, model.hardening_modulus, model.shear_modulus,
+      r = radial_return(effective, model.yield_stress, model.hardening_modulus, model.shear_modulus,
                         plastic_strain);
     else if (model.kind == StrengthModel::Kind::johnson_cook)
-      r = radial_return(trial, model.johnson_cook, model.shear_modulus, plastic_strain, strain_rate,
-                        temperature);
+      r = radial_return(effective, model.johnson_cook, model.shear_modulus, plastic_strain,
+                        strain_rate, temperature);
     else
       return u;
     u.stress                   = r.stress;
     u.plastic_strain_increment = r.plastic_strain_increment;
     if (model.specific_heat > 0.0)
-      u.temperature_increment = model.taylor_quinney * r.plastic_work / (density * model.specific_heat);
+      u.temperature_increment =
+        model.taylor_quinney * factor * r.plastic_work / (density * model.specific_heat);
     if (model.failure == StrengthModel::Failure::johnson_cook && r.plastic_strain_increment > 0.0)
       {
         const double q           = std::max(r.stress.von_mises(), 1e-300);
@@ -373,6 +404,8 @@ namespace sphfem::materials
         const double eps_f       = model.fracture.failure_strain(-pressure / q, strain_rate, homologous);
         u.damage_increment = r.plastic_strain_increment / (eps_f * failure_strain_scale(model, size));
       }
+    if (model.coupled_damage > 0.0)
+      u.stress = r.stress.scaled(damage_factor(model, damage + u.damage_increment));
     return u;
   }
 

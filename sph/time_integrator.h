@@ -327,12 +327,15 @@ namespace sphfem::sph
           const Matrix<dim> &l = rates.velocity_gradient[i];
           materials::Deviator &s = particles.deviator[i];
           materials::Deviator  rate;
+          // coupled damage: the stored deviator's elastic rate is 2 G (1 - D_C D) D'
+          const double g = model.coupled_damage > 0.0 ?
+                             model.shear_modulus * materials::damage_factor(model, particles.damage[i]) :
+                             model.shear_modulus;
           if constexpr (dim == 1)
-            rate = materials::jaumann_rate(s, l[0][0], 0.0, 0.0, 0.0, 0.0, model.shear_modulus);
+            rate = materials::jaumann_rate(s, l[0][0], 0.0, 0.0, 0.0, 0.0, g);
           else
             rate = materials::jaumann_rate(s, l[0][0], l[0][1], l[1][0], l[1][1],
-                                           rz ? rates.hoop_strain_rate[i] : 0.0,
-                                           model.shear_modulus);
+                                           rz ? rates.hoop_strain_rate[i] : 0.0, g);
           s.xx += dt * rate.xx;
           s.yy += dt * rate.yy;
           s.zz += dt * rate.zz;
@@ -369,7 +372,7 @@ namespace sphfem::sph
                                                        particles.plastic_strain[i], strain_rate(i),
                                                        particles.temperature[i],
                                                        particles.pressure[i], particles.density[i],
-                                                       size);
+                                                       size, particles.damage[i]);
           particles.deviator[i] = u.stress;
           if (!accumulate)
             return;

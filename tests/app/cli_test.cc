@@ -286,6 +286,19 @@ TEST(CommandLine, BadSolidInputIsOneLineWithExitStatus2)
                      base.substr(0, base.find("set Melting temperature    = 1793")) +
                        "set Melting temperature    = 200" +
                        base.substr(base.find("set Melting temperature    = 1793") + 33));
+  // Coupled damage: at most below 1 (D_C = 1 would leave a failing point no stress before it
+  // fails), and only with the Johnson-Cook fracture law whose damage it couples.
+  {
+    std::ifstream     bv(std::string(SPHFEM_SOURCE_DIR) + "/cases/borvik_blunt/sph.prm");
+    const std::string borvik((std::istreambuf_iterator<char>(bv)), std::istreambuf_iterator<char>());
+    ASSERT_FALSE(borvik.empty());
+    const std::string line = "set Coupled damage         = 0.3";
+    expect_input_error(line, "set Coupled damage         = 1", "coupled_damage_one",
+                       "Materials/weldox/Coupled damage", "must be in \\[0, 1\\), got 1.*", borvik);
+    expect_input_error("set Failure                = johnson-cook", "set Failure                = none",
+                       "coupled_damage_without_fracture", "Materials/weldox/Coupled damage",
+                       "needs Failure = johnson-cook", borvik);
+  }
   expect_input_error("set End time = 3e-6", "set End time = 1e-6", "picture_after_end",
                      "Output/Picture times", "a picture time is after 'Time/End time'", base);
   expect_input_error("set Picture field     = density", "set Picture field     = densty",

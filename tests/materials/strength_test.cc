@@ -284,6 +284,85 @@ TEST(PlasticCorrection, CrackBandScalesTheFailureStrainWithTheSize)
   EXPECT_TRUE(has_failed(model, 0.3, 0.0, 0.5e-5));
 }
 
+// Coupled damage (Borvik et al. 2001): the stored deviator is 1 - D_C D times the effective one.
+// One step from a damaged point: the effective trial returns to the undamaged yield surface with
+// the undamaged plastic strain and damage increments, the deviator comes back at
+// 1 - D_C (D + dD), and the heating is that of the coupled stress; without coupling the same
+// call is the plain law.
+TEST(PlasticCorrection, CoupledDamageScalesTheDeviator)
+{
+  StrengthModel model;
+  model.kind           = StrengthModel::Kind::perfectly_plastic;
+  model.shear_modulus  = 80e9;
+  model.yield_stress   = 1e9;
+  model.specific_heat  = 477.0;
+  model.failure        = StrengthModel::Failure::johnson_cook;
+  model.fracture       = {0.05, 3.44, -2.12, 0.002, 0.61, 1.0};
+  const double rho = 7900.0, pressure = 1e9, damage = 0.5;
+  const auto   plain = plastic_correction(model, uniaxial(1.6e9), 0.0, 1.0, 293.0, pressure, rho);
+  EXPECT_NEAR(damage_factor(model, damage), 1.0, 1e-15);
+  model.coupled_damage = 0.3;
+  const double factor  = 1.0 - 0.3 * damage; // 0.85
+  EXPECT_NEAR(damage_factor(model, damage), factor, 1e-15);
+  EXPECT_NEAR(damage_factor(model, 1.0), 0.7, 1e-15);
+  const auto u = plastic_correction(model, uniaxial(factor * 1.6e9), 0.0, 1.0, 293.0, pressure,
+                                    rho, 0.0, damage);
+  EXPECT_NEAR(u.plastic_strain_increment, 2.5e-3, 1e-15);
+  EXPECT_NEAR(u.damage_increment, plain.damage_increment, 1e-15);
+  EXPECT_NEAR(u.stress.von_mises(), (1.0 - 0.3 * (damage + plain.damage_increment)) * 1e9, 1e-3);
+  EXPECT_NEAR(u.temperature_increment, factor * plain.temperature_increment, 1e-12);
+  // An elastic trial inside the shrunken surface (0.85 GPa): unchanged.
+  const auto e =
+    plastic_correction(model, uniaxial(0.8e9), 0.0, 1.0, 293.0, pressure, rho, 0.0, damage);
+  EXPECT_NEAR(e.stress.von_mises(), 0.8e9, 1e-3);
+  EXPECT_NEAR(e.plastic_strain_increment, 0.0, 1e-300);
+  // Failure stays at D = 1 (the Johnson-Cook fracture strain).
+  EXPECT_FALSE(has_failed(model, 0.5, 0.999));
+  EXPECT_TRUE(has_failed(model, 0.5, 1.0));
+}
+
+// A shear path at constant rate through softening to failure, integrated as the solvers do
+// (the stored deviator's elastic rate 2 G (1 - D_C D) D', then the correction): with a constant
+// fracture strain eps_f (D2 = 0) and perfect plasticity the damage is eps_p / eps_f and the
+// shear stress (1 - D_C D) Y / sqrt(3), exactly, down to (1 - D_C) Y / sqrt(3) where the point
+// fails, at eps_p = eps_f.
+TEST(PlasticCorrection, CoupledDamageSoftensAShearPathToFracture)
+{
+  StrengthModel model;
+  model.kind           = StrengthModel::Kind::perfectly_plastic;
+  model.shear_modulus  = 80e9;
+  model.yield_stress   = 1e9;
+  model.failure        = StrengthModel::Failure::johnson_cook;
+  model.fracture       = {0.2, 0.0, 0.0, 0.0, 0.0, 1.0}; // eps_f = 0.2
+  model.coupled_damage = 0.3;
+  const double rate = 1e4, dt = 1e-9; // engineering shear rate 2 d_xy: 1e-5 a step
+  Deviator     s;
+  double       eps_p = 0.0, damage = 0.0, largest_error = 0.0, eps_p_at_failure = 0.0;
+  Deviator     before_failure;
+  for (unsigned int step = 0; step < 100000; ++step)
+    {
+      Deviator trial = s;
+      trial.xy += 2.0 * model.shear_modulus * damage_factor(model, damage) * 0.5 * rate * dt;
+      const auto u = plastic_correction(model, trial, eps_p, rate, 293.0, 0.0, 7850.0, 0.0, damage);
+      s = u.stress;
+      eps_p += u.plastic_strain_increment;
+      damage = std::min(1.0, damage + u.damage_increment);
+      if (u.plastic_strain_increment > 0.0)
+        largest_error =
+          std::max(largest_error, std::abs(s.xy - (1.0 - 0.3 * damage) * 1e9 / std::sqrt(3.0)));
+      if (has_failed(model, eps_p, damage))
+        {
+          eps_p_at_failure = eps_p;
+          break;
+        }
+      before_failure = s;
+    }
+  EXPECT_NEAR(damage, std::min(eps_p / 0.2, 1.0), 1e-12);
+  EXPECT_LT(largest_error, 1e-6 * 1e9);
+  EXPECT_NEAR(eps_p_at_failure, 0.2, 1e-5); // within one step's increment (5.8e-6)
+  EXPECT_NEAR(before_failure.xy, 0.7 * 1e9 / std::sqrt(3.0), 1e-4 * 1e9);
+}
+
 TEST(EquivalentStrainRate, UniaxialAndShear)
 {
   // Incompressible uniaxial extension d = (1, -1/2, -1/2): equivalent rate 1.
