@@ -16,6 +16,19 @@ namespace
   {
     return {2.0 * q / 3.0, -q / 3.0, -q / 3.0, 0.0};
   }
+
+  /// Perfect plasticity at Y = 1 GPa, G = 80 GPa, with the Johnson-Cook fracture constants of
+  /// 4340 steel: the point of the plastic-correction tests.
+  StrengthModel fracturing_point()
+  {
+    StrengthModel model;
+    model.kind          = StrengthModel::Kind::perfectly_plastic;
+    model.shear_modulus = 80e9;
+    model.yield_stress  = 1e9;
+    model.failure       = StrengthModel::Failure::johnson_cook;
+    model.fracture      = {0.05, 3.44, -2.12, 0.002, 0.61, 1.0};
+    return model;
+  }
 } // namespace
 
 TEST(RadialReturn, ScalesTheTrialStressOntoTheYieldSurface)
@@ -222,14 +235,9 @@ TEST(Jaumann, StretchingAndRigidRotation)
 // adiabatic heating chi Y d eps_p / (rho c_p) and Johnson-Cook damage d eps_p / eps_f, by hand.
 TEST(PlasticCorrection, HeatingAndDamageOfOneStep)
 {
-  StrengthModel model;
-  model.kind           = StrengthModel::Kind::perfectly_plastic;
-  model.shear_modulus  = 80e9;
-  model.yield_stress   = 1e9;
+  StrengthModel model  = fracturing_point();
   model.specific_heat  = 477.0;
   model.taylor_quinney = 0.9;
-  model.failure        = StrengthModel::Failure::johnson_cook;
-  model.fracture       = {0.05, 3.44, -2.12, 0.002, 0.61, 1.0};
   const double   rho = 7900.0, pressure = 1e9;
   const Deviator trial = uniaxial(1.6e9);
   const auto     u     = plastic_correction(model, trial, 0.0, 1.0, 293.0, pressure, rho);
@@ -258,12 +266,7 @@ TEST(PlasticCorrection, HeatingAndDamageOfOneStep)
 // length, unknown sizes (0) and a length of 0 leave the law as it is.
 TEST(PlasticCorrection, CrackBandScalesTheFailureStrainWithTheSize)
 {
-  StrengthModel model;
-  model.kind          = StrengthModel::Kind::perfectly_plastic;
-  model.shear_modulus = 80e9;
-  model.yield_stress  = 1e9;
-  model.failure       = StrengthModel::Failure::johnson_cook;
-  model.fracture      = {0.05, 3.44, -2.12, 0.002, 0.61, 1.0};
+  StrengthModel  model = fracturing_point();
   const Deviator trial = uniaxial(1.6e9);
   const double   plain = plastic_correction(model, trial, 0.0, 1.0, 293.0, 1e9, 7900.0).damage_increment;
   model.failure_length = 1e-5;
@@ -291,13 +294,8 @@ TEST(PlasticCorrection, CrackBandScalesTheFailureStrainWithTheSize)
 // call is the plain law.
 TEST(PlasticCorrection, CoupledDamageScalesTheDeviator)
 {
-  StrengthModel model;
-  model.kind           = StrengthModel::Kind::perfectly_plastic;
-  model.shear_modulus  = 80e9;
-  model.yield_stress   = 1e9;
-  model.specific_heat  = 477.0;
-  model.failure        = StrengthModel::Failure::johnson_cook;
-  model.fracture       = {0.05, 3.44, -2.12, 0.002, 0.61, 1.0};
+  StrengthModel model = fracturing_point();
+  model.specific_heat = 477.0;
   const double rho = 7900.0, pressure = 1e9, damage = 0.5;
   const auto   plain = plastic_correction(model, uniaxial(1.6e9), 0.0, 1.0, 293.0, pressure, rho);
   EXPECT_NEAR(damage_factor(model, damage), 1.0, 1e-15);
