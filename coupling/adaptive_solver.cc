@@ -402,6 +402,8 @@ namespace sphfem::coupling
     summary.set("n_cells", solid->n_cells());
     summary.set("n_live_cells", n_cells);
     summary.set("n_converted_elements", solid->n_converted());
+    summary.set("fe_extra_substeps", double(solid->n_extra_substeps()));
+    summary.set("fe_max_fast_cells", solid->max_fast_cells());
     summary.set("converted_mass", solid->converted_mass());
     summary.set("n_eroded_cells", solid->n_eroded());
     summary.set("particles_per_element_edge", parameters.particles_per_edge);

@@ -45,6 +45,14 @@ namespace sphfem::fem
     r.add("Quadratic viscosity", quadratic_viscosity,
           "large-deformation: Q2 of the bulk viscosity (-), >= 0; LS-DYNA's default 1.5.",
           non_negative);
+    r.add("Subcycles", subcycles,
+          "large-deformation: the most substeps the fastest elements take in one step (-), "
+          "1-64; 1: none, every element takes the step of the smallest. With more, the few "
+          "elements whose stable step is far below the others' (sheared or crushed cells) and "
+          "their nodes take m substeps of the step (velocity Verlet of their forces inside "
+          "the kicks of the others': r-RESPA), and the step is the one that costs least per "
+          "unit of time (fem/solid.h). One rank.",
+          Integer(1, 64));
     r.add("Contact", contact,
           "large-deformation: none (bodies whose vertices coincide are welded into one mesh; "
           "bodies apart pass through each other) or penalty (every body is its own mesh; "
@@ -222,6 +230,8 @@ namespace sphfem::fem
                            "contact and erosion are entries of Mode = fem (the large-deformation solid)");
     if (solid)
       check_contact_and_erosion(scene, file);
+    if (fem.subcycles > 1 && !solid)
+      file.fail("FEM/Subcycles", "applies to the large-deformation solid (Mode = fem or adaptive, FEM/Solid)");
     if (scene.mode == "sph")
       return;
     if (scene.dimension != 2)

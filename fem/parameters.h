@@ -26,6 +26,7 @@ namespace sphfem::fem
     double      hourglass_coefficient = 0.1;
     double      linear_viscosity      = 0.06;
     double      quadratic_viscosity   = 1.5;
+    unsigned int subcycles            = 1; ///< the solid's most substeps a step (1: none)
     // Contact and erosion of the large-deformation solid
     std::string contact                = "none";
     double      contact_stiffness      = 0.5;

@@ -273,11 +273,31 @@ namespace sphfem::fem
     // criterion refer to it.
     position.update_ghost_values();
     velocity.update_ghost_values();
+    // Subcycling's sets; a cell at a rigid wall is never fast (the wall acts in the outer kicks).
+    fast_cell.assign(cells.size(), 0);
+    next_fast_cell.assign(cells.size(), 0);
+    substep_inverted.assign(cells.size(), 0);
+    fast_dof.assign(n_local, 0);
+    fast_force.assign(n_owned, 0.0);
+    step_start.assign(n_local, 0.0);
+    mean_velocity.assign(n_local, 0.0);
+    wall_cell.assign(cells.size(), 0);
+    {
+      std::vector<char> at_wall(n_local, 0);
+      for (const auto &w : wall_dofs)
+        at_wall[w.local] = 1;
+      for (unsigned int c = 0; c < cells.size(); ++c)
+        for (const unsigned int d : cells[c].dofs)
+          wall_cell[c] = wall_cell[c] || at_wall[d];
+    }
+    if (parameters.max_subcycles > 1 && Utilities::MPI::n_mpi_processes(communicator) > 1)
+      throw std::runtime_error("subcycling runs on one rank");
     element_loop(0.0);
-    initial_dt       = stable.dt;
-    initial_point_dt = stable.dt / parameters.cfl;
+    initial_dt       = smallest_step;
+    initial_point_dt = smallest_step / parameters.cfl;
     if (parameters.contact.enabled)
       contact_forces(0.0);
+    apply_partition();
     finish_step(0.0);
   }
 
@@ -354,8 +374,7 @@ namespace sphfem::fem
         mine.push_back(i);
         node_data.insert(node_data.end(),
                          {double(n.id), double(dof_body[n.x]), position.local_element(n.x),
-                          position.local_element(n.y), velocity.local_element(n.x),
-                          velocity.local_element(n.y), mass[n.x]});
+                          position.local_element(n.y), step_velocity(n.x), step_velocity(n.y), mass[n.x]});
       }
     for (const unsigned int ck : surface.edges)
       {
@@ -450,13 +469,24 @@ namespace sphfem::fem
     for (unsigned int l = 0; l < n_owned; ++l)
       {
         force[l] += contact_force[l];
-        local_contact -= 0.5 * dt * (previous[l] + contact_force[l]) * velocity.local_element(l);
+        local_contact -= 0.5 * dt * (previous[l] + contact_force[l]) * step_velocity(l);
       }
     contact_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
-  void ExplicitSolid::assemble_forces()
+  void ExplicitSolid::assemble_forces(const bool split)
   {
+    if (split && !fast_cells.empty())
+      {
+        base::parallel_for(n_owned, [&](const std::size_t l) {
+          double f = 0.0, g = 0.0;
+          for (unsigned int k = gather_start[l]; k < gather_start[l + 1]; ++k)
+            (fast_cell[gather_entry[k] / 8] ? g : f) += cell_force[gather_entry[k]];
+          force[l]      = f;
+          fast_force[l] = g;
+        }, 2048);
+        return;
+      }
     base::parallel_for(n_owned, [&](const std::size_t l) {
       double f = 0.0;
       for (unsigned int k = gather_start[l]; k < gather_start[l + 1]; ++k)
@@ -492,197 +522,215 @@ namespace sphfem::fem
     momenta.scale = Utilities::MPI::sum(scale, communicator);
   }
 
-  void ExplicitSolid::element_loop(const double dt)
+  void ExplicitSolid::update_cell(const std::size_t c, const double dt, const bool substep)
   {
     const bool   rz       = axisymmetric();
     const double kappa    = parameters.hourglass_coefficient;
     const bool   hg       = n_qp == 1 && parameters.hourglass != SolidParameters::Hourglass::none;
     const bool   hg_stiff = parameters.hourglass == SolidParameters::Hourglass::stiffness;
-    const auto   erosion  = parameters.erosion;
+    const auto & erosion  = parameters.erosion;
+    CellOutcome &outcome = cell_outcome[c];
+    outcome              = CellOutcome();
+    if (eroded[c])
+      return; // its forces were zeroed when it eroded
+    // Subcycling: a fast cell that inverted in a substep converts (erodes) now; a slow cell
+    // takes the step's mean velocity at the fast nodes (they moved in substeps).
+    const bool fast = !fast_cells.empty() && fast_cell[c];
+    if (fast && substep_inverted[c])
+      {
+        outcome.fate = CellOutcome::inverted;
+        return;
+      }
+    const bool mean = !fast_cells.empty() && !fast;
+    Cell &                  e = cells[c];
+    const solid::Material & m = materials[e.body];
+    std::array<double, 4>   x, y, xm, ym, vx, vy;
+    for (unsigned int k = 0; k < 4; ++k)
+      {
+        x[k]  = position.local_element(e.dofs[2 * k]);
+        y[k]  = position.local_element(e.dofs[2 * k + 1]);
+        const unsigned int dx = e.dofs[2 * k], dy = e.dofs[2 * k + 1];
+        vx[k] = mean && fast_dof[dx] ? mean_velocity[dx] : velocity.local_element(dx);
+        vy[k] = mean && fast_dof[dy] ? mean_velocity[dy] : velocity.local_element(dy);
+        xm[k] = x[k] - 0.5 * dt * vx[k];
+        ym[k] = y[k] - 0.5 * dt * vy[k];
+      }
+    if (erosion.enabled && dt > 0.0)
+      {
+        // An element that has inverted (a corner Jacobian <= 0, or one at mid-step) erodes
+        // with the state it had.
+        bool inverted = false;
+        for (unsigned int k = 0; k < 4 && !inverted; ++k)
+          {
+            const unsigned int a = (k + 1) % 4, b = (k + 3) % 4;
+            inverted = !((x[a] - x[k]) * (y[b] - y[k]) - (y[a] - y[k]) * (x[b] - x[k]) > 0.0) ||
+                       !((xm[a] - xm[k]) * (ym[b] - ym[k]) - (ym[a] - ym[k]) * (xm[b] - xm[k]) > 0.0);
+          }
+        if (inverted)
+          {
+            outcome.fate = CellOutcome::inverted;
+            return;
+          }
+      }
+    e.length = solid::element_length(x, y);
+    std::array<double, 4> fx{}, fy{};
+    double                density_sum = 0.0, sound_sum = 0.0;
+    double                cell_internal = 0.0, cell_dt = std::numeric_limits<double>::infinity();
+    bool                  erodes = false;
+    for (unsigned int q = 0; q < n_qp; ++q)
+      {
+        const double xi = n_qp == 1 ? 0.0 : gauss_xi[q], eta = n_qp == 1 ? 0.0 : gauss_eta[q];
+        const double w  = n_qp == 1 ? 4.0 : 1.0;
+        auto &       s  = points[c * n_qp + q];
+        const unsigned int i = c * n_qp + q;
+        // The step's rates on the mid-step configuration.
+        solid::PointRates rates;
+        if (dt > 0.0)
+          {
+            const auto pm = solid::quad_point(xm, ym, xi, eta);
+            double     vr = 0.0;
+            for (unsigned int k = 0; k < 4; ++k)
+              {
+                rates.l_xx += vx[k] * pm.dndx[k];
+                rates.l_xy += vx[k] * pm.dndy[k];
+                rates.l_yx += vy[k] * pm.dndx[k];
+                rates.l_yy += vy[k] * pm.dndy[k];
+                vr += pm.n[k] * vx[k];
+              }
+            if (rz)
+              rates.d_zz = vr / pm.x;
+          }
+        // The new configuration.
+        const auto   p      = solid::quad_point(x, y, xi, eta);
+        const double volume = w * p.det_j * (rz ? p.x : 1.0);
+        point_viscous_work[i] = 0.0;
+        if (dt > 0.0)
+          {
+            const auto work = solid::update_point(m, parameters.viscosity, rates, dt,
+                                                  point_mass[i] / volume, e.length, s,
+                                                  solid::element_size(x, y));
+            point_viscous_work[i] = point_mass[i] * work.viscous;
+          }
+        point_volume[i] = volume;
+        cell_internal += point_mass[i] * s.energy;
+        const double dt_point =
+          solid::stable_step(parameters.viscosity, e.length, s.sound_speed, rates.trace());
+        cell_dt = std::min(cell_dt, dt_point);
+        if (erosion.enabled && dt > 0.0 && !substep)
+          erodes = erodes || (erosion.on_failure && s.failed) ||
+                   (erosion.plastic_strain > 0.0 && s.plastic_strain >= erosion.plastic_strain) ||
+                   (erosion.dt_ratio > 0.0 && dt_point < erosion.dt_ratio * initial_point_dt) ||
+                   (erosion.damage > 0.0 && s.damage >= erosion.damage) ||
+                   (erosion.pressure > 0.0 && s.pressure >= erosion.pressure) ||
+                   !std::isfinite(dt_point);
+        // Forces -int sigma grad N (+ the hoop term in r-z).
+        const double sp  = s.pressure + s.viscosity;
+        const double sxx = s.stress.xx - sp, syy = s.stress.yy - sp, sxy = s.stress.xy;
+        for (unsigned int k = 0; k < 4; ++k)
+          {
+            fx[k] -= volume * (sxx * p.dndx[k] + sxy * p.dndy[k]);
+            fy[k] -= volume * (sxy * p.dndx[k] + syy * p.dndy[k]);
+          }
+        if (rz)
+          {
+            const double szz = s.stress.zz - sp;
+            for (unsigned int k = 0; k < 4; ++k)
+              fx[k] -= w * p.det_j * p.n[k] * szz;
+          }
+        density_sum += s.density;
+        sound_sum += s.sound_speed;
+      }
+    // Conversion: the element keeps its forces for this step's second half kick and leaves
+    // at its end (hand_over()); the next step's stable step is not its.
+    if (erodes && !erosion.convert)
+      {
+        outcome.fate = CellOutcome::erodes;
+        return;
+      }
+    outcome.fate     = erodes ? CellOutcome::converts : CellOutcome::live;
+    outcome.internal = cell_internal;
+    outcome.dt       = cell_dt;
+    if (hg)
+      {
+        // Flanagan-Belytschko: gamma = (h - (h.x) b_x - (h.y) b_y) / 4 at the centre.
+        const auto   p  = solid::quad_point(x, y, 0.0, 0.0);
+        const double area = 4.0 * p.det_j;
+        double       hx = 0.0, hy = 0.0;
+        for (unsigned int k = 0; k < 4; ++k)
+          {
+            hx += hourglass_base[k] * x[k];
+            hy += hourglass_base[k] * y[k];
+          }
+        std::array<double, 4> gamma;
+        double                qx = 0.0, qy = 0.0, bb = 0.0;
+        for (unsigned int k = 0; k < 4; ++k)
+          {
+            gamma[k] = 0.25 * (hourglass_base[k] - hx * p.dndx[k] - hy * p.dndy[k]);
+            qx += gamma[k] * vx[k];
+            qy += gamma[k] * vy[k];
+            bb += p.dndx[k] * p.dndx[k] + p.dndy[k] * p.dndy[k];
+          }
+        const double weight = rz ? p.x : 1.0;
+        double       gx, gy;
+        if (hg_stiff)
+          {
+            // The stored force, rotated with the element's spin, plus the increment.
+            double l_xy = 0.0, l_yx = 0.0;
+            for (unsigned int k = 0; k < 4; ++k)
+              {
+                l_xy += vx[k] * p.dndy[k];
+                l_yx += vy[k] * p.dndx[k];
+              }
+            const double t  = 0.25 * (l_xy - l_yx) * dt;
+            const double cs = (1.0 - t * t) / (1.0 + t * t), sn = 2.0 * t / (1.0 + t * t);
+            const double h0 = e.hourglass[0], h1 = e.hourglass[1];
+            const double k_hg = kappa * m.strength.shear_modulus * 0.5 * area * bb * weight;
+            e.hourglass[0] = cs * h0 + sn * h1 + k_hg * dt * qx;
+            e.hourglass[1] = -sn * h0 + cs * h1 + k_hg * dt * qy;
+            gx = e.hourglass[0];
+            gy = e.hourglass[1];
+          }
+        else
+          {
+            const double rho_c = density_sum * sound_sum / (n_qp * n_qp);
+            gx = kappa * rho_c * std::sqrt(area) * weight * qx;
+            gy = kappa * rho_c * std::sqrt(area) * weight * qy;
+          }
+        for (unsigned int k = 0; k < 4; ++k)
+          {
+            fx[k] -= 4.0 * gx * gamma[k];
+            fy[k] -= 4.0 * gy * gamma[k];
+          }
+        // Its work on the step's velocity, booked as hourglass work: the stiffness form's
+        // with its new force; the viscous form's with the mean of its forces at the step's
+        // ends (as the kicks apply them), which it keeps for the next step.
+        if (hg_stiff)
+          outcome.hourglass = 4.0 * dt * (gx * qx + gy * qy);
+        else
+          {
+            outcome.hourglass = 2.0 * dt * ((e.hourglass[0] + gx) * qx + (e.hourglass[1] + gy) * qy);
+            e.hourglass       = {{gx, gy}};
+          }
+      }
+    for (unsigned int k = 0; k < 4; ++k)
+      {
+        cell_force[8 * c + 2 * k]     = fx[k];
+        cell_force[8 * c + 2 * k + 1] = fy[k];
+      }
+  }
+
+  void ExplicitSolid::element_loop(const double dt)
+  {
+    const bool hg = n_qp == 1 && parameters.hourglass != SolidParameters::Hourglass::none;
     cell_outcome.resize(cells.size());
     point_viscous_work.resize(points.size());
     // The cells on threads: each updates its own points, hourglass state and forces and leaves
     // its fate and sums in cell_outcome; erosion, conversion and the sums follow in cell order
-    // below, so the result is the same for any thread count.
+    // below, so the result is the same for any thread count. Fast cells (subcycling) take
+    // their last substep.
+    const bool subcycled = !fast_cells.empty() && dt > 0.0;
     base::parallel_for(cells.size(), [&](const std::size_t c) {
-      CellOutcome &outcome = cell_outcome[c];
-      outcome              = CellOutcome();
-      if (eroded[c])
-        return; // its forces were zeroed when it eroded
-      Cell &                  e = cells[c];
-      const solid::Material & m = materials[e.body];
-      std::array<double, 4>   x, y, xm, ym, vx, vy;
-      for (unsigned int k = 0; k < 4; ++k)
-        {
-          x[k]  = position.local_element(e.dofs[2 * k]);
-          y[k]  = position.local_element(e.dofs[2 * k + 1]);
-          vx[k] = velocity.local_element(e.dofs[2 * k]);
-          vy[k] = velocity.local_element(e.dofs[2 * k + 1]);
-          xm[k] = x[k] - 0.5 * dt * vx[k];
-          ym[k] = y[k] - 0.5 * dt * vy[k];
-        }
-      if (erosion.enabled && dt > 0.0)
-        {
-          // An element that has inverted (a corner Jacobian <= 0, or one at mid-step) erodes
-          // with the state it had.
-          bool inverted = false;
-          for (unsigned int k = 0; k < 4 && !inverted; ++k)
-            {
-              const unsigned int a = (k + 1) % 4, b = (k + 3) % 4;
-              inverted = !((x[a] - x[k]) * (y[b] - y[k]) - (y[a] - y[k]) * (x[b] - x[k]) > 0.0) ||
-                         !((xm[a] - xm[k]) * (ym[b] - ym[k]) - (ym[a] - ym[k]) * (xm[b] - xm[k]) > 0.0);
-            }
-          if (inverted)
-            {
-              outcome.fate = CellOutcome::inverted;
-              return;
-            }
-        }
-      e.length = solid::element_length(x, y);
-      std::array<double, 4> fx{}, fy{};
-      double                density_sum = 0.0, sound_sum = 0.0;
-      double                cell_internal = 0.0, cell_dt = std::numeric_limits<double>::infinity();
-      bool                  erodes = false;
-      for (unsigned int q = 0; q < n_qp; ++q)
-        {
-          const double xi = n_qp == 1 ? 0.0 : gauss_xi[q], eta = n_qp == 1 ? 0.0 : gauss_eta[q];
-          const double w  = n_qp == 1 ? 4.0 : 1.0;
-          auto &       s  = points[c * n_qp + q];
-          const unsigned int i = c * n_qp + q;
-          // The step's rates on the mid-step configuration.
-          solid::PointRates rates;
-          if (dt > 0.0)
-            {
-              const auto pm = solid::quad_point(xm, ym, xi, eta);
-              double     vr = 0.0;
-              for (unsigned int k = 0; k < 4; ++k)
-                {
-                  rates.l_xx += vx[k] * pm.dndx[k];
-                  rates.l_xy += vx[k] * pm.dndy[k];
-                  rates.l_yx += vy[k] * pm.dndx[k];
-                  rates.l_yy += vy[k] * pm.dndy[k];
-                  vr += pm.n[k] * vx[k];
-                }
-              if (rz)
-                rates.d_zz = vr / pm.x;
-            }
-          // The new configuration.
-          const auto   p      = solid::quad_point(x, y, xi, eta);
-          const double volume = w * p.det_j * (rz ? p.x : 1.0);
-          point_viscous_work[i] = 0.0;
-          if (dt > 0.0)
-            {
-              const auto work = solid::update_point(m, parameters.viscosity, rates, dt,
-                                                    point_mass[i] / volume, e.length, s,
-                                                    solid::element_size(x, y));
-              point_viscous_work[i] = point_mass[i] * work.viscous;
-            }
-          point_volume[i] = volume;
-          cell_internal += point_mass[i] * s.energy;
-          const double dt_point =
-            solid::stable_step(parameters.viscosity, e.length, s.sound_speed, rates.trace());
-          cell_dt = std::min(cell_dt, dt_point);
-          if (erosion.enabled && dt > 0.0)
-            erodes = erodes || (erosion.on_failure && s.failed) ||
-                     (erosion.plastic_strain > 0.0 && s.plastic_strain >= erosion.plastic_strain) ||
-                     (erosion.dt_ratio > 0.0 && dt_point < erosion.dt_ratio * initial_point_dt) ||
-                     (erosion.damage > 0.0 && s.damage >= erosion.damage) ||
-                     (erosion.pressure > 0.0 && s.pressure >= erosion.pressure) ||
-                     !std::isfinite(dt_point);
-          // Forces -int sigma grad N (+ the hoop term in r-z).
-          const double sp  = s.pressure + s.viscosity;
-          const double sxx = s.stress.xx - sp, syy = s.stress.yy - sp, sxy = s.stress.xy;
-          for (unsigned int k = 0; k < 4; ++k)
-            {
-              fx[k] -= volume * (sxx * p.dndx[k] + sxy * p.dndy[k]);
-              fy[k] -= volume * (sxy * p.dndx[k] + syy * p.dndy[k]);
-            }
-          if (rz)
-            {
-              const double szz = s.stress.zz - sp;
-              for (unsigned int k = 0; k < 4; ++k)
-                fx[k] -= w * p.det_j * p.n[k] * szz;
-            }
-          density_sum += s.density;
-          sound_sum += s.sound_speed;
-        }
-      // Conversion: the element keeps its forces for this step's second half kick and leaves
-      // at its end (hand_over()); the next step's stable step is not its.
-      if (erodes && !erosion.convert)
-        {
-          outcome.fate = CellOutcome::erodes;
-          return;
-        }
-      outcome.fate     = erodes ? CellOutcome::converts : CellOutcome::live;
-      outcome.internal = cell_internal;
-      outcome.dt       = cell_dt;
-      if (hg)
-        {
-          // Flanagan-Belytschko: gamma = (h - (h.x) b_x - (h.y) b_y) / 4 at the centre.
-          const auto   p  = solid::quad_point(x, y, 0.0, 0.0);
-          const double area = 4.0 * p.det_j;
-          double       hx = 0.0, hy = 0.0;
-          for (unsigned int k = 0; k < 4; ++k)
-            {
-              hx += hourglass_base[k] * x[k];
-              hy += hourglass_base[k] * y[k];
-            }
-          std::array<double, 4> gamma;
-          double                qx = 0.0, qy = 0.0, bb = 0.0;
-          for (unsigned int k = 0; k < 4; ++k)
-            {
-              gamma[k] = 0.25 * (hourglass_base[k] - hx * p.dndx[k] - hy * p.dndy[k]);
-              qx += gamma[k] * vx[k];
-              qy += gamma[k] * vy[k];
-              bb += p.dndx[k] * p.dndx[k] + p.dndy[k] * p.dndy[k];
-            }
-          const double weight = rz ? p.x : 1.0;
-          double       gx, gy;
-          if (hg_stiff)
-            {
-              // The stored force, rotated with the element's spin, plus the increment.
-              double l_xy = 0.0, l_yx = 0.0;
-              for (unsigned int k = 0; k < 4; ++k)
-                {
-                  l_xy += vx[k] * p.dndy[k];
-                  l_yx += vy[k] * p.dndx[k];
-                }
-              const double t  = 0.25 * (l_xy - l_yx) * dt;
-              const double cs = (1.0 - t * t) / (1.0 + t * t), sn = 2.0 * t / (1.0 + t * t);
-              const double h0 = e.hourglass[0], h1 = e.hourglass[1];
-              const double k_hg = kappa * m.strength.shear_modulus * 0.5 * area * bb * weight;
-              e.hourglass[0] = cs * h0 + sn * h1 + k_hg * dt * qx;
-              e.hourglass[1] = -sn * h0 + cs * h1 + k_hg * dt * qy;
-              gx = e.hourglass[0];
-              gy = e.hourglass[1];
-            }
-          else
-            {
-              const double rho_c = density_sum * sound_sum / (n_qp * n_qp);
-              gx = kappa * rho_c * std::sqrt(area) * weight * qx;
-              gy = kappa * rho_c * std::sqrt(area) * weight * qy;
-            }
-          for (unsigned int k = 0; k < 4; ++k)
-            {
-              fx[k] -= 4.0 * gx * gamma[k];
-              fy[k] -= 4.0 * gy * gamma[k];
-            }
-          // Its work on the step's velocity, booked as hourglass work: the stiffness form's
-          // with its new force; the viscous form's with the mean of its forces at the step's
-          // ends (as the kicks apply them), which it keeps for the next step.
-          if (hg_stiff)
-            outcome.hourglass = 4.0 * dt * (gx * qx + gy * qy);
-          else
-            {
-              outcome.hourglass = 2.0 * dt * ((e.hourglass[0] + gx) * qx + (e.hourglass[1] + gy) * qy);
-              e.hourglass       = {{gx, gy}};
-            }
-        }
-      for (unsigned int k = 0; k < 4; ++k)
-        {
-          cell_force[8 * c + 2 * k]     = fx[k];
-          cell_force[8 * c + 2 * k + 1] = fy[k];
-        }
+      update_cell(c, subcycled && fast_cell[c] ? sub_dt : dt, false);
     }, 64);
     // In cell order: erosion and conversion, this rank's sums over its owned cells, the
     // smallest step (the first cell that has it).
@@ -727,6 +775,13 @@ namespace sphfem::fem
               local_hourglass += outcome.hourglass;
           }
       }
+    if (subcycled)
+      {
+        // The fast cells' work in the step's earlier substeps.
+        local_viscous += substep_viscous;
+        local_hourglass += substep_hourglass;
+        substep_viscous = substep_hourglass = 0.0;
+      }
     assemble_forces();
     if (parameters.contact.enabled && initial_dt > 0.0)
       contact_forces(dt);
@@ -750,6 +805,179 @@ namespace sphfem::fem
     std::string text = reason.str();
     text             = Utilities::MPI::broadcast(communicator, text, owner);
     stable           = {global, text};
+    smallest_step    = global;
+    if (parameters.max_subcycles > 1)
+      choose_partition(dt_min, dt_cell);
+  }
+
+  void ExplicitSolid::choose_partition(const double dt_min, const unsigned int dt_cell)
+  {
+    // The candidates: the live cells by their stable step (one rank: all cells are owned).
+    // With the k fastest subcycled, the step is the smallest slow cell's, at most
+    // max_subcycles times the fastest's, and a step costs the cells' updates, the rest of
+    // the step's work (taken as half of that: nodes, contact, the other solvers), and
+    // (m - 1) more updates of each fast cell. The k of least cost per unit of time wins; at
+    // most a twentieth of the cells (at least 16) are fast, never one at a rigid wall.
+    std::vector<std::pair<double, unsigned int>> step;
+    for (unsigned int c = 0; c < n_owned_cells; ++c)
+      if (cell_outcome[c].fate == CellOutcome::live)
+        step.emplace_back(parameters.cfl * cell_outcome[c].dt, c);
+    std::fill(next_fast_cell.begin(), next_fast_cell.end(), 0);
+    next_substep_limit = 0.0;
+    if (step.size() < 2 || !(dt_min < std::numeric_limits<double>::infinity()))
+      return;
+    const std::size_t n_max = std::min<std::size_t>(step.size() - 1, std::max<std::size_t>(16, step.size() / 20));
+    std::partial_sort(step.begin(), step.begin() + n_max + 1, step.end());
+    const double s1 = step[0].first, cap = parameters.max_subcycles * s1;
+    const double n_cells = static_cast<double>(step.size()), base_cost = 1.5 * n_cells;
+    double       best_rate = base_cost / s1, best_dt = s1;
+    std::size_t  best_k = 0;
+    unsigned int best_m = 1;
+    for (std::size_t k = 1; k <= n_max; ++k)
+      {
+        if (wall_cell[step[k - 1].second])
+          break;
+        const double       dt_k = std::min(step[k].first, cap);
+        const unsigned int m    = static_cast<unsigned int>(std::ceil(dt_k / s1));
+        const double       rate = (base_cost + static_cast<double>(k) * (m - 1)) / dt_k;
+        if (rate < best_rate)
+          {
+            best_rate = rate;
+            best_dt   = dt_k;
+            best_k    = k;
+            best_m    = m;
+          }
+        if (step[k].first >= cap)
+          break;
+      }
+    if (best_k == 0)
+      return;
+    for (std::size_t k = 0; k < best_k; ++k)
+      next_fast_cell[step[k].second] = 1;
+    next_substep_limit = s1;
+    // The reason: the slow cell (or the substeps' cap) that sets the step.
+    const unsigned int setter = best_dt < cap ? step[best_k].second : dt_cell;
+    const auto &       e      = cells[setter];
+    const auto &       sp     = points[setter * n_qp];
+    std::ostringstream reason;
+    reason << "cell " << e.index << " (body '"
+           << (e.body < parameters.body_names.size() ? parameters.body_names[e.body] : std::to_string(e.body))
+           << "'): l = " << e.length << " m, c = " << sp.sound_speed << " m/s, q = " << sp.viscosity
+           << " Pa, CFL " << parameters.cfl;
+    if (!(best_dt < cap))
+      reason << " x " << parameters.max_subcycles << " substeps";
+    reason << "; " << best_k << " fast cell" << (best_k > 1 ? "s" : "") << " in " << best_m << " substeps";
+    stable = {best_dt, reason.str()};
+  }
+
+  void ExplicitSolid::apply_partition()
+  {
+    if (parameters.max_subcycles <= 1)
+      return;
+    for (unsigned int c = 0; c < cells.size(); ++c)
+      if (eroded[c])
+        next_fast_cell[c] = 0;
+    substep_limit = next_substep_limit;
+    if (next_fast_cell == fast_cell)
+      return;
+    fast_cell = next_fast_cell;
+    fast_cells.clear();
+    std::fill(fast_dof.begin(), fast_dof.end(), 0);
+    for (unsigned int c = 0; c < cells.size(); ++c)
+      if (fast_cell[c])
+        {
+          fast_cells.push_back(c);
+          for (const unsigned int d : cells[c].dofs)
+            fast_dof[d] = 1;
+        }
+    fast_dofs.clear();
+    for (unsigned int l = 0; l < n_owned; ++l)
+      if (fast_dof[l])
+        fast_dofs.push_back(l);
+    fast_cells_max = std::max<unsigned int>(fast_cells_max, fast_cells.size());
+    // The forces of t_n split as the new set asks (the contact's are slow).
+    std::fill(fast_force.begin(), fast_force.end(), 0.0);
+    assemble_forces();
+    for (unsigned int l = 0; l < n_owned; ++l)
+      force[l] += contact_force[l];
+  }
+
+  void ExplicitSolid::assemble_fast_forces()
+  {
+    for (const unsigned int l : fast_dofs)
+      {
+        double g = 0.0;
+        for (unsigned int k = gather_start[l]; k < gather_start[l + 1]; ++k)
+          if (fast_cell[gather_entry[k] / 8])
+            g += cell_force[gather_entry[k]];
+        fast_force[l] = g;
+      }
+  }
+
+  void ExplicitSolid::fast_kick(const double h)
+  {
+    for (const unsigned int l : fast_dofs)
+      velocity.local_element(l) += h * fast_force[l] * inverse_mass[l];
+  }
+
+  void ExplicitSolid::subcycle(const double dt)
+  {
+    // r-RESPA: the outer kick (all forces but the fast cells', over dt / 2) is done; the slow
+    // nodes drift over dt, the fast ones in velocity-Verlet substeps of the fast cells'
+    // forces; the step's last force evaluation and kicks are end_step()'s. Each substep
+    // divides what is left of dt evenly at the fast cells' present stable step (a crushed
+    // cell's step shrinks within a step, as the single step would follow it).
+    const bool hg    = n_qp == 1 && parameters.hourglass != SolidParameters::Hourglass::none;
+    double     limit = substep_limit, done = 0.0;
+    std::fill(substep_inverted.begin(), substep_inverted.end(), 0);
+    for (const unsigned int l : fast_dofs)
+      step_start[l] = position.local_element(l);
+    for (unsigned int l = 0; l < n_local; ++l)
+      if (!fast_dof[l])
+        position.local_element(l) += dt * velocity.local_element(l);
+    while (true)
+      {
+        const double       left = dt - done;
+        const unsigned int n    = std::max(1u, static_cast<unsigned int>(std::ceil(left / limit)));
+        sub_dt                  = n == 1 ? left : left / n;
+        fast_kick(0.5 * sub_dt);
+        constrain();
+        for (const unsigned int l : fast_dofs)
+          position.local_element(l) += sub_dt * velocity.local_element(l);
+        if (n == 1)
+          break;
+        done += sub_dt;
+        ++extra_substeps;
+        base::parallel_for(fast_cells.size(), [&](const std::size_t k) { update_cell(fast_cells[k], sub_dt, true); }, 8);
+        double fastest = std::numeric_limits<double>::infinity();
+        for (const unsigned int c : fast_cells)
+          {
+            const CellOutcome &outcome = cell_outcome[c];
+            if (outcome.fate == CellOutcome::inverted)
+              {
+                if (!substep_inverted[c])
+                  for (unsigned int j = 0; j < 8; ++j)
+                    cell_force[8 * c + j] = 0.0;
+                substep_inverted[c] = 1;
+                continue;
+              }
+            if (outcome.fate == CellOutcome::skipped)
+              continue;
+            fastest = std::min(fastest, outcome.dt);
+            for (unsigned int q = 0; q < n_qp; ++q)
+              substep_viscous += point_viscous_work[c * n_qp + q];
+            if (hg)
+              substep_hourglass += outcome.hourglass;
+          }
+        if (fastest < std::numeric_limits<double>::infinity())
+          limit = parameters.cfl * fastest;
+        assemble_fast_forces();
+        fast_kick(0.5 * sub_dt);
+        constrain();
+      }
+    for (const unsigned int l : fast_dofs)
+      mean_velocity[l] = (position.local_element(l) - step_start[l]) / dt;
+    in_subcycled_step = true;
   }
 
   void ExplicitSolid::finish_step(const double dt)
@@ -849,6 +1077,11 @@ namespace sphfem::fem
           in_contact[k] = false;
       }
     velocity.update_ghost_values();
+    if (!fast_cells.empty())
+      {
+        subcycle(dt);
+        return;
+      }
     // Drift.
     for (unsigned int l = 0; l < n_local; ++l)
       position.local_element(l) += dt * velocity.local_element(l);
@@ -861,8 +1094,11 @@ namespace sphfem::fem
     // Stresses and forces at n+1.
     element_loop(dt);
     // Kick to v^{n+1}; a node the wall stopped in this step keeps no velocity into it (the
-    // wall's reaction acts in both half kicks).
+    // wall's reaction acts in both half kicks). Fast nodes: the last substep's half kick too.
     half_kick(h);
+    if (!fast_cells.empty())
+      fast_kick(0.5 * sub_dt);
+    in_subcycled_step = false;
     constrain();
     for (unsigned int k = 0; k < wall_dofs.size(); ++k)
       {
@@ -885,6 +1121,7 @@ namespace sphfem::fem
     if (step_converted > 0)
       hand_over();
     pending.clear();
+    apply_partition();
   }
 
   double ExplicitSolid::wall_force(const unsigned int body) const
@@ -1133,6 +1370,15 @@ namespace sphfem::fem
                                          double(converted_count), momenta.converted[0],
                                          momenta.converted[1]});
     s.reason = {stable.reason};
+    if (parameters.max_subcycles > 1)
+      {
+        // One rank: the cells are in global order, the DoFs all owned.
+        s.subcycle = {substep_limit, double(extra_substeps), double(fast_cells_max), double(fast_cells.size())};
+        for (const unsigned int c : fast_cells)
+          s.subcycle.push_back(double(cells[c].index));
+        const std::vector<double> g = in_place(concatenate(Utilities::MPI::gather(communicator, fast_force, 0)));
+        s.subcycle.insert(s.subcycle.end(), g.begin(), g.end());
+      }
     return s;
   }
 
@@ -1217,6 +1463,34 @@ namespace sphfem::fem
     last_converted.clear();
     if (converted_count > 0)
       assemble_mass();
+    if (parameters.max_subcycles > 1)
+      {
+        const auto &q = s.subcycle;
+        if (q.size() < 4 || q.size() != 4 + static_cast<std::size_t>(q[3]) + n_dofs_total)
+          throw std::runtime_error("the solid's subcycling state does not fit this mesh");
+        substep_limit  = q[0];
+        extra_substeps = static_cast<unsigned long>(q[1] + 0.5);
+        fast_cells_max = static_cast<unsigned int>(q[2] + 0.5);
+        const std::size_t n_fast = static_cast<std::size_t>(q[3] + 0.5);
+        std::fill(next_fast_cell.begin(), next_fast_cell.end(), 0);
+        for (std::size_t k = 0; k < n_fast; ++k)
+          next_fast_cell[where.at(static_cast<unsigned int>(q[4 + k] + 0.5))] = 1;
+        // The set as apply_partition() makes it, then the fast forces of the state.
+        const unsigned long keep = fast_cells_max;
+        const double        limit = substep_limit;
+        next_substep_limit  = limit;
+        fast_cell.assign(cells.size(), 0);
+        fast_cells.clear();
+        std::fill(fast_dof.begin(), fast_dof.end(), 0);
+        fast_dofs.clear();
+        apply_partition();
+        fast_cells_max = static_cast<unsigned int>(keep);
+        for (unsigned int l = 0; l < n_owned; ++l)
+          {
+            force[l]      = s.force[state_index[l]];
+            fast_force[l] = q[4 + n_fast + state_index[l]];
+          }
+      }
   }
 
   void ExplicitSolid::inject_nan()
@@ -1339,7 +1613,7 @@ namespace sphfem::fem
               }
           }
       }
-    assemble_forces();
+    assemble_forces(false);
     for (unsigned int l = 0; l < n_owned; ++l)
       {
         mass[l]         = force[l];

@@ -53,6 +53,28 @@
  *   solid books what left: the internal energy of its points and the kinetic energy and
  *   momentum its corners' mass carried (the energy account and the momentum balance hold to
  *   round-off across a conversion); its edges open to the contact surfaces.
+ * - Subcycling (optional, `SolidParameters::max_subcycles` > 1, one rank): where a few
+ *   elements are sheared or crushed, their stable step falls far below the others' and would
+ *   set everyone's. Instead, after each force evaluation the cells are ranked by their stable
+ *   step s_c; with the k fastest cells "fast" the step is dt = min(s_(k+1), M s_(1)) (M the
+ *   most substeps) and costs about 1.5 n + k (m - 1) cell updates (the rest of a step's work
+ *   taken as half the element loop's; m = ceil(dt / s_(1))); the k of least cost per unit
+ *   of time wins (at most a twentieth of the cells, at least 16; none at a rigid wall, whose
+ *   reaction acts in the outer kicks). The fast nodes are all the nodes of fast cells. A
+ *   step is then r-RESPA (Tuckerman, Berne and Martyna 1992) with the force split by cells:
+ *     v += dt/2 M^-1 F_slow(x^n)      (every node: slow cells, contact, external forces)
+ *     x += dt v                        (slow nodes)
+ *     fast nodes: velocity Verlet in substeps h of F_fast (the fast cells alone, with their
+ *       points updated over h), h = what is left of dt divided evenly at the fast cells'
+ *       present stable step
+ *     forces at n+1: slow cells over dt with the fast nodes' mean velocity (x^{n+1} - x^n) / dt,
+ *       the fast cells over their last substep; contact
+ *     v += dt/2 M^-1 F_slow(x^{n+1}), fast nodes also h/2 M^-1 F_fast(x^{n+1}).
+ *   Each group's forces act on all its nodes with the same weights: momentum is conserved to
+ *   round-off as in the single step; the energy account is the same (the fast cells' points
+ *   book their own work each substep; the contact's work takes the mean velocity). The set
+ *   chosen after a step is the next step's (its forces split again); it travels in the
+ *   state, so a restart continues bit for bit.
  * - MPI: p4est partitions the cells; each rank computes its own and its ghost cells (the ghost
  *   cells to the same bits as their owners), sums at each of its nodes the forces of the node's
  *   cells in the order of their global index, and one ghost exchange a step brings the new
@@ -98,6 +120,9 @@ namespace sphfem::fem
     Hourglass         hourglass             = Hourglass::viscous;
     double            hourglass_coefficient = 0.1;
     double            cfl                   = 0.8;
+    /// Subcycling: the most substeps the fastest elements take in one step (1: none; see
+    /// the file's comment).
+    unsigned int      max_subcycles         = 1;
     solid::Viscosity  viscosity;
     std::vector<std::string> body_names; ///< for the time step's reason (empty: numbers)
     struct Contact
@@ -237,6 +262,16 @@ namespace sphfem::fem
     {
       return step_count;
     }
+    /// Subcycling: the substeps the fast cells took beyond the steps so far, and the most
+    /// cells that took them in one step.
+    unsigned long n_extra_substeps() const
+    {
+      return extra_substeps;
+    }
+    unsigned int max_fast_cells() const
+    {
+      return fast_cells_max;
+    }
     unsigned int n_cells() const;
     unsigned int n_nodes() const;
     unsigned int n_ranks() const;
@@ -324,6 +359,10 @@ namespace sphfem::fem
       std::vector<double>      position, velocity, force, contact, points, accounts;
       std::vector<double>      allowance; ///< contact: (node id, allowance) pairs
       std::vector<std::string> reason; ///< the stable step's
+      /// Subcycling (empty without): the substep limit, the substeps and largest fast set so
+      /// far, the fast cells (count, global indices) and their forces (by vertex index and
+      /// component).
+      std::vector<double> subcycle;
 
     };
     /// Collective: rank 0 gets the whole state, the other ranks the scalars only.
@@ -360,9 +399,27 @@ namespace sphfem::fem
     /// the forces of the present state), the forces at the owned DoFs, the stable step, this
     /// rank's sums (owned cells).
     void   element_loop(double dt);
+    /// One cell's points, hourglass state and forces over dt (dt = 0: the present state's
+    /// forces), its fate and sums in cell_outcome[c]; `substep`: a fast cell inside a step
+    /// (no erosion decision but inversion).
+    void   update_cell(std::size_t c, double dt, bool substep);
+    /// Subcycling: the fast cells' substeps of the step dt after the outer kick (the slow
+    /// nodes drift over dt, the fast ones in m substeps with their forces), leaving the fast
+    /// nodes' mean velocity over the step in mean_velocity.
+    void   subcycle(double dt);
+    /// Subcycling: from the cells' stable steps of the last loop, the fast set and the step
+    /// that costs least per unit of time (next_fast_cell, stable).
+    void   choose_partition(double dt_min, unsigned int dt_cell);
+    /// Subcycling: the chosen fast set becomes the present one (forces split again).
+    void   apply_partition();
+    /// fast_force[l] at the fast DoFs: the sum of the fast cells' forces.
+    void   assemble_fast_forces();
+    /// v += h fast_force / m at the fast DoFs.
+    void   fast_kick(double h);
     void   finish_step(double dt);
-    /// force[l] = the sum of the cell forces at owned DoF l, in the cells' global order.
-    void   assemble_forces();
+    /// force[l] = the sum of the cell forces at owned DoF l, in the cells' global order (with
+    /// a fast set and `split`: of the slow cells, the fast ones' in fast_force).
+    void   assemble_forces(bool split = true);
     /// This rank's surface nodes (`mine`: their owned_nodes indices) and everyone's nodes and
     /// segments, sorted.
     void   gather_surface(std::vector<contact::Node> &nodes, std::vector<contact::Segment> &segments,
@@ -495,5 +552,22 @@ namespace sphfem::fem
     double local_internal = 0.0, local_viscous = 0.0, local_hourglass = 0.0;
     double local_wall_loss = 0.0;
     Vector2 local_impulse;
+    // Subcycling (one rank): the present step's fast cells, their nodes, the forces of the
+    // fast cells at the fast DoFs, the fast nodes' positions at t_n and mean velocities.
+    std::vector<char>         fast_cell, fast_dof, next_fast_cell, substep_inverted, wall_cell;
+    std::vector<unsigned int> fast_cells, fast_dofs;
+    std::vector<double>       fast_force, step_start, mean_velocity;
+    double                    smallest_step = 0.0; ///< the last loop's smallest cell step (CFL included)
+    double                    substep_limit = 0.0, next_substep_limit = 0.0, sub_dt = 0.0;
+    double                    substep_viscous = 0.0, substep_hourglass = 0.0;
+    unsigned long             extra_substeps = 0;
+    bool                      in_subcycled_step = false; ///< from subcycle() to the last kick
+    /// The velocity of DoF l over the step (the contact's approach and work): v^{n+1/2}, at a
+    /// fast node inside a subcycled step the mean (x^{n+1} - x^n) / dt.
+    double step_velocity(const unsigned int l) const
+    {
+      return in_subcycled_step && fast_dof[l] ? mean_velocity[l] : velocity.local_element(l);
+    }
+    unsigned int              fast_cells_max = 0;
   };
 } // namespace sphfem::fem

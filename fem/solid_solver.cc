@@ -45,6 +45,7 @@ namespace sphfem::fem
                                                             SolidParameters::Hourglass::viscous;
     p.hourglass_coefficient  = parameters.fem.hourglass_coefficient;
     p.cfl                    = parameters.fem.cfl;
+    p.max_subcycles          = parameters.fem.subcycles;
     p.viscosity.linear       = parameters.fem.linear_viscosity;
     p.viscosity.quadratic    = parameters.fem.quadratic_viscosity;
     for (const auto &b : scene.bodies)
@@ -71,6 +72,10 @@ namespace sphfem::fem
     , snapshots(records.directory, "solid")
     , mesh_series(records.directory, "mesh")
   {
+    const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+    if (parameters.fem.subcycles > 1 && n_ranks > 1)
+      throw base::InputError(scene.scene_file + ": FEM/Subcycles: runs on one rank (got " +
+                             std::to_string(n_ranks) + " ranks; 1 for none)");
     std::vector<BodyMesh> meshes;
     for (const auto &b : blocks)
       meshes.push_back(b.mesh);
@@ -239,6 +244,7 @@ namespace sphfem::fem
     registry.add("solid/points", saved.points);
     registry.add("solid/accounts", saved.accounts);
     registry.add("solid/reason", saved.reason);
+    registry.add("solid/subcycle", saved.subcycle);
     registry.after_reading([&solid, &saved]() { solid.restore(saved); });
   }
 
@@ -273,6 +279,8 @@ namespace sphfem::fem
     const auto &       e       = solid->energy();
     const auto &       m       = solid->momentum();
     summary.set("n_cells", n_cells);
+    summary.set("fe_extra_substeps", double(solid->n_extra_substeps()));
+    summary.set("fe_max_fast_cells", solid->max_fast_cells());
     summary.set("n_nodes", solid->n_nodes());
     summary.set("n_dofs", 2.0 * solid->n_nodes());
     summary.set("n_ranks", solid->n_ranks());

@@ -102,6 +102,7 @@ sphfem_test(conversion_test coupling/conversion_test.cc MPI LIBRARIES sphfem_cou
 sphfem_test(particle_contact_test coupling/particle_contact_test.cc LIBRARIES sphfem_coupling)
 sphfem_test(hybrid_cases_test cases/hybrid_cases_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 sphfem_test(contact_test fem/contact_test.cc MPI LIBRARIES sphfem_fem)
+sphfem_test(subcycling_test fem/subcycling_test.cc MPI LIBRARIES sphfem_fem)
 # The scene reader under fuzzing: mutated shipped scenes read and run in-process for two steps.
 sphfem_test(fuzz_test app/fuzz_test.cc MPI LIBRARIES sphfem_app LABELS regression)
 add_dependencies(fuzz_test sphfem)

@@ -337,6 +337,11 @@ TEST(CommandLine, BadContactAndErosionInputIsOneLineWithExitStatus2)
   expect_input_error("set Dimension = 1", "set Dimension = 1\nsubsection FEM\n  set Contact = penalty\nend",
                      "sph_contact", "FEM/Contact",
                      "contact and erosion are entries of Mode = fem \\(the large-deformation solid\\)");
+  // Subcycling: 1-64 substeps, and only where the large-deformation solid runs.
+  expect_input_error("set CFL number            = 0.8", "set CFL number            = 0.8\n  set Subcycles = 0",
+                     "subcycles_zero", "FEM/Subcycles", ".*", base);
+  expect_input_error("set Dimension = 1", "set Dimension = 1\nsubsection FEM\n  set Subcycles = 4\nend",
+                     "sph_subcycles", "FEM/Subcycles", "applies to the large-deformation solid .*");
 }
 
 namespace

@@ -146,6 +146,17 @@ TEST(AdaptiveRestart, AcrossConversionsEndsBitForBitIdentical)
   EXPECT_GT(last, before);
 }
 
+// The adaptive wide plate with subcycling (cases/wide_plate/adaptive.prm, FEM/Subcycles = 8,
+// 1.2 us, a checkpoint every 0.5 us): the checkpoints fall between subcycled steps (the fast
+// cells, their forces and the substep limit in the state); the continued run ends bit for bit
+// as the uninterrupted one.
+TEST(AdaptiveRestart, SubcycledEndsBitForBitIdentical)
+{
+  const std::string scene = cases + "wide_plate/adaptive.prm --quiet --set 'Time/End time=1.2e-6' "
+                                    "--set 'Output/Checkpoint interval=5e-7' --set 'Output/Picture times='";
+  expect_restart_identical(scene, "adaptive_subcycled", {"history.csv", "mesh.pvd"});
+}
+
 TEST(FemRestart, AnotherScenesCheckpointIsRefused)
 {
   const fs::path ref = fresh("refused_reference");

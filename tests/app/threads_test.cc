@@ -98,6 +98,16 @@ TEST(Threads, AdaptiveIsTheSameOnOneAndTwoThreads)
             100.0);
 }
 
+// Subcycling (cases/wide_plate/adaptive.prm, FEM/Subcycles = 8): the fast cells' substeps on
+// threads too, by the time the plug has sheared.
+TEST(Threads, SubcycledAdaptiveIsTheSameOnOneAndTwoThreads)
+{
+  expect_thread_independent("adaptive_subcycled", cases + "wide_plate/adaptive.prm --set \"Time/End time=1.5e-6\" "
+                                                          "--set \"Output/Picture times=\"");
+  EXPECT_GT(summary_number(std::filesystem::current_path() / "threads_adaptive_subcycled" / "1", "fe_extra_substeps"),
+            100.0);
+}
+
 TEST(Threads, HybridIsTheSameOnOneAndTwoThreads)
 {
   expect_thread_independent("hybrid", cases + "plane_wave/hybrid.prm --set \"Time/End time=4e-6\" "

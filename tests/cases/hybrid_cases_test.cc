@@ -165,10 +165,22 @@ TEST(AdaptivePenetration, PaperCaseStartedAllFe)
 // plate (their reach is their own size), so the plug is the disc under the projectile,
 // rho pi R^2 t = 9.93e-8 kg (measured 1.004e-7; 7.9e-6 when the coarse columns came apart),
 // and the plate keeps all but the plug (measured 0.3 % ejected); energy and momentum as in
-// the paper's case. (Against pure SPH: +4.2 % at 10 um, +1.2 % at 5 um, README.)
+// the paper's case. The elements the impact shears or crushes take substeps (FEM/Subcycles =
+// 8): against the run without (Subcycles = 1), residual velocity within 3 % and hole radius
+// within 2 % (measured 426.3 against 423.1 m/s, 0.2509 against 0.2508 mm; the adaptive run's
+// own scatter with the time step is of this size: 404-423 m/s for CFL 0.7-0.8), with fewer
+// than half the steps (measured 4,819 against 14,293). (Against pure SPH: README.)
 TEST(AdaptivePenetration, WidePlateGradedFarField)
 {
   const auto s = run_case("wide_plate/adaptive.prm", {"Output/Picture times="}, "wide_adaptive");
+  const auto single =
+    run_case("wide_plate/adaptive.prm", {"Output/Picture times=", "FEM/Subcycles=1"}, "wide_adaptive_single");
+  EXPECT_GT(s.number("fe_extra_substeps"), 0.0);
+  EXPECT_NEAR(single.number("fe_extra_substeps"), 0.0, 0.5);
+  EXPECT_LT(s.number("n_steps"), 0.5 * single.number("n_steps"));
+  EXPECT_NEAR(s.number("residual_velocity"), single.number("residual_velocity"),
+              0.03 * single.number("residual_velocity"));
+  EXPECT_NEAR(s.number("hole_radius"), single.number("hole_radius"), 0.02 * single.number("hole_radius"));
   EXPECT_NEAR(s.number("perforated"), 1.0, 0.5);
   EXPECT_NEAR(s.number("n_cells"), 96.0 * 10.0 + 20.0 * 40.0, 0.5);
   const double disc = 7900.0 * M_PI * 2e-4 * 2e-4 * 1e-4;

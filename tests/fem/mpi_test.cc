@@ -212,3 +212,25 @@ TEST(Mpi, SolidRestartContinuesOnAnyRankCount)
                                     "--set 'Bodies/bar/Spacing=0.0004' --set 'Output/Write snapshots=false'");
 }
 
+
+// Subcycling (FEM/Subcycles > 1) runs on one rank: on two, the run stops before it starts with
+// one line naming the entry, and exit status 2.
+TEST(Mpi, SubcyclingOnTwoRanksIsRefusedInOneLine)
+{
+  const std::string dir = "/tmp/sphfem_mpi_test_subcycles_2";
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const std::string command = std::string(MPIEXEC) + " --oversubscribe -np 2 " + SPHFEM_BINARY + " " +
+                              SPHFEM_SOURCE_DIR + "/cases/taylor_copper/fem.prm --quiet --output " + dir +
+                              " --set 'FEM/Subcycles=4' > " + dir + ".log 2>&1";
+  std::filesystem::remove_all(dir);
+  const int status = std::system(command.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << command;
+  std::ifstream     in(dir + ".log");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_TRUE(std::regex_search(text.str(), std::regex("taylor_copper/fem.prm: FEM/Subcycles: runs on one rank "
+                                                       "\\(got 2 ranks; 1 for none\\)")))
+    << text.str();
+  EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json"));
+}
