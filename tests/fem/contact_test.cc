@@ -4,6 +4,8 @@
 #include <fem/contact.h>
 #include <fem/solid.h>
 
+#include "elastic_steel.h"
+
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
@@ -162,11 +164,7 @@ TEST(Contact, TwoElasticBarsCollide)
       bodies[b].lower_faces  = {{FaceType::free, FaceType::roller}};
       bodies[b].upper_faces  = {{FaceType::free, FaceType::roller}};
     }
-  solid::Material steel;
-  steel.density                = rho;
-  steel.eos                    = materials::EquationOfState(materials::MieGruneisen{rho, std::sqrt(K / rho), 0.0, 0.0});
-  steel.strength.kind          = materials::StrengthModel::Kind::elastic;
-  steel.strength.shear_modulus = G;
+  const solid::Material steel = testing_support::elastic_steel(rho, E, nu);
   SolidParameters p;
   p.contact.enabled          = true;
   p.contact.stiffness_factor = 0.5;

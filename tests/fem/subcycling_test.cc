@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "../bit_pattern.h"
+#include "elastic_steel.h"
 
 #include <cmath>
 
@@ -24,19 +25,13 @@ namespace
   /// / L)), elastic.
   std::unique_ptr<ExplicitSolid> graded_block(const unsigned int max_subcycles)
   {
-    const double rho = 7850.0, E = 200e9, nu = 0.3;
-    const double K = E / (3.0 * (1.0 - 2.0 * nu)), G = E / (2.0 * (1.0 + nu));
-    BodyMesh     block;
+    BodyMesh block;
     block.lower        = {{0.0, 0.0}};
     block.upper        = {{4e-3, 4e-3}};
     block.element_size = 20e-6;
     block.grading      = {{1.4, 1.4}};
-    solid::Material steel;
-    steel.density                = rho;
-    steel.eos                    = materials::EquationOfState(materials::MieGruneisen{rho, std::sqrt(K / rho), 0.0, 0.0});
-    steel.strength.kind          = materials::StrengthModel::Kind::elastic;
-    steel.strength.shear_modulus = G;
-    SolidParameters p;
+    const solid::Material steel = testing_support::elastic_steel();
+    SolidParameters       p;
     p.max_subcycles = max_subcycles;
     auto solid      = std::make_unique<ExplicitSolid>(MPI_COMM_WORLD, std::vector<BodyMesh>{block},
                                                  std::vector<solid::Material>{steel}, p);
