@@ -41,10 +41,12 @@ namespace sphfem::coupling
     }
 
     /// The solid's parameters: the FE's, with conversion instead of erosion.
-    fem::SolidParameters adaptive_solid_parameters(const scene::Scene &scene, const fem::Parameters &fem)
+    fem::SolidParameters adaptive_solid_parameters(const scene::Scene &scene, const fem::Parameters &fem,
+                                                   const HybridParameters &hybrid)
     {
       fem::SolidParameters p = fem::solid_parameters(scene, fem);
       p.erosion.convert      = true;
+      p.erosion.buffer       = hybrid.conversion_buffer;
       return p;
     }
   } // namespace
@@ -73,7 +75,7 @@ namespace sphfem::coupling
     try
       {
         solid = std::make_unique<fem::ExplicitSolid>(MPI_COMM_WORLD, meshes, fem::solid_materials(scene, blocks),
-                                                     adaptive_solid_parameters(scene, fem_parameters));
+                                                     adaptive_solid_parameters(scene, fem_parameters, parameters));
       }
     catch (const std::runtime_error &e)
       {
@@ -101,6 +103,9 @@ namespace sphfem::coupling
   void AdaptiveSolver::start()
   {
     particles.start();
+    if (parameters.tie_converted)
+      for (unsigned int i = 0; i < n_scene_particles; ++i)
+        untied.push_back(particles.data().id[i]);
     update_contact(0.0);
     initial_energy = account_energy();
     const auto &m  = solid->momentum();

@@ -15,7 +15,12 @@
  * particle a slave of the solid's live surface, whatever body it came from; a particle made
  * next to elements that remain is tied to the face it was cut from ('Hybrid/Tie converted
  * particles'), so that the face carries tension and shear until the particle fails or
- * moves a radius away. The forces of the
+ * moves a radius away; with ties, so are the fixed zone's particles next to the elements at
+ * the start (untied, the zone comes apart from the elements at its edge: on the wide plate
+ * with r < 0.3 mm the hole was the zone, 0.305 mm, against pure SPH's 0.252 mm). An element
+ * that converts may take its live neighbours within 'Hybrid/Conversion buffer' with it
+ * (fem::SolidParameters::Erosion::buffer), so that the particles meet the elements a margin
+ * away from the failing material. The forces of the
  * configuration at t_{n+1} join the forces of both solvers' velocity Verlet (the second half
  * kick of the step and the first of the next; momentum exact); the two integrators return
  * their work exactly, booked as the contact's work. One global step, the smaller of the two

@@ -51,11 +51,19 @@ namespace sphfem::coupling
     r.add("Tie converted particles", tie_converted,
           "Mode = adaptive: a particle made next to elements that remain is tied to the face it was "
           "cut from (a spring of the contact's stiffness in every direction: the face carries "
-          "tension and shear) until it fails or moves its radius away; false: contact only "
-          "(compression, and friction per FEM/Friction coefficient). Experimental: on the "
+          "tension and shear) until it fails or moves its radius away, and so are the fixed SPH "
+          "zone's particles next to the elements at the start; false: contact only "
+          "(compression, and friction per FEM/Friction coefficient: a fixed zone then comes "
+          "apart from the elements at its edge). Without a fixed zone experimental: on the "
           "paper's case it did not bring the run closer to pure SPH and one run of four went "
           "unstable (README).",
           Bool());
+    r.add("Conversion buffer", conversion_buffer,
+          "Mode = adaptive: an element that converts takes the live elements of its body whose "
+          "centres lie within this distance of its centre (m, >= 0) with it, in the same step; "
+          "0: none. With Tie converted particles, the particles then meet the elements a "
+          "margin away from the failing material, where the ties hold (README).",
+          Double(0.0));
     r.leave_subsection();
   }
 
@@ -86,6 +94,8 @@ namespace sphfem::coupling
         file.fail("Hybrid/Particles per element edge", "is an entry of Mode = adaptive");
       if (tie_converted != d.tie_converted)
         file.fail("Hybrid/Tie converted particles", "is an entry of Mode = adaptive");
+      if (conversion_buffer != d.conversion_buffer)
+        file.fail("Hybrid/Conversion buffer", "is an entry of Mode = adaptive");
     }
     if (scene.mode != "hybrid")
       return;

@@ -22,6 +22,7 @@ namespace sphfem::coupling
     std::string         interface_stress = "fe";
     unsigned int        particles_per_edge = 1; ///< Mode = adaptive: a converted element's n
     bool                tie_converted      = false; ///< Mode = adaptive: tie new particles to the solid
+    double              conversion_buffer  = 0.0;   ///< Mode = adaptive: converts with an element (m)
 
     void declare(base::ParameterRegistry &registry, const scene::Scene &scene) override;
     void check_settings(const scene::Scene &scene, const base::SceneFile &file) const override;

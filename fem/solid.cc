@@ -719,6 +719,44 @@ namespace sphfem::fem
       }
   }
 
+  void ExplicitSolid::widen_conversion()
+  {
+    const auto centre = [this](const unsigned int c) {
+      const Cell &e = cells[c];
+      double      x = 0.0, y = 0.0;
+      for (unsigned int k = 0; k < 4; ++k)
+        {
+          x += 0.25 * position.local_element(e.dofs[2 * k]);
+          y += 0.25 * position.local_element(e.dofs[2 * k + 1]);
+        }
+      return std::array<double, 2>{{x, y}};
+    };
+    struct Seed
+    {
+      std::array<double, 2> x;
+      unsigned int          body;
+    };
+    std::vector<Seed> seeds;
+    for (unsigned int c = 0; c < cells.size(); ++c)
+      if (cell_outcome[c].fate == CellOutcome::converts || cell_outcome[c].fate == CellOutcome::inverted)
+        seeds.push_back({centre(c), cells[c].body});
+    if (seeds.empty())
+      return;
+    const double reach = parameters.erosion.buffer * parameters.erosion.buffer;
+    for (unsigned int c = 0; c < cells.size(); ++c)
+      if (cell_outcome[c].fate == CellOutcome::live)
+        {
+          const auto x = centre(c);
+          for (const Seed &s : seeds)
+            if (s.body == cells[c].body &&
+                (x[0] - s.x[0]) * (x[0] - s.x[0]) + (x[1] - s.x[1]) * (x[1] - s.x[1]) <= reach)
+              {
+                cell_outcome[c].fate = CellOutcome::converts;
+                break;
+              }
+        }
+  }
+
   void ExplicitSolid::element_loop(const double dt)
   {
     const bool hg = n_qp == 1 && parameters.hourglass != SolidParameters::Hourglass::none;
@@ -732,6 +770,8 @@ namespace sphfem::fem
     base::parallel_for(cells.size(), [&](const std::size_t c) {
       update_cell(c, subcycled && fast_cell[c] ? sub_dt : dt, false);
     }, 64);
+    if (parameters.erosion.convert && parameters.erosion.buffer > 0.0 && dt > 0.0)
+      widen_conversion();
     // In cell order: erosion and conversion, this rank's sums over its owned cells, the
     // smallest step (the first cell that has it).
     double       dt_min  = std::numeric_limits<double>::infinity();

@@ -142,6 +142,12 @@ namespace sphfem::fem
       /// Convert instead of erode: the element leaves the solid with its mass (see
       /// ExplicitSolid::converted()).
       bool convert = false;
+      /// With conversion: an element that converts (by a criterion, or inverted) takes the
+      /// live elements of its body whose centres lie within this distance of its centre
+      /// (m, current configuration) with it, in the same step (0: none). The particles then
+      /// meet the elements a margin away from the failing material, where the interface's
+      /// ties hold.
+      double buffer = 0.0;
     } erosion;
   };
 
@@ -537,6 +543,9 @@ namespace sphfem::fem
       double hourglass = 0.0; ///< the hourglass work of the step
       double dt        = 0.0; ///< its stable step
     };
+    /// Conversion buffer (Erosion::buffer): the live cells of a converting cell's body within
+    /// the buffer distance of it convert too (their outcomes set to converts), in cell order.
+    void widen_conversion();
     std::vector<CellOutcome>         cell_outcome;       ///< per cell, the last loop's
     std::vector<double>              point_viscous_work; ///< per point, the last loop's
     std::vector<solid::PointState>   points;       ///< n_qp per cell

@@ -342,6 +342,18 @@ TEST(CommandLine, BadContactAndErosionInputIsOneLineWithExitStatus2)
                      "subcycles_zero", "FEM/Subcycles", ".*", base);
   expect_input_error("set Dimension = 1", "set Dimension = 1\nsubsection FEM\n  set Subcycles = 4\nend",
                      "sph_subcycles", "FEM/Subcycles", "applies to the large-deformation solid .*");
+  // The conversion buffer: a distance >= 0, and only in Mode = adaptive.
+  std::ifstream     adaptive_in(std::string(SPHFEM_SOURCE_DIR) + "/cases/paper_penetration/adaptive.prm");
+  std::stringstream adaptive;
+  adaptive << adaptive_in.rdbuf();
+  expect_input_error("set Tie converted particles    = false",
+                     "set Tie converted particles    = false\n  set Conversion buffer = -1e-5", "buffer_negative",
+                     "Hybrid/Conversion buffer", ".*", adaptive.str());
+  std::ifstream     hybrid_in(std::string(SPHFEM_SOURCE_DIR) + "/cases/paper_penetration/hybrid.prm");
+  std::stringstream hybrid;
+  hybrid << hybrid_in.rdbuf();
+  expect_input_error("set SPH zone upper corner = 6e-4, 1", "set SPH zone upper corner = 6e-4, 1\n  set Conversion buffer = 1e-5",
+                     "buffer_hybrid", "Hybrid/Conversion buffer", "is an entry of Mode = adaptive", hybrid.str());
 }
 
 namespace

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 using namespace sphfem;
 
@@ -185,7 +186,7 @@ namespace
   /// ends' elements reach 'pressure' first and convert (with 0.2 GPa: 96 of the 256 elements,
   /// in steps 3 to 35). Elastic-plastic (linear hardening). `convert` false: they erode.
   std::unique_ptr<fem::ExplicitSolid> flying_block(const double pressure, const unsigned int n_qp,
-                                                   const bool convert = true)
+                                                   const bool convert = true, const double buffer = 0.0)
   {
     fem::BodyMesh body;
     body.lower        = {{0.0, 0.0}};
@@ -204,6 +205,7 @@ namespace
     p.erosion.enabled  = true;
     p.erosion.pressure = pressure;
     p.erosion.convert  = convert;
+    p.erosion.buffer   = buffer;
     auto solid = std::make_unique<fem::ExplicitSolid>(MPI_COMM_WORLD, std::vector<fem::BodyMesh>{body},
                                                       std::vector<fem::solid::Material>{steel}, p);
     solid->set_initial_velocity([](const dealii::Point<2> &x, unsigned int) {
@@ -334,4 +336,89 @@ TEST(Conversion, RestartAcrossConversionsIsBitForBit)
   EXPECT_EQ(converted_after, converted_late);
   EXPECT_EQ(second->n_converted(), whole->n_converted());
   EXPECT_EQ(state_hash(*second), state_hash(*whole));
+}
+
+namespace
+{
+  dealii::Point<2> centre(const fem::ConvertedElement &e)
+  {
+    return dealii::Point<2>(0.25 * (e.corner[0][0] + e.corner[1][0] + e.corner[2][0] + e.corner[3][0]),
+                            0.25 * (e.corner[0][1] + e.corner[1][1] + e.corner[2][1] + e.corner[3][1]));
+  }
+} // namespace
+
+// The conversion buffer (Erosion::buffer, Hybrid/Conversion buffer): the flying block's ends
+// with a buffer of 0.6 mm (2.4 elements). Until the first conversion the run is the run
+// without (the same bits); in that step the buffered solid converts the elements that meet the
+// criterion (the same ones as without) and every live element whose centre lies within 0.6 mm
+// of one of theirs, and no other: what remains is more than 0.6 mm from every converting
+// element (measured: 40 elements meet the criterion in step 4, 108 convert). Over 120 steps
+// each conversion hands over what it booked (mass and momentum to 1e-12, energy as booked),
+// and the balance stays at the scheme's error, 1e-4 (measured 1.4e-5; 152 of 256 converted).
+TEST(Conversion, BufferTakesTheLiveElementsWithinItsReach)
+{
+  const double reach = 0.6e-3;
+  auto         plain = flying_block(0.2e9, 1);
+  auto         wide  = flying_block(0.2e9, 1, true, reach);
+  const double M = solid_mass(*wide), E0 = wide->energy().initial_total, P0 = wide->momentum().scale;
+  unsigned int step = 0;
+  while (plain->converted().empty() && step < 100)
+    {
+      ASSERT_EQ(state_hash(*plain), state_hash(*wide)) << "step " << step;
+      const double dt = plain->stable_time_step().dt;
+      plain->step(dt);
+      wide->step(dt);
+      ++step;
+    }
+  ASSERT_FALSE(plain->converted().empty());
+  std::set<unsigned int> seeds;
+  for (const auto &e : plain->converted())
+    seeds.insert(e.index);
+  const auto near_a_seed = [&](const dealii::Point<2> &x) {
+    for (const auto &s : plain->converted())
+      if (x.distance(centre(s)) <= reach)
+        return true;
+    return false;
+  };
+  unsigned int n_seeds_converted = 0;
+  for (const auto &e : wide->converted())
+    {
+      if (seeds.count(e.index))
+        ++n_seeds_converted;
+      else
+        EXPECT_TRUE(near_a_seed(centre(e))) << "cell " << e.index;
+    }
+  EXPECT_EQ(n_seeds_converted, seeds.size());
+  EXPECT_GT(wide->converted().size(), 2 * seeds.size());
+  for (const auto &c : wide->cell_samples())
+    if (!c.eroded)
+      EXPECT_FALSE(near_a_seed(c.centre)) << "a live cell at " << c.centre;
+
+  // The hand-over of every conversion, over the next steps.
+  sph::ParticleData<2>        particles;
+  coupling::ConversionBalance all;
+  for (const auto &e : wide->converted())
+    all += coupling::convert_element(e, 1, false, 0, 0, particles.size(), particles);
+  for (; step < 120; ++step)
+    {
+      const double  converted_before = wide->energy().converted;
+      const Vector2 momentum_before  = wide->momentum().converted;
+      wide->step(wide->stable_time_step().dt);
+      if (wide->converted().empty())
+        continue;
+      coupling::ConversionBalance b;
+      for (const auto &e : wide->converted())
+        b += coupling::convert_element(e, 1, false, 0, 0, particles.size(), particles);
+      all += b;
+      EXPECT_NEAR(wide->energy().converted - converted_before, b.particle_kinetic + b.particle_internal + b.kinetic_cost(),
+                  1e-12 * E0);
+      for (unsigned int d = 0; d < 2; ++d)
+        EXPECT_NEAR(wide->momentum().converted[d] - momentum_before[d], b.particle_momentum[d], 1e-12 * P0);
+    }
+  EXPECT_GT(wide->n_converted(), plain->n_converted());
+  EXPECT_NEAR(all.particle_mass, wide->converted_mass(), 1e-12 * M);
+  EXPECT_NEAR(solid_mass(*wide) + wide->converted_mass(), M, 1e-12 * M);
+  for (unsigned int d = 0; d < 2; ++d)
+    EXPECT_NEAR(wide->momentum().momentum[d] + wide->momentum().converted[d], wide->momentum().initial[d], 1e-12 * P0);
+  EXPECT_LT(std::abs(wide->energy().balance()), 1e-4 * E0);
 }
