@@ -346,8 +346,7 @@ TEST(CommandLine, BadContactAndErosionInputIsOneLineWithExitStatus2)
   std::ifstream     adaptive_in(std::string(SPHFEM_SOURCE_DIR) + "/cases/paper_penetration/adaptive.prm");
   std::stringstream adaptive;
   adaptive << adaptive_in.rdbuf();
-  expect_input_error("set Tie converted particles    = false",
-                     "set Tie converted particles    = false\n  set Conversion buffer = -1e-5", "buffer_negative",
+  expect_input_error("set Conversion buffer          = 1e-4", "set Conversion buffer          = -1e-5", "buffer_negative",
                      "Hybrid/Conversion buffer", ".*", adaptive.str());
   std::ifstream     hybrid_in(std::string(SPHFEM_SOURCE_DIR) + "/cases/paper_penetration/hybrid.prm");
   std::stringstream hybrid;

@@ -144,37 +144,34 @@ TEST(HybridPenetration, WidePlateAgreesWithPureSph)
 
 // The adaptive hybrid (cases/paper_penetration/adaptive.prm): the paper's case with
 // Johnson-Cook strength and fracture, started all-FE; the elements that fail or collapse
-// become particles. Both perforate; the mass that converted is the particles' to round-off;
-// energy (the FE solid's contact at impact: 1.6e-3, as FEM-only) and momentum within 2e-3 and
-// 1e-3. Against FEM-only of the same scene (fem.prm: the same elements, which erode where
-// these convert): residual velocity and hole radius within 3 % (measured -0.7 % and 0.0 %).
-// Against pure SPH at the same spacing (sph.prm with the same material): within 10 %
-// (measured +7.1 % and -7.4 %; sph.prm itself moves by +5.4 % and -10 % from 10 to 5 um, and
-// at 5 um the two agree within 1.1 %: tests/cases/long_cases_test.cc, label long).
+// become particles, with their live neighbours within 0.1 mm (Hybrid/Conversion buffer), tied
+// to the faces of the elements that remain. Both perforate; the mass that converted is the
+// particles' to round-off; energy (the FE solid's contact at impact: 1.6e-3, as FEM-only) and
+// momentum within 2e-3 and 1e-3. The check 1 at 10 um: against pure SPH at the same
+// spacing (sph.prm with the same material), residual velocity and hole radius within 5 %
+// (measured +1.7 % and -0.7 %; +3.0 % and +4.9 % at FEM/CFL number 0.75 and 0.7; without the
+// buffer and the ties +8.3 % and -7.7 %, the FE's erosion of the same elements). About half
+// the elements convert (measured 976 of 1,800).
 TEST(AdaptivePenetration, PaperCaseStartedAllFe)
 {
   const auto sph = run_case("paper_penetration/sph.prm",
                             {"Output/Picture times=", "Materials/steel/Strength=johnson-cook",
                              "Materials/steel/Failure=johnson-cook"},
                             "paper_sph_jc");
-  const auto fem      = run_case("paper_penetration/fem.prm", {"Output/Picture times="}, "paper_fem_jc");
   const auto adaptive = run_case("paper_penetration/adaptive.prm", {"Output/Picture times="}, "paper_adaptive");
   EXPECT_NEAR(sph.number("perforated"), 1.0, 0.5);
   EXPECT_NEAR(adaptive.number("perforated"), 1.0, 0.5);
   EXPECT_NEAR(adaptive.number("n_scene_particles"), 0.0, 0.5);
   EXPECT_GT(adaptive.number("n_converted_elements"), 100.0);
-  EXPECT_LT(adaptive.number("n_converted_elements"), 0.5 * adaptive.number("n_cells"));
+  EXPECT_LT(adaptive.number("n_converted_elements"), 0.7 * adaptive.number("n_cells"));
+  EXPECT_GT(adaptive.number("n_ties_made"), 0.0);
   EXPECT_NEAR(adaptive.number("n_particles"), adaptive.number("n_converted_elements"), 0.5);
   EXPECT_NEAR(adaptive.number("sph_mass"), adaptive.number("converted_mass"), 1e-12 * adaptive.number("converted_mass"));
   EXPECT_LT(adaptive.number("energy_error"), 2e-3);
   EXPECT_LT(adaptive.number("momentum_error"), 1e-3);
-  for (const auto &[reference, tolerance] : {std::make_pair(&fem, 0.03), std::make_pair(&sph, 0.10)})
-    {
-      EXPECT_NEAR(adaptive.number("hole_radius"), reference->number("hole_radius"),
-                  tolerance * reference->number("hole_radius"));
-      EXPECT_NEAR(adaptive.number("residual_velocity"), reference->number("residual_velocity"),
-                  tolerance * reference->number("residual_velocity"));
-    }
+  EXPECT_NEAR(adaptive.number("hole_radius"), sph.number("hole_radius"), 0.05 * sph.number("hole_radius"));
+  EXPECT_NEAR(adaptive.number("residual_velocity"), sph.number("residual_velocity"),
+              0.05 * sph.number("residual_velocity"));
 }
 
 // The wide plate in the adaptive hybrid (cases/wide_plate/adaptive.prm): the plate graded

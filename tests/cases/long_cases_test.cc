@@ -57,7 +57,8 @@ TEST(OscillatingPlate, PeriodInAllThreeModes)
 // (10 -> 5 um: residual velocity 408.7 -> 430.8 m/s, hole radius 0.269 -> 0.242 mm): the
 // adaptive hybrid started all-FE (cases/paper_penetration/adaptive.prm) within 5 % of pure SPH
 // (sph.prm with the same material) at the same spacing, on the residual velocity and the hole
-// radius (measured +1.1 % and +0.1 %; at 10 um +7.1 % and -7.4 %).
+// radius (measured -0.1 % and +1.2 %, 430.55 m/s and 0.2448 mm against 430.8 m/s and 0.242 mm;
+// at 10 um: tests/cases/hybrid_cases_test.cc).
 TEST(AdaptivePenetration, PaperCaseAtFiveMicronsAgreesWithSph)
 {
   const std::vector<std::string> fine = {"Output/Picture times=", "Bodies/plate/Spacing=5e-6",
