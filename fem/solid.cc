@@ -719,37 +719,33 @@ namespace sphfem::fem
       }
   }
 
+  Point<2> ExplicitSolid::cell_centre(const unsigned int c) const
+  {
+    const Cell &e = cells[c];
+    double      x = 0.0, y = 0.0;
+    for (unsigned int k = 0; k < 4; ++k)
+      {
+        x += 0.25 * position.local_element(e.dofs[2 * k]);
+        y += 0.25 * position.local_element(e.dofs[2 * k + 1]);
+      }
+    return Point<2>(x, y);
+  }
+
   void ExplicitSolid::widen_conversion()
   {
-    const auto centre = [this](const unsigned int c) {
-      const Cell &e = cells[c];
-      double      x = 0.0, y = 0.0;
-      for (unsigned int k = 0; k < 4; ++k)
-        {
-          x += 0.25 * position.local_element(e.dofs[2 * k]);
-          y += 0.25 * position.local_element(e.dofs[2 * k + 1]);
-        }
-      return std::array<double, 2>{{x, y}};
-    };
-    struct Seed
-    {
-      std::array<double, 2> x;
-      unsigned int          body;
-    };
-    std::vector<Seed> seeds;
+    std::vector<std::pair<Point<2>, unsigned int>> seeds; // centre, body
     for (unsigned int c = 0; c < cells.size(); ++c)
       if (cell_outcome[c].fate == CellOutcome::converts || cell_outcome[c].fate == CellOutcome::inverted)
-        seeds.push_back({centre(c), cells[c].body});
+        seeds.emplace_back(cell_centre(c), cells[c].body);
     if (seeds.empty())
       return;
     const double reach = parameters.erosion.buffer * parameters.erosion.buffer;
     for (unsigned int c = 0; c < cells.size(); ++c)
       if (cell_outcome[c].fate == CellOutcome::live)
         {
-          const auto x = centre(c);
-          for (const Seed &s : seeds)
-            if (s.body == cells[c].body &&
-                (x[0] - s.x[0]) * (x[0] - s.x[0]) + (x[1] - s.x[1]) * (x[1] - s.x[1]) <= reach)
+          const Point<2> x = cell_centre(c);
+          for (const auto &[centre, body] : seeds)
+            if (body == cells[c].body && x.distance_square(centre) <= reach)
               {
                 cell_outcome[c].fate = CellOutcome::converts;
                 break;
@@ -1285,12 +1281,11 @@ namespace sphfem::fem
     std::vector<double> mine;
     for (unsigned int c = 0; c < n_owned_cells; ++c)
       {
-        const auto &e = cells[c];
-        double      x = 0.0, y = 0.0, vx = 0.0, vy = 0.0, m = 0.0;
+        const auto &     e = cells[c];
+        const Point<2>   x = cell_centre(c);
+        double           vx = 0.0, vy = 0.0, m = 0.0;
         for (unsigned int k = 0; k < 4; ++k)
           {
-            x += 0.25 * position.local_element(e.dofs[2 * k]);
-            y += 0.25 * position.local_element(e.dofs[2 * k + 1]);
             vx += 0.25 * velocity.local_element(e.dofs[2 * k]);
             vy += 0.25 * velocity.local_element(e.dofs[2 * k + 1]);
           }
@@ -1298,7 +1293,7 @@ namespace sphfem::fem
           m += point_mass[c * n_qp + q];
         if (eroded[c] == 2)
           m = 0.0; // its mass left with its particles
-        mine.insert(mine.end(), {double(e.index), x, y, vx, vy, m, double(e.body), eroded[c] ? 1.0 : 0.0, e.size});
+        mine.insert(mine.end(), {double(e.index), x[0], x[1], vx, vy, m, double(e.body), eroded[c] ? 1.0 : 0.0, e.size});
       }
     std::vector<std::pair<unsigned int, CellSample>> all;
     for (const auto &part : Utilities::MPI::gather(communicator, mine, 0))

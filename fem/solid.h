@@ -546,6 +546,8 @@ namespace sphfem::fem
     /// Conversion buffer (Erosion::buffer): the live cells of a converting cell's body within
     /// the buffer distance of it convert too (their outcomes set to converts), in cell order.
     void widen_conversion();
+    /// The mean of a cell's four node positions (current configuration).
+    dealii::Point<2> cell_centre(unsigned int c) const;
     std::vector<CellOutcome>         cell_outcome;       ///< per cell, the last loop's
     std::vector<double>              point_viscous_work; ///< per point, the last loop's
     std::vector<solid::PointState>   points;       ///< n_qp per cell

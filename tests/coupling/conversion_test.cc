@@ -391,8 +391,12 @@ TEST(Conversion, BufferTakesTheLiveElementsWithinItsReach)
   EXPECT_EQ(n_seeds_converted, seeds.size());
   EXPECT_GT(wide->converted().size(), 2 * seeds.size());
   for (const auto &c : wide->cell_samples())
-    if (!c.eroded)
-      EXPECT_FALSE(near_a_seed(c.centre)) << "a live cell at " << c.centre;
+    {
+      if (!c.eroded)
+        {
+          EXPECT_FALSE(near_a_seed(c.centre)) << "a live cell at " << c.centre;
+        }
+    }
 
   // The hand-over of every conversion, over the next steps.
   sph::ParticleData<2>        particles;
