@@ -17,7 +17,7 @@ namespace sphfem::coupling
     using Vector2 = dealii::Tensor<1, 2>;
 
     /// The solid's blocks: every body as meshed in Mode = fem (graded boxes too) where the run
-    /// starts all-FE; with a fixed SPH zone, the pieces outside it, uniform at the spacing.
+    /// starts all-FE; with a fixed SPH zone, the pieces outside it, graded as their bodies are.
     std::vector<fem::Block> adaptive_blocks(const scene::Scene &scene, const fem::Parameters &fem,
                                             const HybridParameters &hybrid)
     {
@@ -31,13 +31,46 @@ namespace sphfem::coupling
             }
       if (zone_empty)
         return fem::body_blocks(scene, fem);
-      for (unsigned int b = 0; b < scene.bodies.size(); ++b)
-        for (const double g : fem.bodies[b].grading)
-          if (g != 1.0)
-            throw base::InputError(scene.scene_file + ": " + scene.bodies[b].path("Grading") +
-                                   ": with a fixed SPH zone the elements are uniform at the spacing "
-                                   "(graded meshes start all-FE: equal zone corners)");
-      return blocks_outside_zone(scene, hybrid);
+      // A piece keeps its body's grading: its elements grow by the body's ratio away from the
+      // zone, from the spacing, after what is left in it of the body's uniform region (Fine
+      // length from the Fine end). The elements beside the zone are then at the spacing,
+      // which the particles' ties and contact need: a zone beyond the body's uniform region
+      // on its coarse side would put coarse elements there, and is refused.
+      std::vector<fem::Block> blocks = blocks_outside_zone(scene, hybrid);
+      for (auto &block : blocks)
+        {
+          const auto &body    = scene.bodies[block.body];
+          const auto &meshing = fem.bodies[block.body];
+          for (unsigned int d = 0; d < 2; ++d)
+            {
+              const double ratio = meshing.grading[d];
+              if (ratio == 1.0)
+                continue;
+              const bool   fine_upper = meshing.fine_end[d] == "upper";
+              const double lower = body.lower_corner[d], upper = body.upper_corner[d];
+              const double fine_edge = fine_upper ? upper - meshing.fine_length[d] : lower + meshing.fine_length[d];
+              const double tolerance = 1e-9 * (upper - lower);
+              // The piece's end at the zone, if it has one in this direction.
+              const bool zone_below = block.mesh.lower[d] > lower + tolerance;
+              const bool zone_above = block.mesh.upper[d] < upper - tolerance;
+              const bool at_coarse_side =
+                fine_upper ? zone_below && block.mesh.lower[d] < fine_edge - tolerance :
+                             zone_above && block.mesh.upper[d] > fine_edge + tolerance;
+              if (at_coarse_side)
+                throw base::InputError(scene.scene_file + ": " + body.path("Grading") +
+                                       ": the fixed SPH zone lies beyond the body's uniform region on "
+                                       "its coarse side (elements larger than the spacing beside the "
+                                       "zone): put the Fine end at the zone, or a Fine length that "
+                                       "reaches it");
+              block.mesh.grading[d]       = ratio;
+              block.mesh.fine_at_upper[d] = fine_upper;
+              // From the piece's fine end: what it holds of the body's uniform region (0 where
+              // the zone reaches beyond that region: graded from the spacing at the zone).
+              block.mesh.fine_length[d] = fine_upper ? std::max(0.0, block.mesh.upper[d] - fine_edge) :
+                                                       std::max(0.0, fine_edge - block.mesh.lower[d]);
+            }
+        }
+      return blocks;
     }
 
     /// The solid's parameters: the FE's, with conversion instead of erosion.

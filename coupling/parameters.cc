@@ -127,6 +127,11 @@ namespace sphfem::coupling
             for (const auto &x : points)
               outside = outside || !in_zone(x);
             sph::check_inside_domain(scene, file, b, points);
+            bool inside = false;
+            for (const auto &x : points)
+              inside = inside || in_zone(x);
+            if (inside && outside)
+              check_zone_cut(scene, file, b);
             if (outside && body.shape != "box")
               file.fail(body.path("Shape"), "the adaptive hybrid meshes a body outside its SPH zone, so it "
                                             "must be a box (it is a " + body.shape + ")");
@@ -187,10 +192,30 @@ namespace sphfem::coupling
       file.fail(p + "Material", "the finite-element part of '" + b.name +
                                    "' needs an elastic solid: a linear-elastic material or a "
                                    "mie-gruneisen one with a shear modulus");
+    if (inside)
+      check_zone_cut(scene, file, body);
+    for (const auto &[entry, list] :
+         {std::pair<std::string, const std::vector<std::string> *>{"Lower faces", &b.lower_faces},
+          {"Upper faces", &b.upper_faces}})
+      for (const auto &f : *list)
+        try
+          {
+            fem::face_type_from_string(f);
+          }
+        catch (const std::exception &e)
+          {
+            file.fail(p + entry, e.what());
+          }
+  }
+
+  void HybridParameters::check_zone_cut(const scene::Scene &scene, const base::SceneFile &file,
+                                        const unsigned int body) const
+  {
+    const auto &b = scene.bodies[body];
     // The zone crosses the body from face to face in one direction and cuts it in the other
     // on a lattice line.
     unsigned int n_cut = 0;
-    for (unsigned int k = 0; k < 2 && inside; ++k)
+    for (unsigned int k = 0; k < 2; ++k)
       {
         const bool covers = zone_lower[k] <= b.lower_corner[k] &&
                             zone_upper[k] >= b.upper_corner[k];
@@ -211,18 +236,6 @@ namespace sphfem::coupling
     if (n_cut > 1)
       file.fail("Hybrid/SPH zone lower corner",
                  "the zone must cross body '" + b.name + "' from face to face in x or in y");
-    for (const auto &[entry, list] :
-         {std::pair<std::string, const std::vector<std::string> *>{"Lower faces", &b.lower_faces},
-          {"Upper faces", &b.upper_faces}})
-      for (const auto &f : *list)
-        try
-          {
-            fem::face_type_from_string(f);
-          }
-        catch (const std::exception &e)
-          {
-            file.fail(p + entry, e.what());
-          }
   }
 
 } // namespace sphfem::coupling

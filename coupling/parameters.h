@@ -37,5 +37,8 @@ namespace sphfem::coupling
     /// The rules for a body that reaches out of the zone.
     void check_body(const scene::Scene &scene, const base::SceneFile &file, unsigned int body,
                     bool inside) const;
+    /// The zone's cut through a body it holds in part: from face to face in one direction, and
+    /// on the body's lattice in the other (the pieces outside it are boxes that do not overlap).
+    void check_zone_cut(const scene::Scene &scene, const base::SceneFile &file, unsigned int body) const;
   };
 } // namespace sphfem::coupling

@@ -283,8 +283,8 @@ namespace sphfem::fem
       }
     if (scene.mode == "adaptive")
       {
-        // Graded boxes (the adaptive hybrid refuses them with a fixed SPH zone: its split
-        // blocks are uniform).
+        // Graded boxes (with a fixed SPH zone, the pieces outside it keep their body's
+        // grading: coupling/adaptive_solver.cc).
         for (unsigned int k = 0; k < scene.bodies.size(); ++k)
           {
             check_grading(scene.bodies[k], bodies[k]);

@@ -308,6 +308,18 @@ TEST(CommandLine, BadSolidInputIsOneLineWithExitStatus2)
                      base);
 }
 
+namespace
+{
+  /// The text of cases/wide_plate/adaptive.prm.
+  std::string wide_text()
+  {
+    std::ifstream     in(std::string(SPHFEM_SOURCE_DIR) + "/cases/wide_plate/adaptive.prm");
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+} // namespace
+
 // Contact and erosion entries that cannot apply, on the paper's FEM scene (and one SPH scene).
 TEST(CommandLine, BadContactAndErosionInputIsOneLineWithExitStatus2)
 {
@@ -353,6 +365,25 @@ TEST(CommandLine, BadContactAndErosionInputIsOneLineWithExitStatus2)
   hybrid << hybrid_in.rdbuf();
   expect_input_error("set SPH zone upper corner = 6e-4, 1", "set SPH zone upper corner = 6e-4, 1\n  set Conversion buffer = 1e-5",
                      "buffer_hybrid", "Hybrid/Conversion buffer", "is an entry of Mode = adaptive", hybrid.str());
+  // A fixed zone that cuts the projectile in both directions (its pieces outside would overlap):
+  // refused in Mode = adaptive as in Mode = hybrid.
+  expect_input_error("set SPH zone upper corner      = 0, 0", "set SPH zone upper corner      = 1e-4, 3e-4",
+                     "zone_two_cuts", "Hybrid/SPH zone lower corner",
+                     "the zone must cross body 'projectile' from face to face in x or in y", wide_text());
+  // A fixed zone beside a graded body's coarse elements: the wide plate's plate made fine at
+  // r = 4 mm (Fine end = upper), the zone r < 0.3 mm at its coarse end. (Refused when the
+  // solid is built, so the line names the file and the entry, not the line number.)
+  std::string       coarse = wide_text();
+  const std::string fine_end = "set Fine end       = lower, lower";
+  ASSERT_NE(coarse.find(fine_end), std::string::npos);
+  coarse.replace(coarse.find(fine_end), fine_end.size(), "set Fine end       = upper, lower");
+  const Result r = run_edited("set SPH zone upper corner      = 0, 0", "set SPH zone upper corner      = 3e-4, 1",
+                              "zone_coarse_side", coarse);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(std::regex_match(r.output, std::regex("^\\S+scene\\.prm: Bodies/plate/Grading: the fixed SPH "
+                                                    "zone lies beyond the body's uniform region on its "
+                                                    "coarse side .*\n$")))
+    << r.output;
 }
 
 namespace

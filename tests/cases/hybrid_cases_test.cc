@@ -105,20 +105,23 @@ TEST(HybridPenetration, PaperCaseAgreesWithPureSph)
 // within 2 %, hole radius within 5 %. (The wall times and the gauge histories are compared in
 // the issue notes and the speed report, not here: a test does not time.)
 // And the adaptive hybrid with a fixed SPH zone, r < 0.3 mm (the projectile and the plate's
-// centre; elements uniform at the spacing outside), whose particles next to the elements are
+// centre; outside it the plate graded as adaptive.prm has it: uniform at the spacing to r =
+// 0.6 mm, then 10 % a column, 66 columns of 10 cells), whose particles next to the elements are
 // tied to their faces at the start (Hybrid/Tie converted particles): residual velocity within
-// 2 % and hole radius within 3 % of pure SPH's (measured -0.8 % and -1.7 %, the same within
-// 0.02 % at FEM/CFL number 0.7-0.8, SPH/CFL number 0.25 and without subcycling). Untied, the
-// zone came apart from the elements at its edge: the hole 0.305 mm (the zone), 462 m/s.
+// 2 % and hole radius within 3 % of pure SPH's (measured -0.8 % and -1.8 %; with the plate
+// uniform outside the zone, 3,700 cells, the same to 0.01 %; the same within 0.02 % at FEM/CFL
+// number 0.7-0.8, SPH/CFL number 0.25 and without subcycling). Untied, the zone came apart
+// from the elements at its edge: the hole 0.305 mm (the zone), 462 m/s.
 TEST(HybridPenetration, WidePlateAgreesWithPureSph)
 {
   const auto sph    = run_case("wide_plate/sph.prm", {}, "wide_sph");
   const auto hybrid = run_case("wide_plate/hybrid.prm", {}, "wide_hybrid");
   const auto zoned  = run_case("wide_plate/adaptive.prm",
                                {"Output/Picture times=", "Hybrid/SPH zone lower corner=0,-1",
-                                "Hybrid/SPH zone upper corner=3e-4,1", "Bodies/plate/Grading=1,1",
-                                "Bodies/plate/Fine length=0,0", "Hybrid/Tie converted particles=true"},
+                                "Hybrid/SPH zone upper corner=3e-4,1", "Hybrid/Tie converted particles=true"},
                                "wide_adaptive_zone");
+  EXPECT_NEAR(zoned.number("n_cells"), 66.0 * 10.0, 0.5);
+  EXPECT_NEAR(zoned.number("n_scene_particles"), 20.0 * 40.0 + 30.0 * 10.0, 0.5);
   EXPECT_NEAR(zoned.number("perforated"), 1.0, 0.5);
   EXPECT_GT(zoned.number("n_ties_made"), 0.0);
   EXPECT_NEAR(zoned.number("residual_velocity"), sph.number("residual_velocity"),
