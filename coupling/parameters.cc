@@ -117,19 +117,16 @@ namespace sphfem::coupling
   {
     if (scene.mode == "adaptive")
       {
-        // What lies outside the zone is meshed as boxes at the body's spacing.
+        // What lies outside the zone is meshed as boxes, graded as the body is.
         for (unsigned int b = 0; b < scene.bodies.size(); ++b)
           {
             // Any element may become particles: the whole body lies in the particles' domain.
             const auto &body    = scene.bodies[b];
             const auto  points  = scene::fill_body(scene, b);
-            bool        outside = false;
+            bool        inside = false, outside = false;
             for (const auto &x : points)
-              outside = outside || !in_zone(x);
+              (in_zone(x) ? inside : outside) = true;
             sph::check_inside_domain(scene, file, b, points);
-            bool inside = false;
-            for (const auto &x : points)
-              inside = inside || in_zone(x);
             if (inside && outside)
               check_zone_cut(scene, file, b);
             if (outside && body.shape != "box")
