@@ -2,6 +2,7 @@
 #include <analytic/riemann_exact.h>
 #include <materials/elastic.h>
 
+#include <array>
 #include <algorithm>
 #include <limits>
 #include <cmath>
@@ -207,19 +208,178 @@ namespace sphfem::analysis
       }
   }
 
+  namespace
+  {
+    /**
+     * The axes of a 3D hole through the plate: the particles of the remaining plate within one
+     * thickness of its original slab, projected along z, cover discs of 3/4 of a spacing about them on a grid of half spacings; the hole
+     * is the empty region connected to the point where the projectile's initial path meets the
+     * impact face, within the plate's original outline (the target's shape at mid-thickness).
+     * Its extents along x and y (plus the discs' 1.5 spacings: the distance of the particle
+     * centres across it), doubled from a symmetry plane it touches; the larger is the major
+     * axis. (0, 0) where that point is covered (no hole). `rim`: the hole reaches the outline
+     * (the plate is torn open to its edge; the extent then stops there).
+     */
+    std::pair<double, double> hole_axes(const ParticleSample &sample, const std::vector<unsigned int> &plate,
+                                        const std::vector<bool> &remaining, const scene::BodyParameters &pb,
+                                        const scene::BodyParameters &tb, const double z_impact,
+                                        const double spacing, const std::array<double, 3> &u0,
+                                        const std::array<bool, 3> &mirrored, const std::array<double, 3> &plane,
+                                        bool &rim)
+    {
+      rim = false;
+      // The projectile's initial centre, turned with it, and its path to the impact face.
+      scene::Point3 c{pb.center[0], pb.center[1], 0.5 * (pb.lower_corner[2] + pb.upper_corner[2])};
+      const scene::Point3 d = pb.rotated({c[0] - pb.center[0], c[1] - pb.center[1], c[2] - pb.center[2]}, 3);
+      for (unsigned int k = 0; k < 3; ++k)
+        c[k] = pb.center[k] + d[k];
+      const double s = std::abs(u0[2]) > 0.0 ? (z_impact - c[2]) / u0[2] : 0.0;
+      const double seed_x = c[0] + s * u0[0], seed_y = c[1] + s * u0[1];
+
+      const double cell = 0.5 * spacing, reach = 0.75 * spacing;
+      // Only the plate within one thickness of its original slab covers (a petal or flap bent
+      // further away, below the hole, does not close it).
+      const double thickness = tb.upper_corner[2] - tb.lower_corner[2];
+      const auto   in_slab   = [&](const unsigned int i) {
+        const double z = sample.position[i][2];
+        return z > tb.lower_corner[2] - thickness && z < tb.upper_corner[2] + thickness;
+      };
+      double x0 = seed_x, x1 = seed_x, y0 = seed_y, y1 = seed_y;
+      for (std::size_t a = 0; a < plate.size(); ++a)
+        if (remaining[a])
+          {
+            x0 = std::min(x0, sample.position[plate[a]][0]);
+            x1 = std::max(x1, sample.position[plate[a]][0]);
+            y0 = std::min(y0, sample.position[plate[a]][1]);
+            y1 = std::max(y1, sample.position[plate[a]][1]);
+          }
+      x0 -= spacing;
+      y0 -= spacing;
+      const long nx = static_cast<long>((x1 + spacing - x0) / cell) + 1;
+      const long ny = static_cast<long>((y1 + spacing - y0) / cell) + 1;
+      if (nx * ny > 100000000L)
+        return {0.0, 0.0};
+      // 0: empty, inside the outline; 1: covered; 3: outside the outline.
+      std::vector<unsigned char> covered(nx * ny, 0);
+      const double z_mid = 0.5 * (tb.lower_corner[2] + tb.upper_corner[2]);
+      for (long jx = 0; jx < nx; ++jx)
+        for (long jy = 0; jy < ny; ++jy)
+          if (!scene::inside_shape(tb, {x0 + (jx + 0.5) * cell, y0 + (jy + 0.5) * cell, z_mid}, 3))
+            covered[jx * ny + jy] = 3;
+      const long                 r = static_cast<long>(std::ceil(reach / cell));
+      for (std::size_t a = 0; a < plate.size(); ++a)
+        if (remaining[a] && in_slab(plate[a]))
+          {
+            const double px = sample.position[plate[a]][0], py = sample.position[plate[a]][1];
+            const long   ix = static_cast<long>((px - x0) / cell), iy = static_cast<long>((py - y0) / cell);
+            for (long jx = std::max(0L, ix - r); jx <= std::min(nx - 1, ix + r); ++jx)
+              for (long jy = std::max(0L, iy - r); jy <= std::min(ny - 1, iy + r); ++jy)
+                {
+                  const double cx = x0 + (jx + 0.5) * cell - px, cy = y0 + (jy + 0.5) * cell - py;
+                  if (cx * cx + cy * cy < reach * reach && covered[jx * ny + jy] == 0)
+                    covered[jx * ny + jy] = 1;
+                }
+          }
+      const long sx = static_cast<long>((seed_x - x0) / cell), sy = static_cast<long>((seed_y - y0) / cell);
+      if (sx < 0 || sx >= nx || sy < 0 || sy >= ny || covered[sx * ny + sy] != 0)
+        return {0.0, 0.0};
+      // Flood fill over the empty cells (4-connected).
+      std::vector<long> stack{sx * ny + sy};
+      covered[sx * ny + sy] = 2;
+      long lo_x = sx, hi_x = sx, lo_y = sy, hi_y = sy;
+      while (!stack.empty())
+        {
+          const long k = stack.back();
+          stack.pop_back();
+          const long ix = k / ny, iy = k % ny;
+          lo_x = std::min(lo_x, ix);
+          hi_x = std::max(hi_x, ix);
+          lo_y = std::min(lo_y, iy);
+          hi_y = std::max(hi_y, iy);
+          for (const auto &[dx, dy] : {std::pair{1L, 0L}, {-1L, 0L}, {0L, 1L}, {0L, -1L}})
+            {
+              const long jx = ix + dx, jy = iy + dy;
+              const bool in_grid = jx >= 0 && jx < nx && jy >= 0 && jy < ny;
+              // Past the outline (but not across a symmetry plane): torn open to the rim.
+              const bool across_plane = (mirrored[1] && y0 + (jy + 0.5) * cell < plane[1]) ||
+                                        (mirrored[0] && x0 + (jx + 0.5) * cell < plane[0]);
+              if ((!in_grid || covered[jx * ny + jy] == 3) && !across_plane)
+                rim = true;
+              if (in_grid && covered[jx * ny + jy] == 0)
+                {
+                  covered[jx * ny + jy] = 2;
+                  stack.push_back(jx * ny + jy);
+                }
+            }
+        }
+      // The extents, from the cells' outer edges, plus the discs' margins.
+      const double ex0 = x0 + lo_x * cell - reach, ex1 = x0 + (hi_x + 1) * cell + reach;
+      const double ey0 = y0 + lo_y * cell - reach, ey1 = y0 + (hi_y + 1) * cell + reach;
+      // A hole that reaches a symmetry plane is mirrored there.
+      const double wx = mirrored[0] && ex0 <= plane[0] + reach ? 2.0 * (ex1 - plane[0]) : ex1 - ex0;
+      const double wy = mirrored[1] && ey0 <= plane[1] + reach ? 2.0 * (ey1 - plane[1]) : ey1 - ey0;
+      return {std::max(wx, wy), std::min(wx, wy)};
+    }
+  } // namespace
+
   void analyse_penetration(const scene::Scene &scene, const Parameters &analysis,
-                           const ParticleSample &sample, base::Summary &summary)
+                           const ParticleSample &given, base::Summary &summary)
   {
     const unsigned int    projectile = scene.body_index(analysis.projectile);
     const unsigned int    target     = scene.body_index(analysis.target);
     const scene::BodyParameters &pb = scene.bodies[projectile], &tb = scene.bodies[target];
-    const double          v0 = pb.velocity[1] - tb.velocity[1];
+    const unsigned int    zc = scene.dimension - 1; // the impact axis' coordinate
+    // The initial velocities (turned with a body's 'Obliquity' in 3D).
+    const double          v0 = pb.initial_velocity(scene.dimension)[zc] - tb.initial_velocity(scene.dimension)[zc];
     const double          direction = v0 < 0.0 ? -1.0 : 1.0; // of the projectile's motion in z
     // The plate's original faces: the impact face is the one the projectile comes from.
-    const double z_impact    = direction < 0.0 ? tb.upper_corner[1] : tb.lower_corner[1];
-    const double z_back      = direction < 0.0 ? tb.lower_corner[1] : tb.upper_corner[1];
+    const double z_impact    = direction < 0.0 ? tb.upper_corner[zc] : tb.lower_corner[zc];
+    const double z_back      = direction < 0.0 ? tb.lower_corner[zc] : tb.upper_corner[zc];
     const double spacing     = tb.spacing;
+    // 3D: r from the projectile's axis (through its Center, along z); the pair distances below
+    // in 3D. A symmetry plane through the axis doubles the mass of what it cuts (the plug).
+    const bool     three_d = !given.position.empty();
+    ParticleSample local;
+    double         symmetry_factor = 1.0;
+    if (three_d)
+      {
+        local = given;
+        for (std::size_t i = 0; i < local.r.size(); ++i)
+          local.r[i] = std::hypot(local.position[i][0] - pb.center[0], local.position[i][1] - pb.center[1]);
+        for (unsigned int d = 0; d < 2; ++d)
+          for (const auto *faces : {&scene.domain.lower_boundary, &scene.domain.upper_boundary})
+            if ((*faces)[d] == "symmetry")
+              symmetry_factor *= 2.0;
+      }
+    const ParticleSample &sample = three_d ? local : given;
+    // The squared distance of samples a and b (in r-z: in the meridian plane).
+    const auto distance2 = [&](const unsigned int a, const unsigned int b) {
+      if (three_d)
+        {
+          double d2 = 0.0;
+          for (unsigned int c = 0; c < 3; ++c)
+            d2 += (sample.position[a][c] - sample.position[b][c]) * (sample.position[a][c] - sample.position[b][c]);
+          return d2;
+        }
+      const double dr = sample.r[a] - sample.r[b], dz = sample.z[a] - sample.z[b];
+      return dr * dr + dz * dz;
+    };
 
+    // 3D: the projectile's initial direction of motion relative to the plate (turned with an
+    // 'Obliquity'), and its momentum vector, less the components normal to symmetry planes
+    // (the mirrored parts' cancel them).
+    std::array<double, 3> u0{0.0, 0.0, direction}, p_vector{0.0, 0.0, 0.0};
+    std::array<bool, 3>   mirrored{false, false, false};
+    if (three_d)
+      {
+        const scene::Point3 vp = pb.initial_velocity(3), vt = tb.initial_velocity(3);
+        const double n = std::hypot(vp[0] - vt[0], vp[1] - vt[1], vp[2] - vt[2]);
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            u0[c]       = n > 0.0 ? (vp[c] - vt[c]) / n : u0[c];
+            mirrored[c] = scene.domain.lower_boundary[c] == "symmetry" || scene.domain.upper_boundary[c] == "symmetry";
+          }
+      }
     double       mass = 0.0, momentum = 0.0, head_radius = 0.0;
     double       tip = -direction * 1e300; // the projectile's furthest point along its motion
     std::vector<unsigned int> plate;
@@ -231,6 +391,9 @@ namespace sphfem::analysis
         {
           mass += sample.mass[i];
           momentum += sample.mass[i] * sample.v_z[i] * direction;
+          if (three_d)
+            for (unsigned int c = 0; c < 3; ++c)
+              p_vector[c] += mirrored[c] ? 0.0 : sample.mass[i] * sample.velocity[i][c];
           if (sample.body[i] != projectile)
             continue;
           head_radius = std::max(head_radius, sample.r[i]);
@@ -262,10 +425,8 @@ namespace sphfem::analysis
     for (unsigned int a = 0; a < n_plate; ++a)
       for (unsigned int b = a + 1; b < n_plate; ++b)
         {
-          const double dr = sample.r[plate[a]] - sample.r[plate[b]];
-          const double dz = sample.z[plate[a]] - sample.z[plate[b]];
-          const double s  = sized ? std::max(sample.size[plate[a]], sample.size[plate[b]]) : 0.0;
-          if (dr * dr + dz * dz < std::max(reach2, 2.25 * s * s))
+          const double s = sized ? std::max(sample.size[plate[a]], sample.size[plate[b]]) : 0.0;
+          if (distance2(plate[a], plate[b]) < std::max(reach2, 2.25 * s * s))
             parent[root(a)] = root(b);
         }
     std::vector<unsigned int> cluster_size(n_plate, 0);
@@ -277,9 +438,11 @@ namespace sphfem::analysis
     unsigned int n_remaining = 0;
     // Every other cluster's mass and axial momentum: the largest of them is the plug.
     std::vector<double> cluster_mass(n_plate, 0.0), cluster_momentum(n_plate, 0.0);
+    std::vector<bool>   remaining(n_plate, false); // in the largest cluster
     for (unsigned int a = 0; a < n_plate; ++a)
       {
         const unsigned int i = plate[a];
+        remaining[a] = root(a) == largest;
         if (root(a) == largest)
           {
             ++n_remaining;
@@ -297,9 +460,24 @@ namespace sphfem::analysis
       }
     const auto plug =
       n_plate > 0 ? std::max_element(cluster_mass.begin(), cluster_mass.end()) - cluster_mass.begin() : 0;
+    // 3D: the hole's axes (seen along z from where the projectile's path meets the plate).
+    std::pair<double, double> axes{0.0, 0.0};
+    if (three_d)
+      {
+        std::array<double, 3> plane{0.0, 0.0, 0.0};
+        for (unsigned int c = 0; c < 3; ++c)
+          plane[c] = scene.domain.lower_boundary[c] == "symmetry" ? scene.domain.lower_corner[c] :
+                                                                     scene.domain.upper_corner[c];
+        bool rim = false;
+        axes     = hole_axes(sample, plate, remaining, pb, tb, z_impact, spacing, u0, mirrored, plane, rim);
+        summary.set("hole_major_axis", axes.first);
+        summary.set("hole_minor_axis", axes.second);
+        summary.set("hole_reaches_rim", rim ? 1.0 : 0.0);
+      }
     // The hole is open when no particle of the remaining plate lies within a spacing of the
-    // axis; perforated when, besides, the projectile's tip is beyond the back face.
-    const bool open       = n_plate > 0 && hole > spacing;
+    // axis (3D: or where the projectile's path met the plate); perforated when, besides, the
+    // projectile's tip is beyond the back face.
+    const bool open       = n_plate > 0 && (hole > spacing || axes.first > 0.0);
     const bool perforated = open && (tip - z_back) * direction > 0.0;
     summary.set("plate_particles_remaining", static_cast<double>(n_remaining));
     // What left the plate: the plug, spall and spray (other clusters) and, in FE, eroded cells.
@@ -311,15 +489,27 @@ namespace sphfem::analysis
     for (unsigned int i = 0; i < sample.r.size(); ++i)
       if (sample.body[i] == projectile)
         for (const unsigned int j : plate)
-          {
-            const double dr = sample.r[i] - sample.r[j], dz = sample.z[i] - sample.z[j];
-            closest2        = std::min(closest2, dr * dr + dz * dz);
-          }
+          closest2 = std::min(closest2, distance2(i, j));
     summary.set("closest_approach", std::sqrt(closest2) / spacing);
+    if (three_d)
+      {
+        // Along the initial direction (for a normal impact the axial speed, as in r-z); the
+        // speed and the angle the velocity turned by.
+        const double along = p_vector[0] * u0[0] + p_vector[1] * u0[1] + p_vector[2] * u0[2];
+        const double speed = std::hypot(p_vector[0], p_vector[1], p_vector[2]);
+        momentum           = along;
+        summary.set("residual_speed", mass > 0.0 ? speed / mass : 0.0);
+        summary.set("deflection_angle",
+                    speed > 0.0 ? 180.0 / M_PI * std::acos(std::clamp(along / speed, -1.0, 1.0)) : 0.0);
+      }
     summary.set("residual_velocity", mass > 0.0 ? momentum / mass : 0.0);
-    summary.set("impact_velocity", std::abs(v0));
+    {
+      // The impact speed (in 3D of the whole relative velocity, oblique or not).
+      const scene::Point3 vp = pb.initial_velocity(scene.dimension), vt = tb.initial_velocity(scene.dimension);
+      summary.set("impact_velocity", three_d ? std::hypot(vp[0] - vt[0], vp[1] - vt[1], vp[2] - vt[2]) : std::abs(v0));
+    }
     summary.set("projectile_head_radius", head_radius);
-    summary.set("projectile_radius", pb.upper_corner[0]);
+    summary.set("projectile_radius", three_d ? pb.radius : pb.upper_corner[0]);
     summary.set("hole_radius", open ? hole : 0.0);
     double min_radius = 1e300;
     for (unsigned int i = 0; i < sample.r.size(); ++i)
@@ -330,7 +520,7 @@ namespace sphfem::analysis
     // The plug (the largest cluster that left the plate): its mass (r-z: the whole ring, 2 pi
     // times the per-radian mass; plane: per metre of depth) and axial speed.
     const double plug_mass = n_plate > 0 ? cluster_mass[plug] : 0.0;
-    summary.set("plug_mass", (scene.axisymmetric() ? 2.0 * M_PI : 1.0) * plug_mass);
+    summary.set("plug_mass", (scene.axisymmetric() ? 2.0 * M_PI : symmetry_factor) * plug_mass);
     summary.set("plug_velocity", plug_mass > 0.0 ? cluster_momentum[plug] / plug_mass : 0.0);
     summary.set("plate_deflection", deflection);
     summary.set("perforated", perforated ? 1.0 : 0.0);

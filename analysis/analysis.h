@@ -35,6 +35,17 @@
  *   along the projectile's direction), `plate_deflection` (m: how far the remaining plate
  *   reaches beyond its original back face at the end time; a stopped projectile's permanent
  *   deflection once the plate has come to rest).
+ *   In 3D (SPH; the projectile a cylinder, the plate normal to z) r is the distance from the
+ *   projectile's axis, the clusters are connected in 3D, and symmetry planes double what they
+ *   cut (the plug's mass); `residual_velocity` is along the initial direction of motion (turned
+ *   by an 'Obliquity'), `residual_speed` the centre of mass' speed, `deflection_angle` (degrees)
+ *   the angle it turned through (the velocity components normal to symmetry planes are the
+ *   mirrored parts' and cancel), `hole_major_axis` and `hole_minor_axis` (m) the larger and the
+ *   smaller extent, along x and y, of the hole through the remaining plate seen along z (its
+ *   particles within one thickness of the original slab, as discs of 3/4 spacing; the distance
+ *   of the particle centres across it, to within half a spacing), from where the projectile's
+ *   initial path meets the impact face, and `hole_reaches_rim` (the hole is torn open to the
+ *   plate's outline); the hole is open (for `perforated`) by r or by these axes.
  *
  * From the gauges' velocity and stress (SPH, hybrid):
  * - oscillating-plate: the period from the upward zero crossings of the first gauge's v_y,

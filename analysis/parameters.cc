@@ -86,14 +86,22 @@ namespace sphfem::analysis
       }
     if (reference == "penetration")
       {
-        if (d != 2)
-          file.fail("Analysis/Reference", "penetration needs Dimension = 2");
+        if (d == 1)
+          file.fail("Analysis/Reference", "penetration needs Dimension = 2 or 3");
+        // In 3D the projectile is a cylinder (its axis is the impact axis), the target a box
+        // or a cylinder; in 2D both are boxes.
         for (const auto *entry : {&projectile, &target})
           {
-            const unsigned int b = scene.body_index(*entry);
-            if (b == static_cast<unsigned int>(-1) || scene.bodies[b].shape != "box")
+            const unsigned int b     = scene.body_index(*entry);
+            const std::string  shape = b == static_cast<unsigned int>(-1) ? "" : scene.bodies[b].shape;
+            const bool         ok    = d == 2 ? shape == "box" :
+                                       entry == &projectile ? shape == "cylinder" :
+                                                              shape == "box" || shape == "cylinder";
+            if (!ok)
               file.fail(entry == &projectile ? "Analysis/Projectile" : "Analysis/Target",
-                         "penetration needs the name of a box body, got '" + *entry + "'");
+                        std::string("penetration needs the name of a ") +
+                          (d == 2 ? "box body" : entry == &projectile ? "cylinder body" : "box or cylinder body") +
+                          ", got '" + *entry + "'");
           }
       }
     if (reference == "taylor-bar")

@@ -7,6 +7,7 @@
  * (SPH in 2D, hybrid), the FE probes' and walls' histories (FEM). The histories' CSV files
  * are written here too, whichever solver recorded them.
  */
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,10 +22,14 @@ namespace sphfem::analysis
     double              bin_width = 0.0; ///< width of the bins for front positions (2D/3D), 0: none
   };
 
-  /// The particles of a 2D run (x = r, y = z in r-z), for the penetration figures.
+  /// The particles of a 2D run (x = r, y = z in r-z), for the penetration figures; of a 3D run
+  /// r and z are the distance from the z axis through x = y = 0 and z (the analysis measures
+  /// from the projectile's axis, from `position`).
   struct ParticleSample
   {
     std::vector<double>       r, z, v_r, v_z, mass;
+    /// 3D: every sample's (x, y, z) and velocity; empty in 2D.
+    std::vector<std::array<double, 3>> position, velocity;
     std::vector<unsigned int> body;
     /// A sample's own size (m) where it may be coarser than its body's spacing (graded FE
     /// cells: the longest edge; 0: at the spacing); empty: every sample at it.

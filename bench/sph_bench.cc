@@ -1,6 +1,8 @@
 /**
  * Micro-benchmarks of the SPH core: the neighbour search, the rate evaluation (pair loop, first
- * and second order) and a full kick-drift-kick step, in 1D and 2D. items_per_second is
+ * and second order) and a full kick-drift-kick step, in 1D, 2D and 3D, for a gas and for a
+ * Johnson-Cook steel (solid_step: the deviator, its reconstruction, the shear contact and the
+ * return mapping; 2D plane strain and 3D with all six components). items_per_second is
  * particles per second of wall time: for the step benchmarks particle-steps/s, per core with
  * one thread. Threads: DEAL_II_NUM_THREADS (default: all cores).
  *
@@ -109,6 +111,50 @@ namespace
     state.counters["steps_per_search"] =
       double(state.iterations()) / std::max<double>(1.0, hydro.n_neighbour_searches() - searches);
   }
+
+  /**
+   * The full step of a Johnson-Cook steel (4340, as the paper's case with strength) on the
+   * periodic lattice of make_particles() scaled to a 1 mm box, at steel's density, with a
+   * shear velocity field v_1 = 20 sin(2 pi x_0 / L) m/s that loads the deviator (yielding
+   * where the flow stress is passed) and a pressure wave.
+   */
+  template <int dim>
+  void solid_step(benchmark::State &state)
+  {
+    sph::Domain<dim> domain;
+    auto             p = make_particles<dim>(state.range(0), domain);
+    const double     L = 1e-3, rho = 7900.0;
+    const double     dx = L * std::pow(1.0 / p.size(), 1.0 / dim);
+    for (unsigned int i = 0; i < p.size(); ++i)
+      {
+        p.position[i] *= L;
+        p.mass[i]    = rho * std::pow(dx, dim);
+        p.density[i] = rho * (1.0 + 1e-3 * std::sin(2 * M_PI * p.position[i][0] / L));
+        p.internal_energy[i] = 0.0;
+        p.velocity[i][1]     = 20.0 * std::sin(2 * M_PI * p.position[i][0] / L);
+      }
+    for (unsigned int d = 0; d < dim; ++d)
+      domain.upper[d] = L;
+    const std::vector<materials::EquationOfState> steel{
+      materials::EquationOfState(materials::MieGruneisen{rho, 4570.0, 1.49, 1.93})};
+    materials::StrengthModel jc;
+    jc.kind             = materials::StrengthModel::Kind::johnson_cook;
+    jc.shear_modulus    = 80e9;
+    jc.johnson_cook     = {792e6, 510e6, 0.26, 0.014, 1.03, 1.0, 293.0, 1793.0};
+    jc.specific_heat    = 477.0;
+    jc.minimum_pressure = -3e9;
+    sph::SchemeParameters scheme;
+    scheme.smoothing_factor = 1.5;
+    scheme.impedance        = sph::Impedance::shock;
+    sph::RiemannHydro<dim>  hydro(scheme, steel, domain, {jc});
+    sph::KickDriftKick<dim> integrator(hydro, domain);
+    integrator.initialize(p);
+    const double dt = integrator.stable_time_step(p).dt;
+    integrator.step(p, dt);
+    for (auto _ : state)
+      integrator.step(p, dt);
+    state.SetItemsProcessed(state.iterations() * p.size());
+  }
 } // namespace
 
 BENCHMARK(neighbour_search<1>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -128,5 +174,11 @@ BENCHMARK(step<2, sph::Reconstruction::second_order>)
   ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(step<2, sph::Reconstruction::second_order>)->Args({10000, -1})->Iterations(150)
   ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// 3D (issue 22): the gas step and the solid steps in 2D and 3D at 1e5 particles, 20 steps each.
+BENCHMARK(step<3, sph::Reconstruction::second_order>)->Args({100000, -1})->Iterations(20)
+  ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(solid_step<2>)->Arg(100000)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(solid_step<3>)->Arg(100000)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

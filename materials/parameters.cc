@@ -108,7 +108,7 @@ namespace sphfem::materials
           List(Double(), 5, 5, ","));
   }
 
-  void MaterialParameters::check(const base::SceneFile &file, const unsigned int dimension) const
+  void MaterialParameters::check(const base::SceneFile &file, const unsigned int /*dimension*/) const
   {
     const std::string p = "Materials/" + name + "/";
     auto positive = [&](const std::string &entry, const double v) { file.require_positive(p + entry, v); };
@@ -124,8 +124,6 @@ namespace sphfem::materials
         if (equation_of_state == "ideal-gas")
           file.fail(p + "Strength",
                     "strength needs Equation of state = mie-gruneisen or linear-elastic");
-        if (dimension == 3)
-          file.fail(p + "Strength", "strength is available in 1D and 2D (plane strain, r-z)");
         if (equation_of_state == "mie-gruneisen")
           positive("Shear modulus", shear_modulus);
         if (strength == "elastic-perfectly-plastic" || strength == "linear-hardening")

@@ -6,7 +6,7 @@
  * The stress is sigma = -p I + S: the pressure p comes from the equation of state
  * (materials/eos.h), the deviatoric stress S from the strength model. In the 2D formulations
  * S has the components (xx, yy, zz, xy) with zz the out-of-plane (plane strain) or hoop (r-z)
- * component; xz = yz = 0.
+ * component, and xz = yz = 0; in 3D all six components (xx, yy, zz, xy, xz, yz) are live.
  *
  * - The deviator is advanced with the objective Jaumann rate
  *     dS/dt = 2 G (D - tr(D)/3 I) + W S - S W,
@@ -35,15 +35,19 @@
 
 namespace sphfem::materials
 {
-  /// Deviatoric stress (or strain) in 2D: (xx, yy, zz, xy), zz the out-of-plane / hoop part.
+  /**
+   * Deviatoric stress (or strain), symmetric: (xx, yy, zz, xy, xz, yz). In the 2D formulations
+   * zz is the out-of-plane (plane strain) or hoop (r-z) part and xz = yz = 0 stay exactly zero
+   * (so every 2D figure is what it was with four components: the zeros add nothing).
+   */
   struct Deviator
   {
-    double xx = 0.0, yy = 0.0, zz = 0.0, xy = 0.0;
+    double xx = 0.0, yy = 0.0, zz = 0.0, xy = 0.0, xz = 0.0, yz = 0.0;
 
     /// Second invariant J2 = S:S / 2.
     double j2() const
     {
-      return 0.5 * (xx * xx + yy * yy + zz * zz) + xy * xy;
+      return 0.5 * (xx * xx + yy * yy + zz * zz) + xy * xy + (xz * xz + yz * yz);
     }
     /// Von Mises equivalent stress sqrt(3 J2).
     double von_mises() const
@@ -52,7 +56,15 @@ namespace sphfem::materials
     }
     Deviator scaled(const double f) const
     {
-      return {f * xx, f * yy, f * zz, f * xy};
+      return {f * xx, f * yy, f * zz, f * xy, f * xz, f * yz};
+    }
+    /// The component (a, b), a, b in {0, 1, 2}.
+    double operator()(const unsigned int a, const unsigned int b) const
+    {
+      if (a == b)
+        return a == 0 ? xx : a == 1 ? yy : zz;
+      const unsigned int m = a + b; // 1: xy, 2: xz, 3: yz
+      return m == 1 ? xy : m == 2 ? xz : yz;
     }
   };
 
@@ -73,6 +85,34 @@ namespace sphfem::materials
             2.0 * shear_modulus * (l_yy - trace) - 2.0 * w_xy * s.xy,
             2.0 * shear_modulus * (d_zz - trace),
             2.0 * shear_modulus * d_xy + w_xy * (s.yy - s.xx)};
+  }
+
+  /**
+   * The Jaumann rate in 3D for the full velocity gradient L (l[a][b] = d v_a / d x_b):
+   * 2 G (D - tr D / 3 I) + W S - S W, W = (L - L^T) / 2. With l[.][2] = l[2][.] = 0 it is the
+   * 2D rate above with d_zz = 0.
+   */
+  inline Deviator jaumann_rate(const Deviator &s, const double (&l)[3][3], const double shear_modulus)
+  {
+    const double trace = (l[0][0] + l[1][1] + l[2][2]) / 3.0;
+    const double g2    = 2.0 * shear_modulus;
+    // W_ab = (l_ab - l_ba) / 2; (W S - S W)_ab = sum_c W_ac S_cb - S_ac W_cb.
+    double w[3][3];
+    for (unsigned int a = 0; a < 3; ++a)
+      for (unsigned int b = 0; b < 3; ++b)
+        w[a][b] = 0.5 * (l[a][b] - l[b][a]);
+    auto spin = [&](const unsigned int a, const unsigned int b) {
+      double r = 0.0;
+      for (unsigned int c = 0; c < 3; ++c)
+        r += w[a][c] * s(c, b) - s(a, c) * w[c][b];
+      return r;
+    };
+    return {g2 * (l[0][0] - trace) + spin(0, 0),
+            g2 * (l[1][1] - trace) + spin(1, 1),
+            g2 * (l[2][2] - trace) + spin(2, 2),
+            shear_modulus * (l[0][1] + l[1][0]) + spin(0, 1),
+            shear_modulus * (l[0][2] + l[2][0]) + spin(0, 2),
+            shear_modulus * (l[1][2] + l[2][1]) + spin(1, 2)};
   }
 
   /**
@@ -323,6 +363,15 @@ namespace sphfem::materials
     const double t = (d_xx + d_yy + d_zz) / 3.0;
     const double a = d_xx - t, b = d_yy - t, c = d_zz - t;
     return std::sqrt(2.0 / 3.0 * (a * a + b * b + c * c + 2.0 * d_xy * d_xy));
+  }
+
+  /// The equivalent strain rate of a 3D rate of deformation (its shear parts d_xz, d_yz too).
+  inline double equivalent_strain_rate(const double d_xx, const double d_yy, const double d_zz,
+                                       const double d_xy, const double d_xz, const double d_yz)
+  {
+    const double t = (d_xx + d_yy + d_zz) / 3.0;
+    const double a = d_xx - t, b = d_yy - t, c = d_zz - t;
+    return std::sqrt(2.0 / 3.0 * (a * a + b * b + c * c + 2.0 * (d_xy * d_xy + d_xz * d_xz + d_yz * d_yz)));
   }
 
   /// What one plastic correction of a material point changed.

@@ -320,9 +320,12 @@ namespace sphfem::run
     for (unsigned int k = 0; k < picture_times.size(); ++k)
       list << (k ? "," : "") << std::setprecision(10) << picture_times[k];
     const std::string script = std::string(SPHFEM_SOURCE_DIR) + "/tools/render.py";
+    // 3D: the section through the impact axis (y = 0), mirrored where x = 0 is a symmetry plane.
+    const bool three_d_mirror = scene.dimension == 3 && scene.domain.lower_boundary[0] == "symmetry";
     command << "/usr/bin/python3 '" << script << "' '" << directory_name << "' --field "
             << parameters.output.picture_field << " --times " << list.str()
-            << (scene.axisymmetric() ? " --mirror" : "") << " --title '" << scene.scene_name
+            << (scene.axisymmetric() || three_d_mirror ? " --mirror" : "")
+            << (scene.dimension == 3 ? " --section" : "") << " --title '" << scene.scene_name
             << "'" << (options.quiet ? " > /dev/null" : "");
     const int status = std::system(command.str().c_str());
     if (status != 0)

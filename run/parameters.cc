@@ -31,7 +31,8 @@ namespace sphfem::run
           "Simulated times of PNG pictures of the particles and the deformed mesh (s), "
           "comma-separated; a snapshot (and for the finite elements mesh_NNNNN.vtu) is written "
           "at each and tools/render.py draws them into pictures/ (one PNG per time and the "
-          "sequence in one). Empty: no pictures.",
+          "sequence in one); in 3D they are sections through the impact axis (the plane y = 0, "
+          "mirrored about x = 0 where that is a symmetry plane). Empty: no pictures.",
           List(Double(0.0), 0, 100, ","));
     r.add("Picture field", picture_field,
           "The field that colours the pictures: density, pressure, speed, von_mises, "
@@ -65,7 +66,7 @@ namespace sphfem::run
     for (const double t : output.picture_times)
       if (t > time.end_time)
         file.fail("Output/Picture times", "a picture time is after 'Time/End time'");
-    if (!output.picture_times.empty() && scene.dimension != 2)
-      file.fail("Output/Picture times", "pictures are drawn for 2D scenes");
+    if (!output.picture_times.empty() && scene.dimension == 1)
+      file.fail("Output/Picture times", "pictures are drawn for 2D and 3D scenes");
   }
 } // namespace sphfem::run

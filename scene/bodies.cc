@@ -14,14 +14,19 @@ namespace sphfem::scene
           true);
     r.add("Shape", shape,
           "Region of the body: box (Lower corner, Upper corner), ball (Center, Radius; SPH "
-          "only) or mesh (a Gmsh file, 'Mesh file'; FEM only).",
-          Selection("box|ball|mesh"));
+          "only), cylinder (3D SPH: the box cut to the points closer than Radius to the axis "
+          "through Center along the last direction, z; a quarter cylinder is the box from the "
+          "axis to Radius in x and y) or mesh (a Gmsh file, 'Mesh file'; FEM only).",
+          Selection("box|ball|cylinder|mesh"));
     r.add("Lower corner", lower_corner, "box: lowest corner, one coordinate per dimension (m).",
           coordinates);
     r.add("Upper corner", upper_corner, "box: highest corner, one coordinate per dimension (m).",
           coordinates);
-    r.add("Center", center, "ball: centre, one coordinate per dimension (m).", coordinates);
-    r.add("Radius", radius, "ball: radius (m), > 0.", non_negative);
+    r.add("Center", center,
+          "ball: centre; cylinder: a point of the axis (its last coordinate is not used); one "
+          "coordinate per dimension (m).",
+          coordinates);
+    r.add("Radius", radius, "ball, cylinder: radius (m), > 0.", non_negative);
     r.add("Carve out", carve_out,
           "Comma-separated names of other bodies whose regions are removed from this one "
           "(for a body with an inclusion). Empty: none.",
@@ -59,6 +64,12 @@ namespace sphfem::scene
           List(Selection("free|fixed|roller|fixed-x|fixed-y|wall|traction"), 1, 3, ","));
     r.add("Upper faces", upper_faces, "FEM box: as 'Lower faces', for the upper faces.",
           List(Selection("free|fixed|roller|fixed-x|fixed-y|wall|traction"), 1, 3, ","));
+    r.add("Obliquity", obliquity,
+          "3D SPH: the body's shape is turned by this angle (degrees, in (-90, 90)) about the "
+          "axis parallel to y through Center, +z towards +x, and its Velocity with it (an "
+          "oblique projectile: a cylinder along z, moving along -z, becomes one along and "
+          "moving along (-sin, 0, -cos)); the lattice stays axis-aligned. 0: as given.",
+          any_double);
     r.add("Traction", traction,
           "FEM: traction vector on the faces of type traction, expressions of x, y and time t "
           "separated by ';' (Pa), e.g. '-1e6*(t<1e-6); 0'. In r-z (x = r, y = z).",
@@ -95,7 +106,11 @@ namespace sphfem::scene
     positive("Density", density);
     check_dim("Velocity", velocity);
     check_dim("Lattice origin", lattice_origin);
-    if (shape == "box" || shape == "mesh")
+    if (obliquity != 0.0 && (d != 3 || !(std::abs(obliquity) < 90.0)))
+      file.fail(path("Obliquity"), d != 3 ? "a body is turned in 3D only" : "must lie in (-90, 90) degrees");
+    if (shape == "cylinder" && d != 3)
+      file.fail(path("Shape"), "a cylinder is a 3D shape (in r-z a box is one)");
+    if (shape == "box" || shape == "mesh" || shape == "cylinder")
       {
         check_dim("Lower corner", lower_corner);
         check_dim("Upper corner", upper_corner);
@@ -103,7 +118,7 @@ namespace sphfem::scene
           if (!(upper_corner[k] > lower_corner[k]))
             file.fail(path("Upper corner"), "must be above 'Lower corner' in every direction");
       }
-    else
+    if (shape == "ball" || shape == "cylinder")
       {
         check_dim("Center", center);
         positive("Radius", radius);
@@ -138,14 +153,44 @@ namespace sphfem::scene
           }
   }
 
-  bool inside_shape(const BodyParameters &body, const Point3 &x, const unsigned int dim)
+  Point3 BodyParameters::rotated(const Point3 &v, const unsigned int dim) const
   {
-    if (body.shape == "box")
+    if (dim != 3 || obliquity == 0.0)
+      return v;
+    const double a = obliquity * M_PI / 180.0, c = std::cos(a), s = std::sin(a);
+    return {c * v[0] + s * v[2], v[1], -s * v[0] + c * v[2]};
+  }
+
+  Point3 BodyParameters::initial_velocity(const unsigned int dim) const
+  {
+    Point3 v{0.0, 0.0, 0.0};
+    for (unsigned int d = 0; d < dim && d < velocity.size(); ++d)
+      v[d] = velocity[d];
+    return rotated(v, dim);
+  }
+
+  bool inside_shape(const BodyParameters &body, const Point3 &given, const unsigned int dim)
+  {
+    // A turned body: x in the body's own frame, C + R^T (x - C).
+    Point3 x = given;
+    if (dim == 3 && body.obliquity != 0.0)
+      {
+        const double a = body.obliquity * M_PI / 180.0, c = std::cos(a), s = std::sin(a);
+        const Point3 d{given[0] - body.center[0], given[1] - body.center[1], given[2] - body.center[2]};
+        x = {body.center[0] + c * d[0] - s * d[2], given[1], body.center[2] + s * d[0] + c * d[2]};
+      }
+    if (body.shape == "box" || body.shape == "cylinder")
       {
         for (unsigned int d = 0; d < dim; ++d)
           if (!(x[d] > body.lower_corner[d] && x[d] < body.upper_corner[d]))
             return false;
-        return true;
+        if (body.shape == "box")
+          return true;
+        // The axis is along the last direction: the distance in the others.
+        double r2 = 0.0;
+        for (unsigned int d = 0; d + 1 < dim; ++d)
+          r2 += (x[d] - body.center[d]) * (x[d] - body.center[d]);
+        return r2 < body.radius * body.radius;
       }
     double r2 = 0.0;
     for (unsigned int d = 0; d < dim; ++d)
@@ -166,7 +211,7 @@ namespace sphfem::scene
 
   namespace
   {
-    /// The bounding box of body b's shape.
+    /// The bounding box of body b's shape (of a turned one: of the box's turned corners).
     std::pair<Point3, Point3> bounding_box(const BodyParameters &body, const unsigned int dim)
     {
       Point3 lo{0.0, 0.0, 0.0}, hi{0.0, 0.0, 0.0};
@@ -174,6 +219,22 @@ namespace sphfem::scene
         {
           lo[d] = body.shape == "ball" ? body.center[d] - body.radius : body.lower_corner[d];
           hi[d] = body.shape == "ball" ? body.center[d] + body.radius : body.upper_corner[d];
+        }
+      if (dim == 3 && body.obliquity != 0.0 && body.shape != "ball")
+        {
+          Point3 tlo{1e300, 1e300, 1e300}, thi{-1e300, -1e300, -1e300};
+          for (unsigned int k = 0; k < 8; ++k)
+            {
+              Point3 corner{(k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2]};
+              Point3 d{corner[0] - body.center[0], corner[1] - body.center[1], corner[2] - body.center[2]};
+              d = body.rotated(d, dim);
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  tlo[c] = std::min(tlo[c], body.center[c] + d[c]);
+                  thi[c] = std::max(thi[c], body.center[c] + d[c]);
+                }
+            }
+          return {tlo, thi};
         }
       return {lo, hi};
     }
@@ -228,10 +289,10 @@ namespace sphfem::scene
     const unsigned int    dim  = scene.dimension;
     const double          s    = body.spacing;
     std::array<long, 3>   first{0, 0, 0}, last{0, 0, 0};
+    const auto [box_lo, box_hi] = bounding_box(body, dim);
     for (unsigned int d = 0; d < dim; ++d)
       {
-        const double lo = body.shape == "box" ? body.lower_corner[d] : body.center[d] - body.radius;
-        const double hi = body.shape == "box" ? body.upper_corner[d] : body.center[d] + body.radius;
+        const double lo = box_lo[d], hi = box_hi[d];
         first[d]        = static_cast<long>(std::floor((lo - body.lattice_origin[d]) / s - 0.5)) - 1;
         last[d]         = static_cast<long>(std::ceil((hi - body.lattice_origin[d]) / s - 0.5)) + 1;
       }

@@ -39,6 +39,13 @@ namespace sphfem::scene
     std::vector<std::string> lower_faces{"free"};
     std::vector<std::string> upper_faces{"free"};
     std::string              traction = "0; 0";
+    double                   obliquity = 0.0; ///< degrees about the y axis through Center (3D)
+
+    /// The rotation of 'Obliquity' applied to a vector (3D; the identity otherwise): about the
+    /// y axis, turning +z towards +x.
+    Point3 rotated(const Point3 &v, unsigned int dim) const;
+    /// The body's initial velocity: 'Velocity' turned with the body.
+    Point3 initial_velocity(unsigned int dim) const;
 
     /// Declares the entries in the registry's current subsection.
     void declare(base::ParameterRegistry &registry);

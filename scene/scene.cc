@@ -17,7 +17,7 @@ namespace sphfem::scene
 
   namespace
   {
-    const List boundary_list(Selection("free|wall|periodic|axis|clamped"), 1, 3, ",");
+    const List boundary_list(Selection("free|wall|periodic|axis|clamped|symmetry"), 1, 3, ",");
   } // namespace
 
   void DomainParameters::declare(base::ParameterRegistry &r)
@@ -29,8 +29,10 @@ namespace sphfem::scene
     r.add("Lower boundary", lower_boundary,
           "Boundary on the lower face of each direction: free (free surface), wall (free-slip "
           "mirror wall), periodic (both faces of that direction), axis (r-z SPH: the symmetry "
-          "axis, lower x face at x = 0) or clamped (SPH: a rigid no-slip face, mirror images "
-          "with the velocity reversed and the stress kept: a built-in end).",
+          "axis, lower x face at x = 0), clamped (SPH: a rigid no-slip face, mirror images "
+          "with the velocity reversed and the stress kept: a built-in end) or symmetry (SPH: a "
+          "symmetry plane of a half or quarter model, mirrored as a wall but not counted as "
+          "one; FEM bodies take 'roller' faces there).",
           boundary_list);
     r.add("Upper boundary", upper_boundary, "As 'Lower boundary', for the upper faces.",
           boundary_list);

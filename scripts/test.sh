@@ -13,5 +13,6 @@ ctest --test-dir build -j "$(nproc)" --output-on-failure -LE long
 [ -f build-sanitize/CMakeCache.txt ] ||
   cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Release -DSPHFEM_SANITIZE=ON > /dev/null
 cmake --build build-sanitize -j "$(nproc)" --target sanitize_tests
-# TensileInstability runs 6 s in Release and 335 s under the sanitizers at -O0: left out there.
-ctest --test-dir build-sanitize -j "$(nproc)" --output-on-failure -L unit -E TensileInstability
+# TensileInstability runs 6 s in Release and 335 s under the sanitizers at -O0, the 3D column
+# UniaxialStrain 6 s (about 300 s): left out there.
+ctest --test-dir build-sanitize -j "$(nproc)" --output-on-failure -L unit -E 'TensileInstability|UniaxialStrain'

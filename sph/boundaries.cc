@@ -17,6 +17,8 @@ namespace sphfem::sph
       return BoundaryType::axis;
     if (name == "clamped")
       return BoundaryType::clamped;
+    if (name == "symmetry")
+      return BoundaryType::symmetry;
     throw std::invalid_argument("unknown boundary type '" + name + "'");
   }
 
@@ -81,8 +83,13 @@ namespace sphfem::sph
                   upper_mask |= static_cast<unsigned int>(side[d]) << d;
                   clamped = clamped || domain.type[d][side[d]] == BoundaryType::clamped;
                 }
-            const bool axis_only =
-              mask == 1u && side[0] == 0 && domain.type[0][0] == BoundaryType::axis;
+            // Images across symmetry faces alone (the r-z axis, symmetry planes) are the
+            // model's other part, not a wall: their forces are not the wall force.
+            bool axis_only = true;
+            for (unsigned int d = 0; d < dim; ++d)
+              if (mask & (1u << d))
+                axis_only = axis_only && (domain.type[d][side[d]] == BoundaryType::axis ||
+                                          domain.type[d][side[d]] == BoundaryType::symmetry);
             ghost_images.push_back({i, mask, axis_only, clamped, upper_mask});
           }
       }
@@ -110,9 +117,17 @@ namespace sphfem::sph
           }
         else if constexpr (dim >= 2)
           {
-            // A mirror in one of x, y flips the shear stress; in both, it keeps it.
-            if (((image.mirror_mask & 1u) != 0) != ((image.mirror_mask & 2u) != 0))
-              particles.deviator[g].xy = -particles.deviator[g].xy;
+            // S' = M S M: a mirror in one of a, b flips S_ab; in both, it keeps it.
+            materials::Deviator &s = particles.deviator[g];
+            if (mirror_flips(image.mirror_mask, 0, 1))
+              s.xy = -s.xy;
+            if constexpr (dim == 3)
+              {
+                if (mirror_flips(image.mirror_mask, 0, 2))
+                  s.xz = -s.xz;
+                if (mirror_flips(image.mirror_mask, 1, 2))
+                  s.yz = -s.yz;
+              }
           }
       }
     return static_cast<unsigned int>(ghost_images.size());

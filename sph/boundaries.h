@@ -10,6 +10,9 @@
  *  - axis:     the symmetry axis r = 0 of the r-z geometry (lower x face at x = 0): mirrored like a
  *              wall, so fields are extended across it with their symmetry (v_r, S_rz odd), but
  *              it is not a wall: the pair forces of its images are not part of the wall force;
+ *  - symmetry: a symmetry plane of a half or quarter model: mirrored as a wall (free slip, the
+ *              normal velocity and the shear stresses S_na odd across it), but, like the axis,
+ *              not a wall: its images' forces are the other part's, not part of the wall force;
  *  - clamped:  a rigid no-slip face (a clamp, a built-in end): mirror images with the whole
  *              velocity reversed and the stress (pressure and deviator) copied unchanged, so the
  *              contact with a particle's own image has v* = 0 exactly, normal and tangential,
@@ -34,13 +37,22 @@ namespace sphfem::sph
     wall,
     periodic,
     axis,
-    clamped
+    clamped,
+    symmetry
   };
 
-  /// Whether the face is modelled by mirror images (a wall or the axis).
+  /// Whether the face is modelled by mirror images (a wall, the axis, a symmetry plane).
   inline bool is_mirror(const BoundaryType type)
   {
-    return type == BoundaryType::wall || type == BoundaryType::axis || type == BoundaryType::clamped;
+    return type == BoundaryType::wall || type == BoundaryType::axis || type == BoundaryType::clamped ||
+           type == BoundaryType::symmetry;
+  }
+
+  /// Whether the image `mask` (bit d: mirrored normal to d) flips the sign of the tensor
+  /// component (a, b), a != b: exactly one of a, b is mirrored.
+  inline bool mirror_flips(const unsigned int mask, const unsigned int a, const unsigned int b)
+  {
+    return (((mask >> a) ^ (mask >> b)) & 1u) != 0;
   }
 
   BoundaryType boundary_type_from_string(const std::string &name);
@@ -60,7 +72,7 @@ namespace sphfem::sph
   {
     unsigned int source;
     unsigned int mirror_mask; ///< bit d set: reflected across a wall normal to direction d
-    bool         axis_only;   ///< the image across the r-z axis alone (not a wall image)
+    bool         axis_only;   ///< across the r-z axis or symmetry planes alone (not a wall image)
     bool         clamped;     ///< across a clamped face: velocity reversed, stress unchanged
     unsigned int upper_mask = 0; ///< bit d set: the wall normal to d is the upper face
   };

@@ -12,7 +12,7 @@ namespace sphfem::sph
   {
     /// A particle as numbers (the integers are exact in a double): its whole state.
     template <int dim>
-    constexpr unsigned int record_width = 2 * dim + 18;
+    constexpr unsigned int record_width = 2 * dim + 20;
 
     template <int dim>
     void pack(const ParticleData<dim> &p, const unsigned int i, double *out)
@@ -23,7 +23,7 @@ namespace sphfem::sph
           *out++ = p.velocity[i][d];
         }
       const auto &s = p.deviator[i];
-      for (const double x : {p.density[i], p.internal_energy[i], s.xx, s.yy, s.zz, s.xy,
+      for (const double x : {p.density[i], p.internal_energy[i], s.xx, s.yy, s.zz, s.xy, s.xz, s.yz,
                              p.plastic_strain[i], p.temperature[i], p.damage[i], double(p.failed[i]),
                              p.mass[i], double(p.material[i]), double(p.body[i]), double(p.id[i]),
                              p.smoothing_length[i], p.pressure[i], p.sound_speed[i], p.volume[i]})
@@ -49,6 +49,8 @@ namespace sphfem::sph
       s.yy = *in++;
       s.zz = *in++;
       s.xy = *in++;
+      s.xz = *in++;
+      s.yz = *in++;
       p.deviator.push_back(s);
       p.plastic_strain.push_back(*in++);
       p.temperature.push_back(*in++);
@@ -497,7 +499,7 @@ namespace sphfem::sph
     const std::size_t         n = all.size() / row;
     std::vector<unsigned int> order(n);
     std::iota(order.begin(), order.end(), 0u);
-    const unsigned int id_at = 2 * dim + 13;
+    const unsigned int id_at = 2 * dim + 15; // pack(): position and velocity, 15 values, the id
     std::sort(order.begin(), order.end(),
               [&](unsigned int a, unsigned int b) { return all[a * row + id_at] < all[b * row + id_at]; });
     ParticleData<dim> out;

@@ -213,8 +213,6 @@ namespace sphfem::sph
           file.fail(b.path("Pressure"), "an ideal gas needs a pressure > 0");
         if (b.shape == "mesh")
           file.fail(b.path("Shape"), "mesh bodies are for Mode = fem (SPH fills box or ball)");
-        if (m.equation_of_state == "linear-elastic" && scene.dimension == 3)
-          file.fail(b.path("Material"), "linear-elastic SPH (elastic strength) is 1D and 2D");
         for (unsigned int d = 0; d < scene.dimension; ++d)
           if (scene.domain.lower_boundary[d] == "periodic")
             {

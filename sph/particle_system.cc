@@ -93,9 +93,9 @@ namespace sphfem::sph
     std::vector<double> flatten(const std::vector<materials::Deviator> &v)
     {
       std::vector<double> out;
-      out.reserve(4 * v.size());
+      out.reserve(6 * v.size());
       for (const auto &s : v)
-        out.insert(out.end(), {s.xx, s.yy, s.zz, s.xy});
+        out.insert(out.end(), {s.xx, s.yy, s.zz, s.xy, s.xz, s.yz});
       return out;
     }
     template <int dim>
@@ -117,9 +117,9 @@ namespace sphfem::sph
     }
     void unflatten(const std::vector<double> &in, std::vector<materials::Deviator> &v)
     {
-      v.resize(in.size() / 4);
+      v.resize(in.size() / 6);
       for (std::size_t i = 0; i < v.size(); ++i)
-        v[i] = {in[4 * i], in[4 * i + 1], in[4 * i + 2], in[4 * i + 3]};
+        v[i] = {in[6 * i], in[6 * i + 1], in[6 * i + 2], in[6 * i + 3], in[6 * i + 4], in[6 * i + 5]};
     }
 
     /// Registers a vector of tensors (flattened row-major).
@@ -208,8 +208,9 @@ namespace sphfem::sph
         const double e    = equations_of_state[material].internal_energy(body.density, body.pressure);
         const double room = scene.materials[material].room_temperature;
         Vector<dim>  v;
+        const scene::Point3 v0 = body.initial_velocity(dim); // turned with the body
         for (unsigned int d = 0; d < dim; ++d)
-          v[d] = body.velocity[d];
+          v[d] = v0[d];
         // 2D: 'Velocity function' (x, y) overrides the constant velocity.
         std::unique_ptr<dealii::FunctionParser<2>> velocity_function;
         if (dim == 2 && !body.velocity_function.empty())
@@ -632,6 +633,11 @@ namespace sphfem::sph
                                p.deviator[i].zz, p.deviator[i].xy, p.plastic_strain[i],
                                p.temperature[i], p.damage[i], double(p.failed[i])})
           hash.add(x);
+        if constexpr (dim == 3)
+          {
+            hash.add(p.deviator[i].xz);
+            hash.add(p.deviator[i].yz);
+          }
       }
   }
 
@@ -646,6 +652,26 @@ namespace sphfem::sph
         sample.v_z.push_back(particles.velocity[i][1]);
         sample.mass.push_back(particles.mass[i]);
         sample.body.push_back(particles.body[i]);
+      }
+    return sample;
+  }
+
+  analysis::ParticleSample penetration_sample(const ParticleData<3> &particles)
+  {
+    analysis::ParticleSample sample;
+    for (unsigned int i = 0; i < particles.n_real; ++i)
+      {
+        const auto &x = particles.position[i];
+        const auto &v = particles.velocity[i];
+        const double r = std::hypot(x[0], x[1]);
+        sample.r.push_back(r);
+        sample.z.push_back(x[2]);
+        sample.v_r.push_back(r > 0.0 ? (x[0] * v[0] + x[1] * v[1]) / r : 0.0);
+        sample.v_z.push_back(v[2]);
+        sample.mass.push_back(particles.mass[i]);
+        sample.body.push_back(particles.body[i]);
+        sample.position.push_back({x[0], x[1], x[2]});
+        sample.velocity.push_back({v[0], v[1], v[2]});
       }
     return sample;
   }

@@ -200,6 +200,8 @@ namespace sphfem::sph
 
   /// The real particles as the penetration analysis reads them (2D r-z).
   analysis::ParticleSample penetration_sample(const ParticleData<2> &particles);
+  /// The 3D sample: r = sqrt(x^2 + y^2), z, and every position.
+  analysis::ParticleSample penetration_sample(const ParticleData<3> &particles);
 
   /**
    * The Shepard (kernel-weighted) average of the particles around x: velocity and the stress

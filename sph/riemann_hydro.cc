@@ -18,19 +18,23 @@ namespace sphfem::sph
 {
   namespace
   {
-    /// S e for the 2D-form deviator (xx, yy, zz, xy) and a unit vector e in the plane.
+    /// S e for the deviator and a unit vector e (in 2D in the plane: xz = yz = 0 there).
     template <int dim>
     Vector<dim> traction_of(const materials::Deviator &s, const Vector<dim> &e)
     {
       Vector<dim> t;
       if constexpr (dim == 1)
         t[0] = s.xx * e[0];
-      else
+      else if constexpr (dim == 2)
         {
           t[0] = s.xx * e[0] + s.xy * e[1];
           t[1] = s.xy * e[0] + s.yy * e[1];
-          if constexpr (dim == 3)
-            t[2] = s.zz * e[2];
+        }
+      else
+        {
+          t[0] = s.xx * e[0] + s.xy * e[1] + s.xz * e[2];
+          t[1] = s.xy * e[0] + s.yy * e[1] + s.yz * e[2];
+          t[2] = s.xz * e[0] + s.yz * e[1] + s.zz * e[2];
         }
       return t;
     }
@@ -631,6 +635,12 @@ namespace sphfem::sph
                 gs.xx += (vo * (sj.xx - si.xx)) * gw;
                 gs.yy += (vo * (sj.yy - si.yy)) * gw;
                 gs.xy += (vo * (sj.xy - si.xy)) * gw;
+                if constexpr (dim == 3)
+                  {
+                    gs.zz += (vo * (sj.zz - si.zz)) * gw;
+                    gs.xz += (vo * (sj.xz - si.xz)) * gw;
+                    gs.yz += (vo * (sj.yz - si.yz)) * gw;
+                  }
               }
           }
         moment[s]      = m;
@@ -670,6 +680,12 @@ namespace sphfem::sph
                 gs.xx                = inv * gs.xx;
                 gs.yy                = inv * gs.yy;
                 gs.xy                = inv * gs.xy;
+                if constexpr (dim == 3)
+                  {
+                    gs.zz = inv * gs.zz;
+                    gs.xz = inv * gs.xz;
+                    gs.yz = inv * gs.yz;
+                  }
               }
           }
       });
@@ -689,10 +705,19 @@ namespace sphfem::sph
             DeviatorGradient & dst  = solid_node[g].gs;
             dst.xx                  = WallGhosts<dim>::mirror(src.xx, mask);
             dst.yy                  = WallGhosts<dim>::mirror(src.yy, mask);
-            // S_xy flips sign under a mirror in one of x, y (as the ghost's S_xy does; a
+            // S_ab flips sign under a mirror in one of a, b (as the ghost's S_ab does; a
             // clamped image keeps it).
-            const bool flip = dim >= 2 && !images[k].clamped && (((mask & 1u) != 0) != ((mask & 2u) != 0));
-            dst.xy          = (flip ? -1.0 : 1.0) * WallGhosts<dim>::mirror(src.xy, mask);
+            const bool clamped = images[k].clamped;
+            const auto sign    = [&](const unsigned int a, const unsigned int b) {
+              return dim >= 2 && !clamped && mirror_flips(mask, a, b) ? -1.0 : 1.0;
+            };
+            dst.xy = sign(0, 1) * WallGhosts<dim>::mirror(src.xy, mask);
+            if constexpr (dim == 3)
+              {
+                dst.zz = WallGhosts<dim>::mirror(src.zz, mask);
+                dst.xz = sign(0, 2) * WallGhosts<dim>::mirror(src.xz, mask);
+                dst.yz = sign(1, 2) * WallGhosts<dim>::mirror(src.yz, mask);
+              }
           }
       }
   }
@@ -776,6 +801,12 @@ namespace sphfem::sph
                     reconstruct(dev_l.yy, dev_r.yy, gsi.yy, gsj.yy);
                     reconstruct(dev_l.xy, dev_r.xy, gsi.xy, gsj.xy);
                   }
+                if constexpr (dim == 3)
+                  {
+                    reconstruct(dev_l.zz, dev_r.zz, gsi.zz, gsj.zz);
+                    reconstruct(dev_l.xz, dev_r.xz, gsi.xz, gsj.xz);
+                    reconstruct(dev_l.yz, dev_r.yz, gsi.yz, gsj.yz);
+                  }
               }
             if (!strong)
               {
@@ -823,7 +854,13 @@ namespace sphfem::sph
                     sigma_bar[1][0] = sigma_bar[0][1];
                   }
                 if constexpr (dim == 3)
-                  sigma_bar[2][2] += 0.5 * (dev_l.zz + dev_r.zz);
+                  {
+                    sigma_bar[2][2] += 0.5 * (dev_l.zz + dev_r.zz);
+                    sigma_bar[0][2] += 0.5 * (dev_l.xz + dev_r.xz);
+                    sigma_bar[1][2] += 0.5 * (dev_l.yz + dev_r.yz);
+                    sigma_bar[2][0] = sigma_bar[0][2];
+                    sigma_bar[2][1] = sigma_bar[1][2];
+                  }
               }
           }
         // Solids: the normal stress -p + e.S.e meets at the contact, i.e. p - e.S.e plays the

@@ -70,6 +70,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace sphfem::sph
@@ -226,11 +227,12 @@ namespace sphfem::sph
 
     /// The interacting pairs of the last evaluation (the Verlet list's candidates within the
     /// kernel support) whose first particle (in id order) is a real one of this rank: every
-    /// pair once over the ranks; the pairs among wall images are not counted.
+    /// pair once over the ranks; the pairs among wall images are not counted. None before the
+    /// first evaluation (see min_pair_distance()).
     std::size_t n_pairs() const
     {
       std::size_t n = 0;
-      for (std::size_t k = 0; k < pairs.size(); ++k)
+      for (std::size_t k = 0; k < std::min(pairs.size(), geometry.size()); ++k)
         n += geometry[k].g > 0.0 && pairs[k].i < owned_end;
       return n;
     }
@@ -265,11 +267,12 @@ namespace sphfem::sph
     /// Rebuilds the list from its checkpointed state for the (ghost-free) particles.
     void restore_neighbour_list(const ParticleData<dim> &particles);
     /// The smallest distance of two real particles in the last evaluation (a measure of the
-    /// clumping the tensile instability causes).
+    /// clumping the tensile instability causes); infinite before the first (a run continued
+    /// from a checkpoint at its end time has its pair list back but no pair geometry).
     double min_pair_distance() const
     {
       double d = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < pairs.size(); ++k)
+      for (std::size_t k = 0; k < std::min(pairs.size(), geometry.size()); ++k)
         if (pairs[k].i < physical_end && pairs[k].j < physical_end &&
             std::min(pairs[k].i, pairs[k].j) < owned_end)
           d = std::min(d, geometry[k].d);
@@ -394,11 +397,17 @@ namespace sphfem::sph
     std::vector<Matrix<dim>>                moment; ///< kernel-gradient correction matrix
     /// Per particle B_i = M_i^-1 (I where it cannot be inverted), for the corrected forces.
     std::vector<Matrix<dim>> correction;
-    /// Gradients of the deviator components (solids, second order).
-    struct DeviatorGradient
+    /// Gradients of the deviator components (solids, second order): xx, yy, xy in 1D and 2D
+    /// (zz is the hoop or out-of-plane part there, not reconstructed), all six in 3D.
+    struct PlaneDeviatorGradient
     {
       Vector<dim> xx, yy, xy;
     };
+    struct FullDeviatorGradient : PlaneDeviatorGradient
+    {
+      Vector<dim> zz, xz, yz;
+    };
+    using DeviatorGradient = std::conditional_t<dim == 3, FullDeviatorGradient, PlaneDeviatorGradient>;
     /// Per particle (solids), what the pair loops read: the deviator, its gradients, and the
     /// shear impedance Z_s = sqrt(rho G) (0 if fluid or failed).
     struct SolidNode

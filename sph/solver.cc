@@ -236,6 +236,10 @@ namespace sphfem::sph
     Vector<dim> change = final.momentum - initial.momentum - impulse;
     if (dim == 2 && scene.axisymmetric())
       change[0] = 0.0;
+    // Across a symmetry plane the momentum normal to it is the mirrored part's to exchange.
+    for (unsigned int d = 0; d < dim; ++d)
+      if (scene.domain.lower_boundary[d] == "symmetry" || scene.domain.upper_boundary[d] == "symmetry")
+        change[d] = 0.0;
     summary.set("momentum_error", change.norm() / std::max({initial.momentum_scale,
                                                              final.momentum_scale, 1e-300}));
     summary.set("energy_error", std::abs(final.energy - initial.energy) / std::abs(initial.energy));
@@ -262,7 +266,7 @@ namespace sphfem::sph
   {
     analysis::Record record;
     record.profile = system.profile();
-    if constexpr (dim == 2)
+    if constexpr (dim >= 2)
       record.particles = penetration_sample(system.all_particles());
     if (!gauges.samples.empty())
       record.gauges = gauges;

@@ -333,13 +333,25 @@ namespace sphfem::sph
                              model.shear_modulus;
           if constexpr (dim == 1)
             rate = materials::jaumann_rate(s, l[0][0], 0.0, 0.0, 0.0, 0.0, g);
-          else
+          else if constexpr (dim == 2)
             rate = materials::jaumann_rate(s, l[0][0], l[0][1], l[1][0], l[1][1],
                                            rz ? rates.hoop_strain_rate[i] : 0.0, g);
+          else
+            {
+              const double l3[3][3] = {{l[0][0], l[0][1], l[0][2]},
+                                       {l[1][0], l[1][1], l[1][2]},
+                                       {l[2][0], l[2][1], l[2][2]}};
+              rate = materials::jaumann_rate(s, l3, g);
+            }
           s.xx += dt * rate.xx;
           s.yy += dt * rate.yy;
           s.zz += dt * rate.zz;
           s.xy += dt * rate.xy;
+          if constexpr (dim == 3)
+            {
+              s.xz += dt * rate.xz;
+              s.yz += dt * rate.yz;
+            }
         }, 1024);
     }
 
@@ -350,8 +362,11 @@ namespace sphfem::sph
       const double       hoop = rates.hoop_strain_rate.empty() ? 0.0 : rates.hoop_strain_rate[i];
       if constexpr (dim == 1)
         return materials::equivalent_strain_rate(l[0][0], 0.0, 0.0, 0.0);
-      else
+      else if constexpr (dim == 2)
         return materials::equivalent_strain_rate(l[0][0], l[1][1], hoop, 0.5 * (l[0][1] + l[1][0]));
+      else
+        return materials::equivalent_strain_rate(l[0][0], l[1][1], l[2][2], 0.5 * (l[0][1] + l[1][0]),
+                                                 0.5 * (l[0][2] + l[2][0]), 0.5 * (l[1][2] + l[2][1]));
     }
 
     /**

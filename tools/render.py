@@ -2,14 +2,17 @@
 """Pictures of sphfem particle snapshots: PNG frames coloured by a field, with a colour bar,
 the time stamp and a length scale; and the frames side by side in one sequence picture.
 
-    tools/render.py OUTDIR [--field density] [--times t1,t2,...] [--mirror] [--size 800x800]
-                           [--title TEXT] [--view XMIN,XMAX,YMIN,YMAX]
+    tools/render.py OUTDIR [--field density] [--times t1,t2,...] [--mirror] [--section]
+                           [--size 800x800] [--title TEXT] [--view XMIN,XMAX,YMIN,YMAX]
     tools/render.py OUTDIR --history [--csv history.csv|gauges.csv] [--size 1000x800]
 
 OUTDIR is a run's output folder (it holds particles.pvd and the particles_NNNNN.vtu files the
 run wrote, or for a FEM run mesh.pvd alone). For each requested time the snapshot nearest to it is drawn; without --times every
 snapshot is. --mirror draws the r-z half-plane reflected about the axis as well (the full
-section, as the founding paper's Fig. 1). --view (m) shows that window only (e.g. the impact
+section, as the founding paper's Fig. 1). --section (3D runs) draws the section through the
+impact axis instead of a projection: the particles within 3/4 of their spacing of the plane
+y = 0 (a half or quarter model's symmetry plane), in the x-z plane (x across, z up; with
+--mirror reflected about x = 0 as well). --view (m) shows that window only (e.g. the impact
 zone of a wide plate); by default the bodies and what flew off them, within 2.5 times their
 first extent. Output: OUTDIR/pictures/FIELD_NNN.png (one per time,
 WIDTHxHEIGHT pixels) and OUTDIR/pictures/FIELD_sequence.png. A hybrid run's folder also holds
@@ -60,17 +63,28 @@ def read_pvd(path):
     return sorted(out)
 
 
+SECTION = False  # --section: read_vtu() returns the section y = 0 of a 3D snapshot, as (x, z)
+
+
 def read_vtu(path):
-    """Points (x, y) and the point fields of one of sphfem's ASCII VTU snapshots."""
+    """Points (x, y) and the point fields of one of sphfem's ASCII VTU snapshots (with
+    --section: (x, z) of the particles next to the plane y = 0)."""
     root = ET.parse(path).getroot()
     piece = root.find("UnstructuredGrid/Piece")
     values = [float(v) for v in piece.find("Points/DataArray").text.split()]
-    x, y = values[0::3], values[1::3]
+    x, y, z = values[0::3], values[1::3], values[2::3]
     fields = {}
     for arr in piece.find("PointData").findall("DataArray"):
         data = [float(v) for v in arr.text.split()]
         n = int(arr.get("NumberOfComponents", "1"))
         fields[arr.get("Name")] = data if n == 1 else [data[k::n] for k in range(n)]
+    if SECTION:
+        # The spacing from the smoothing length (h = 1.5 dx as shipped): the first layer.
+        keep = [k for k, h in enumerate(fields["smoothing_length"]) if abs(y[k]) < 0.75 * h / 1.5]
+        pick = lambda v: [v[k] for k in keep]  # noqa: E731
+        fields = {name: (pick(v) if not v or not isinstance(v[0], list) else [pick(c) for c in v])
+                  for name, v in fields.items()}
+        return pick(x), pick(z), fields
     return x, y, fields
 
 
@@ -252,12 +266,16 @@ def main(argv):
     parser.add_argument("--field", default="density", choices=sorted(LABELS))
     parser.add_argument("--times", default="", help="comma-separated times (s)")
     parser.add_argument("--mirror", action="store_true", help="reflect about x = 0 (r-z)")
+    parser.add_argument("--section", action="store_true",
+                        help="3D: the section through the impact axis (the plane y = 0), x-z")
     parser.add_argument("--size", default="800x800", help="WIDTHxHEIGHT of a frame (pixels)")
     parser.add_argument("--title", default="")
     parser.add_argument("--view", default="", help="XMIN,XMAX,YMIN,YMAX of the window (m)")
     parser.add_argument("--history", action="store_true", help="plot history.csv / gauges.csv")
     parser.add_argument("--csv", default=None, help="with --history: history.csv or gauges.csv")
     args = parser.parse_args(argv)
+    global SECTION
+    SECTION = args.section
     if args.history:
         width, height = (int(v) for v in args.size.lower().split("x"))
         plot_history(args.outdir, width, height, args.title, args.csv)

@@ -165,6 +165,13 @@ TEST(CommandLine, BadInputIsOneLineWithExitStatus2)
                      "Mode = hybrid is two-dimensional.*");
   expect_input_error("set Gamma = 1.4", "set Gamma = 1.4\n    set Strength = elastic", "gas_strength",
                      "Materials/gas/Strength", "strength needs Equation of state = mie-gruneisen or linear-elastic");
+  // The 3D shapes and turns (issue 22) outside 3D.
+  expect_input_error("set Material     = gas\n    set Lower corner = 0.5",
+                     "set Material     = gas\n    set Shape = cylinder\n    set Radius = 0.1\n    set Lower corner = 0.5",
+                     "cylinder_1d", "Bodies/right/Shape", "a cylinder is a 3D shape .*");
+  expect_input_error("set Material     = gas\n    set Lower corner = 0.5",
+                     "set Material     = gas\n    set Obliquity = 30\n    set Lower corner = 0.5", "obliquity_1d",
+                     "Bodies/right/Obliquity", "a body is turned in 3D only");
 }
 
 TEST(CommandLine, BadOverrideAndMissingFile)

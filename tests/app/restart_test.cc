@@ -85,6 +85,26 @@ TEST(Restart, FromAMidRunCheckpointEndsBitForBitIdentical)
   EXPECT_EQ(read_file(dir / "particles.pvd"), read_file(ref / "particles.pvd"));
 }
 
+// A finished run continued from its final checkpoint (the end time already reached: no step
+// to take) ends at once with the same state and the same figures (it crashed before: the
+// summary read the pair geometry of an evaluation that had not been made).
+TEST(Restart, FromTheFinalCheckpointEndsAtOnceWithTheSameState)
+{
+  const fs::path &ref = reference();
+  ASSERT_TRUE(fs::exists(ref / "checkpoint_final.h5"));
+  const fs::path dir = fresh("from_final");
+  const Result   r   = run(scene + settings + " --output " + dir.string() + " --restart " +
+                           (ref / "checkpoint_final.h5").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(state_checksum(dir), state_checksum(ref));
+  const std::regex residual("\"residual_velocity\": ([-+0-9.eE]+)");
+  std::smatch      a, b;
+  const std::string text_a = read_file(dir / "summary.json"), text_b = read_file(ref / "summary.json");
+  ASSERT_TRUE(std::regex_search(text_a, a, residual));
+  ASSERT_TRUE(std::regex_search(text_b, b, residual));
+  EXPECT_NEAR(std::stod(a[1]), std::stod(b[1]), 1e-12 * std::abs(std::stod(b[1])));
+}
+
 TEST(Restart, ARestartOfAnotherSceneIsRefused)
 {
   const fs::path dir = fresh("other_scene");

@@ -76,3 +76,30 @@ TEST(AdaptivePenetration, PaperCaseAtFiveMicronsAgreesWithSph)
   EXPECT_LT(adaptive.number("momentum_error"), 1e-3);
 }
 
+
+// Oblique impact (cases/oblique_impact/sph.prm, SPH, half model, 20 um) at 30 and 60 degrees
+// from the normal, to 3 us (about 6 CPU minutes each): both perforate; the longer path through
+// the plate at 60 degrees (twice the thickness along the path) costs more speed than at 30
+// (and 30 more than the normal impact's 3D quarter model at 20 um, 515.8 m/s measured), and
+// the more grazing impact turns the projectile further. Energy is conserved to 1e-10.
+// Measured: 30 degrees 492.6 m/s, 0.48 degrees, hole 1.05 x 0.99 mm; 60 degrees 420.8 m/s,
+// 17.2 degrees, the hole torn open to the plate's rim (1 mm: the paper's plate is too small
+// for it). (Issue 22's check 2 compares the three modes: the FE and the hybrid are 2D so far.)
+TEST(ObliqueImpact, ThirtyAndSixtyDegreesInSph)
+{
+  const auto a = run_case("oblique_impact/sph.prm", {"Output/Picture times="}, "oblique_30");
+  const auto b = run_case("oblique_impact/sph.prm", {"Output/Picture times=", "Bodies/projectile/Obliquity=60"},
+                          "oblique_60");
+  for (const auto *s : {&a, &b})
+    {
+      EXPECT_NEAR(s->number("perforated"), 1.0, 1e-12);
+      EXPECT_LT(s->number("energy_error"), 1e-10);
+      EXPECT_LT(s->number("momentum_error"), 1e-10);
+      EXPECT_GT(s->number("closest_approach"), 0.25);
+      EXPECT_GT(s->number("hole_major_axis"), 0.0);
+      EXPECT_GE(s->number("hole_major_axis"), s->number("hole_minor_axis"));
+    }
+  EXPECT_LT(a.number("residual_speed"), 515.8);
+  EXPECT_LT(b.number("residual_speed"), a.number("residual_speed"));
+  EXPECT_GT(b.number("deflection_angle"), a.number("deflection_angle"));
+}

@@ -6,9 +6,11 @@
 // perforation at 720 m/s, none at 300 m/s with strength, and the pictures written.
 #include <app/scene_parameters.h>
 #include <app/run_scene.h>
+#include <tests/run_case.h>
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -194,4 +196,63 @@ TEST(PaperPenetrationHardCases, At2000MetresPerSecondWithStrength)
                                 "2000_jc");
   expect_sane_hard_case(s);
   EXPECT_NEAR(s.number("perforated"), 1.0, 1e-12);
+}
+
+// The paper's case in 3D (cases/paper_penetration/sph_3d.prm): a quarter model inside two
+// symmetry planes against the r-z run at the same spacing (issue 22, check 1: residual velocity
+// and hole radius within 5 %), here at 20 um and to 1.2 us (the shipped 10 um scene to 3 us is
+// the README's figure). Mass and energy are conserved, and the axial momentum (the symmetry
+// planes take the lateral), the bodies do not interpenetrate, and the section picture is drawn.
+TEST(PaperPenetration3D, QuarterModelAgreesWithTheAxisymmetricRun)
+{
+  const std::vector<std::string> coarse{"Bodies/plate/Spacing=2e-5", "Bodies/projectile/Spacing=2e-5",
+                                        "Time/End time=1.2e-6", "Output/Write snapshots=false"};
+  auto rz_settings = coarse;
+  rz_settings.push_back("Output/Picture times=");
+  auto three_d = coarse;
+  three_d.push_back("Output/Picture times=1.2e-6");
+  const auto rz = run_paper_case(rz_settings, "rz_20um");
+  const auto s  = run_paper_case(three_d, "3d_20um", "sph_3d.prm");
+  EXPECT_NEAR(s.number("n_particles"), 11405, 0.5); // the quarter cylinders at 20 um
+  EXPECT_LT(s.number("energy_error"), 1e-10);
+  EXPECT_LT(s.number("mass_error"), 1e-12);
+  EXPECT_LT(s.number("momentum_error"), 1e-10);
+  EXPECT_NEAR(s.number("perforated"), 1.0, 1e-12);
+  EXPECT_GT(s.number("closest_approach"), 0.25);
+  std::cout << "3D / r-z at 20 um, 1.2 us: residual velocity " << s.number("residual_velocity") << " / "
+            << rz.number("residual_velocity") << " m/s, hole radius " << s.number("hole_radius") << " / "
+            << rz.number("hole_radius") << " m" << std::endl;
+  EXPECT_NEAR(s.number("residual_velocity") / rz.number("residual_velocity"), 1.0, 0.05);
+  EXPECT_NEAR(s.number("hole_radius") / rz.number("hole_radius"), 1.0, 0.05);
+  // A normal impact makes a round hole: its axes within 10 % of each other, not narrower than
+  // the narrowest section (twice the hole's radius, less the measure's two spacings: the axes
+  // leave out petals bent more than a thickness below), inside the plate's rim; no deflection.
+  EXPECT_LT(s.number("hole_major_axis"), 1.1 * s.number("hole_minor_axis"));
+  EXPECT_GT(s.number("hole_minor_axis"), 2.0 * s.number("hole_radius") - 4e-5);
+  EXPECT_NEAR(s.number("hole_reaches_rim"), 0.0, 1e-12);
+  EXPECT_LT(s.number("deflection_angle"), 1e-6);
+  const auto size = png_size(testing::TempDir() + "penetration_3d_20um/pictures/density_000.png");
+  EXPECT_EQ(size.first, 800u);
+  EXPECT_EQ(size.second, 800u);
+}
+
+// Oblique impact (cases/oblique_impact/sph.prm, 30 degrees, half model inside the symmetry
+// plane y = 0), to 0.3 us: the turned projectile fills its tilted cylinder (22,800 particles in
+// all at 20 um) and starts along (-sin 30, 0, -cos 30) at 720 m/s; through the first contact
+// energy and the momentum along x and z (y is the mirrored half's) are conserved, the bodies do
+// not interpenetrate, and the projectile has slowed. The whole runs at 30 and 60 degrees are
+// in the long label (tests/cases/long_cases_test.cc).
+TEST(ObliqueImpact, TurnedProjectileStartsAlongItsAxisAndConserves)
+{
+  const auto s = testing_support::run_case_in("oblique_", "oblique_impact/sph.prm",
+                                              {"Time/End time=0.3e-6", "Output/Picture times="}, "30_short");
+  EXPECT_NEAR(s.number("n_particles"), 22800, 0.5);
+  EXPECT_LT(s.number("energy_error"), 1e-10);
+  EXPECT_LT(s.number("momentum_error"), 1e-10);
+  EXPECT_LT(s.number("mass_error"), 1e-12);
+  EXPECT_GT(s.number("closest_approach"), 0.25);
+  EXPECT_NEAR(s.number("impact_velocity"), 720.0, 1e-9);
+  EXPECT_LT(s.number("residual_speed"), 715.0);
+  EXPECT_GT(s.number("residual_speed"), 500.0);
+  EXPECT_LT(s.number("deflection_angle"), 10.0);
 }

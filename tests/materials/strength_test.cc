@@ -408,3 +408,78 @@ TEST(Jaumann, HughesWingetRotationIsExact)
   EXPECT_NEAR((tiny.xx - s.xx) / dt, rate.xx, 1e-6 * std::abs(rate.xx)); // second order: (w dt)^2 S / dt
   EXPECT_NEAR((tiny.xy - s.xy) / dt, rate.xy, 1e-6 * std::abs(rate.xy));
 }
+
+// The 3D Jaumann rate: for an in-plane velocity gradient it is the 2D rate; a rigid spin
+// L = W = omega [n]x about an oblique axis n turns the deviator with the body, S(t) = R S0 R^T
+// with R = exp(W t) (Rodrigues), all six components, so J2 is kept; a shear rate l_xz gives
+// S_xz' = G l_xz. Integrated by RK4 over a quarter turn (400 steps), against the exact rotation
+// to 1e-9 of |S0|.
+TEST(Jaumann, ThreeDimensionalRateAndRigidSpinAboutAnObliqueAxis)
+{
+  const double   g = 80e9;
+  const Deviator s{3e8, -1e8, -2e8, 0.5e8, 0.0, 0.0};
+  const double   l2[3][3] = {{0.3, 1.1, 0.0}, {-0.7, -0.2, 0.0}, {0.0, 0.0, 0.0}};
+  const Deviator a = jaumann_rate(s, l2, g), b = jaumann_rate(s, 0.3, 1.1, -0.7, -0.2, 0.0, g);
+  for (const auto &[x, y] : {std::pair{a.xx, b.xx}, {a.yy, b.yy}, {a.zz, b.zz}, {a.xy, b.xy}})
+    EXPECT_NEAR(x, y, 1e-9 * std::abs(b.xx));
+  EXPECT_NEAR(a.xz, 0.0, 1e-6);
+  EXPECT_NEAR(a.yz, 0.0, 1e-6);
+  const double shear[3][3] = {{0.0, 0.0, 2.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+  EXPECT_NEAR(jaumann_rate(Deviator(), shear, g).xz, 2.0 * g, 1e-3);
+  EXPECT_NEAR(jaumann_rate(Deviator(), shear, g).yz, 0.0, 1e-3);
+
+  // The spin about n = (1, 2, 2) / 3 at omega.
+  const double n[3] = {1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0}, omega = 2.0;
+  const double k[3][3] = {{0.0, -n[2], n[1]}, {n[2], 0.0, -n[0]}, {-n[1], n[0], 0.0}};
+  double       w[3][3];
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      w[i][j] = omega * k[i][j];
+  const Deviator s0{3e8, -1e8, -2e8, 0.5e8, -0.8e8, 1.2e8};
+  auto           f   = [&](const Deviator &x) { return jaumann_rate(x, w, g); };
+  auto           add = [](const Deviator &x, const Deviator &y, const double h) {
+    return Deviator{x.xx + h * y.xx, x.yy + h * y.yy, x.zz + h * y.zz,
+                    x.xy + h * y.xy, x.xz + h * y.xz, x.yz + h * y.yz};
+  };
+  const unsigned int steps = 400;
+  const double       theta = M_PI / 2.0, dt = theta / omega / steps;
+  Deviator           x     = s0;
+  for (unsigned int m = 0; m < steps; ++m)
+    {
+      const Deviator k1 = f(x), k2 = f(add(x, k1, dt / 2)), k3 = f(add(x, k2, dt / 2)), k4 = f(add(x, k3, dt));
+      x = add(add(add(add(x, k1, dt / 6), k2, dt / 3), k3, dt / 3), k4, dt / 6);
+    }
+  // R = I + sin(theta) K + (1 - cos(theta)) K^2
+  double r[3][3];
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      {
+        double k2 = 0.0;
+        for (unsigned int c = 0; c < 3; ++c)
+          k2 += k[i][c] * k[c][j];
+        r[i][j] = (i == j ? 1.0 : 0.0) + std::sin(theta) * k[i][j] + (1.0 - std::cos(theta)) * k2;
+      }
+  const double scale = std::sqrt(2.0 * s0.j2());
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = i; j < 3; ++j)
+      {
+        double exact = 0.0;
+        for (unsigned int p = 0; p < 3; ++p)
+          for (unsigned int q = 0; q < 3; ++q)
+            exact += r[i][p] * s0(p, q) * r[j][q];
+        EXPECT_NEAR(x(i, j), exact, 1e-9 * scale) << "component " << i << j;
+      }
+  EXPECT_NEAR(x.j2(), s0.j2(), 1e-9 * s0.j2());
+  // The rotated deviator is not the old one: the test sees the turn.
+  EXPECT_GT(std::abs(x.xz - s0.xz), 0.1 * scale);
+}
+
+// The 3D equivalent strain rate: its shear parts count as d_xy does, and it is the 2D one for
+// d_xz = d_yz = 0.
+TEST(EquivalentStrainRate, ThreeDimensionalShear)
+{
+  EXPECT_NEAR(equivalent_strain_rate(0.0, 0.0, 0.0, 0.0, 0.5, 0.0), 1.0 / std::sqrt(3.0), 1e-15);
+  EXPECT_NEAR(equivalent_strain_rate(0.0, 0.0, 0.0, 0.0, 0.0, 0.5), 1.0 / std::sqrt(3.0), 1e-15);
+  EXPECT_NEAR(equivalent_strain_rate(1.0, -0.3, 0.2, 0.4, 0.0, 0.0),
+              equivalent_strain_rate(1.0, -0.3, 0.2, 0.4), 1e-15);
+}

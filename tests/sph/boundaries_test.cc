@@ -110,3 +110,50 @@ TEST(Boundaries, ImageVelocityGradientsAreThoseOfTheImageFields)
           }
       }
 }
+
+// A symmetry plane (a quarter model's x = 0 and y = 0 faces) in 3D: the image in a corner
+// reflects the normal velocities, and the deviator is M S M (M = diag(-1, -1, 1) for the edge
+// image): S_xz and S_yz flip, S_xy keeps its sign; across one plane only S_xy and S_xz flip
+// (x mirrored). Its images are the model's other part, not a wall.
+TEST(Boundaries, SymmetryPlaneImagesIn3DCarryTheMirroredDeviator)
+{
+  sph::ParticleData<3> p;
+  p.add(sph::Vector<3>({0.01, 0.02, 0.5}), sph::Vector<3>({2.0, -3.0, 5.0}), 1.0, 1000.0, 0.0, 0, 0);
+  p.deviator[0] = {1e5, -4e4, -6e4, 3e4, 2e4, -7e4};
+  sph::Domain<3> d;
+  d.lower   = sph::Vector<3>({0.0, 0.0, 0.0});
+  d.upper   = sph::Vector<3>({1.0, 1.0, 1.0});
+  d.type[0] = {sph::BoundaryType::symmetry, sph::BoundaryType::free};
+  d.type[1] = {sph::BoundaryType::symmetry, sph::BoundaryType::free};
+  d.type[2] = {sph::BoundaryType::free, sph::BoundaryType::free};
+  EXPECT_EQ(sph::boundary_type_from_string("symmetry"), sph::BoundaryType::symmetry);
+  sph::WallGhosts<3> ghosts(d);
+  ASSERT_EQ(ghosts.create(p, 0.05), 3u); // across x = 0, y = 0, and the edge image
+  for (unsigned int k = 0; k < 3; ++k)
+    {
+      const auto &       image = ghosts.images()[k];
+      const unsigned int g     = 1 + k;
+      EXPECT_TRUE(image.axis_only) << "a symmetry image is no wall image";
+      EXPECT_FALSE(image.clamped);
+      const double mx = (image.mirror_mask & 1u) ? -1.0 : 1.0, my = (image.mirror_mask & 2u) ? -1.0 : 1.0;
+      EXPECT_NEAR(p.position[g][0], mx * 0.01, 1e-15);
+      EXPECT_NEAR(p.position[g][1], my * 0.02, 1e-15);
+      EXPECT_NEAR(p.velocity[g][0], mx * 2.0, 1e-15);
+      EXPECT_NEAR(p.velocity[g][1], my * -3.0, 1e-15);
+      EXPECT_NEAR(p.velocity[g][2], 5.0, 1e-15);
+      EXPECT_NEAR(p.deviator[g].xx, 1e5, 1e-9);
+      EXPECT_NEAR(p.deviator[g].zz, -6e4, 1e-9);
+      EXPECT_NEAR(p.deviator[g].xy, mx * my * 3e4, 1e-9);
+      EXPECT_NEAR(p.deviator[g].xz, mx * 2e4, 1e-9);
+      EXPECT_NEAR(p.deviator[g].yz, my * -7e4, 1e-9);
+    }
+  // A wall face makes wall images.
+  d.type[1] = {sph::BoundaryType::wall, sph::BoundaryType::free};
+  sph::WallGhosts<3> walls(d);
+  p.remove_ghosts();
+  ASSERT_EQ(walls.create(p, 0.05), 3u);
+  unsigned int n_wall = 0;
+  for (const auto &image : walls.images())
+    n_wall += image.axis_only ? 0 : 1;
+  EXPECT_EQ(n_wall, 2u); // across y = 0 and the edge
+}

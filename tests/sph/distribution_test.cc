@@ -52,6 +52,21 @@ TEST(Distribution, JohnsonCookFractureIsIndependentOfTheRankCount)
   EXPECT_GT(s.numbers.at("n_failed"), 100.0);
 }
 
+// 3D (issue 22, check 3): the paper's case as a quarter model inside two symmetry planes at
+// 20 um, with Johnson-Cook strength and fracture (all six deviator components, failed
+// particles, contact between the bodies).
+TEST(Distribution, ThreeDimensionalQuarterModelIsIndependentOfTheRankCount)
+{
+  const Summary s = expect_rank_independent(
+    "paper_penetration/sph_3d.prm", "three_d",
+    "--set 'Time/End time=0.3e-6' --set 'Bodies/plate/Spacing=2e-5' "
+    "--set 'Bodies/projectile/Spacing=2e-5' --set 'Materials/steel/Strength=johnson-cook' "
+    "--set 'Materials/steel/Failure=johnson-cook'");
+  EXPECT_NEAR(s.numbers.at("n_particles"), 11405, 0.5);
+  EXPECT_GT(s.numbers.at("n_failed"), 10.0);
+  EXPECT_LT(s.numbers.at("energy_error"), 0.01);
+}
+
 TEST(Distribution, WallsPeriodicAndClampedFacesAreIndependentOfTheRankCount)
 {
   expect_rank_independent("sod/sod_2d.prm", "sod_2d", "--set 'Time/End time=0.01'");    // walls, periodic

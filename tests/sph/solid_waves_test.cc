@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -99,6 +100,156 @@ TEST(ShearWave, PeriodFromTheTangentialRiemannProblem)
   const double ratio = 2.0 * (crossings[1] - crossings[0]) / period;
   std::cout << "shear wave: period / (L / c_s) = " << ratio << std::endl;
   EXPECT_NEAR(ratio, 1.0, 0.01);
+}
+
+// The shear wave in 3D: v = v0 sin(2 pi z / L) (1, 1/2, 0), a standing wave along z polarised
+// obliquely in x-y, in a periodic elastic block (8 x 8 x 40 particles): it lives on the S_xz
+// and S_yz components alone, and both velocity components must oscillate with the period
+// L / c_s, within 1 % (as in plane strain above).
+TEST(ShearWave, ThreeDimensionalObliquePolarisation)
+{
+  const unsigned int n = 40, m = 8;
+  const double       L = 1e-3, v0 = 0.1, k = 2.0 * M_PI / L, dx = L / n;
+  sph::ParticleData<3> particles;
+  for (unsigned int a = 0; a < m; ++a)
+    for (unsigned int b = 0; b < m; ++b)
+      for (unsigned int c = 0; c < n; ++c)
+        {
+          const double z = (c + 0.5) * dx;
+          particles.add(sph::Vector<3>({(a + 0.5) * dx, (b + 0.5) * dx, z}),
+                        sph::Vector<3>({v0 * std::sin(k * z), 0.5 * v0 * std::sin(k * z), 0.0}),
+                        rho0 * dx * dx * dx, rho0, 0.0, 0, 0);
+        }
+  sph::Domain<3> domain;
+  domain.lower = sph::Vector<3>({0.0, 0.0, 0.0});
+  domain.upper = sph::Vector<3>({m * dx, m * dx, L});
+  for (auto &t : domain.type)
+    t = {sph::BoundaryType::periodic, sph::BoundaryType::periodic};
+  std::vector<materials::EquationOfState> eos{
+    materials::EquationOfState(materials::MieGruneisen{rho0, c0, 1.49, 1.93})};
+  materials::StrengthModel elastic;
+  elastic.kind          = materials::StrengthModel::Kind::elastic;
+  elastic.shear_modulus = shear;
+  sph::SchemeParameters scheme;
+  scheme.smoothing_factor = 1.5;
+  sph::RiemannHydro<3>  hydro(scheme, eos, domain, {elastic});
+  sph::KickDriftKick<3> integrator(hydro, domain);
+  integrator.initialize(particles);
+
+  auto amplitude = [&](const unsigned int d) {
+    double num = 0.0, den = 0.0;
+    for (unsigned int i = 0; i < particles.n_real; ++i)
+      {
+        const double s = std::sin(k * particles.position[i][2]);
+        num += particles.velocity[i][d] * s;
+        den += s * s;
+      }
+    return num / den;
+  };
+  const double                       period = L / std::sqrt(shear / rho0);
+  double                             t      = 0.0;
+  std::array<double, 2>              a_old{amplitude(0), amplitude(1)};
+  std::array<std::vector<double>, 2> crossings;
+  double                             max_xz = 0.0;
+  while (t < 1.2 * period && (crossings[0].size() < 2 || crossings[1].size() < 2))
+    {
+      const double dt = integrator.stable_time_step(particles).dt;
+      integrator.step(particles, dt);
+      t += dt;
+      for (unsigned int d = 0; d < 2; ++d)
+        {
+          const double a = amplitude(d);
+          if ((a < 0.0) != (a_old[d] < 0.0))
+            crossings[d].push_back(t - dt * a / (a - a_old[d]));
+          a_old[d] = a;
+        }
+      for (unsigned int i = 0; i < particles.n_real; ++i)
+        max_xz = std::max(max_xz, std::abs(particles.deviator[i].xz));
+    }
+  for (unsigned int d = 0; d < 2; ++d)
+    {
+      ASSERT_EQ(crossings[d].size(), 2u) << "component " << d;
+      const double ratio = 2.0 * (crossings[d][1] - crossings[d][0]) / period;
+      std::cout << "3D shear wave, v_" << "xy"[d] << ": period / (L / c_s) = " << ratio << std::endl;
+      EXPECT_NEAR(ratio, 1.0, 0.01);
+    }
+  // The stress the wave carries: at its peak S_xz = rho c_s v0 (the impedance times the speed).
+  EXPECT_NEAR(max_xz / (std::sqrt(rho0 * shear) * v0), 1.0, 0.1);
+}
+
+// An elastic column (8 x 8 x 60 particles) inside four symmetry planes strikes a rigid wall
+// at z = 0 at v0 = 10 m/s: uniaxial strain in 3D. Behind the elastic wave the stress is
+// sigma_zz = -rho c_L v0 with c_L = sqrt(c0^2 + 4 G / (3 rho)), the lateral stress
+// sigma_xx = sigma_yy = (K - 2 G / 3) / (K + 4 G / 3) sigma_zz (K = rho c0^2), the lateral
+// velocities stay zero, and the wall's impulse is -sigma_zz A t along z alone (the symmetry
+// planes' images are not the wall). Within 3 % at 0.8 of the wave's transit.
+TEST(UniaxialStrain, ThreeDimensionalColumnOnAWallInsideSymmetryPlanes)
+{
+  const unsigned int m = 8, n = 60;
+  const double       dx = 1e-5, v0 = 10.0;
+  sph::ParticleData<3> particles;
+  for (unsigned int a = 0; a < m; ++a)
+    for (unsigned int b = 0; b < m; ++b)
+      for (unsigned int c = 0; c < n; ++c)
+        particles.add(sph::Vector<3>({(a + 0.5) * dx, (b + 0.5) * dx, (c + 0.5) * dx}),
+                      sph::Vector<3>({0.0, 0.0, -v0}), rho0 * dx * dx * dx, rho0, 0.0, 0, 0);
+  sph::Domain<3> domain;
+  domain.lower = sph::Vector<3>({0.0, 0.0, 0.0});
+  domain.upper = sph::Vector<3>({m * dx, m * dx, 2.0 * n * dx});
+  for (unsigned int d = 0; d < 2; ++d)
+    domain.type[d] = {sph::BoundaryType::symmetry, sph::BoundaryType::symmetry};
+  domain.type[2] = {sph::BoundaryType::wall, sph::BoundaryType::free};
+  std::vector<materials::EquationOfState> eos{
+    materials::EquationOfState(materials::MieGruneisen{rho0, c0, 1.49, 1.93})};
+  materials::StrengthModel elastic;
+  elastic.kind          = materials::StrengthModel::Kind::elastic;
+  elastic.shear_modulus = shear;
+  sph::SchemeParameters scheme;
+  scheme.smoothing_factor = 1.5;
+  sph::RiemannHydro<3>  hydro(scheme, eos, domain, {elastic});
+  sph::KickDriftKick<3> integrator(hydro, domain);
+  integrator.initialize(particles);
+
+  const double c_l = std::sqrt(c0 * c0 + 4.0 * shear / (3.0 * rho0));
+  const double end = 0.8 * n * dx / c_l;
+  double       t   = 0.0;
+  while (t < end)
+    {
+      const double dt = std::min(integrator.stable_time_step(particles).dt, end - t);
+      integrator.step(particles, dt);
+      t += dt;
+    }
+  // Behind the front (z < 0.5 c_L t, clear of the wall's first rows): the mean stresses.
+  double szz = 0.0, sxx = 0.0, syy = 0.0, v_lateral = 0.0, count = 0.0;
+  for (unsigned int i = 0; i < particles.n_real; ++i)
+    {
+      v_lateral = std::max({v_lateral, std::abs(particles.velocity[i][0]), std::abs(particles.velocity[i][1])});
+      const double z = particles.position[i][2];
+      if (z > 3.0 * dx && z < 0.5 * c_l * t)
+        {
+          szz += particles.deviator[i].zz - particles.pressure[i];
+          sxx += particles.deviator[i].xx - particles.pressure[i];
+          syy += particles.deviator[i].yy - particles.pressure[i];
+          count += 1.0;
+        }
+    }
+  ASSERT_GT(count, 0.0);
+  szz /= count;
+  sxx /= count;
+  syy /= count;
+  const double bulk = rho0 * c0 * c0, expected = -rho0 * c_l * v0;
+  const double lateral = (bulk - 2.0 * shear / 3.0) / (bulk + 4.0 * shear / 3.0);
+  std::cout << "3D uniaxial strain: sigma_zz / (-rho c_L v0) = " << szz / expected
+            << ", sigma_xx / sigma_zz = " << sxx / szz << " (exact " << lateral << ")" << std::endl;
+  EXPECT_NEAR(szz / expected, 1.0, 0.03);
+  EXPECT_NEAR(sxx / szz, lateral, 0.03 * lateral);
+  EXPECT_NEAR(syy / szz, lateral, 0.03 * lateral);
+  EXPECT_LT(v_lateral, 1e-6 * v0);
+  const sph::Vector<3> impulse = integrator.wall_impulse();
+  const double         area    = m * dx * m * dx;
+  std::cout << "wall impulse / (rho c_L v0 A t) = " << impulse[2] / (-expected * area * t) << std::endl;
+  EXPECT_NEAR(impulse[2] / (-expected * area * t), 1.0, 0.03);
+  EXPECT_LT(std::abs(impulse[0]) + std::abs(impulse[1]), 1e-6 * impulse[2]);
 }
 
 namespace
