@@ -102,6 +102,35 @@ TEST(ShearWave, PeriodFromTheTangentialRiemannProblem)
   EXPECT_NEAR(ratio, 1.0, 0.01);
 }
 
+namespace
+{
+  /// The elastic steel of the 3D tests (Mie-Gruneisen pressure, elastic deviator, eta 1.5):
+  /// the physics and its kick-drift-kick integrator in the domain.
+  struct ElasticSteel3D
+  {
+    explicit ElasticSteel3D(const sph::Domain<3> &domain)
+      : hydro(scheme(), {materials::EquationOfState(materials::MieGruneisen{rho0, c0, 1.49, 1.93})},
+              domain, {elastic()})
+      , integrator(hydro, domain)
+    {}
+    static sph::SchemeParameters scheme()
+    {
+      sph::SchemeParameters s;
+      s.smoothing_factor = 1.5;
+      return s;
+    }
+    static materials::StrengthModel elastic()
+    {
+      materials::StrengthModel m;
+      m.kind          = materials::StrengthModel::Kind::elastic;
+      m.shear_modulus = shear;
+      return m;
+    }
+    sph::RiemannHydro<3>  hydro;
+    sph::KickDriftKick<3> integrator;
+  };
+} // namespace
+
 // The shear wave in 3D: v = v0 sin(2 pi z / L) (1, 1/2, 0), a standing wave along z polarised
 // obliquely in x-y, in a periodic elastic block (8 x 8 x 40 particles): it lives on the S_xz
 // and S_yz components alone, and both velocity components must oscillate with the period
@@ -125,15 +154,8 @@ TEST(ShearWave, ThreeDimensionalObliquePolarisation)
   domain.upper = sph::Vector<3>({m * dx, m * dx, L});
   for (auto &t : domain.type)
     t = {sph::BoundaryType::periodic, sph::BoundaryType::periodic};
-  std::vector<materials::EquationOfState> eos{
-    materials::EquationOfState(materials::MieGruneisen{rho0, c0, 1.49, 1.93})};
-  materials::StrengthModel elastic;
-  elastic.kind          = materials::StrengthModel::Kind::elastic;
-  elastic.shear_modulus = shear;
-  sph::SchemeParameters scheme;
-  scheme.smoothing_factor = 1.5;
-  sph::RiemannHydro<3>  hydro(scheme, eos, domain, {elastic});
-  sph::KickDriftKick<3> integrator(hydro, domain);
+  ElasticSteel3D        steel(domain);
+  sph::KickDriftKick<3> &integrator = steel.integrator;
   integrator.initialize(particles);
 
   auto amplitude = [&](const unsigned int d) {
@@ -199,15 +221,8 @@ TEST(UniaxialStrain, ThreeDimensionalColumnOnAWallInsideSymmetryPlanes)
   for (unsigned int d = 0; d < 2; ++d)
     domain.type[d] = {sph::BoundaryType::symmetry, sph::BoundaryType::symmetry};
   domain.type[2] = {sph::BoundaryType::wall, sph::BoundaryType::free};
-  std::vector<materials::EquationOfState> eos{
-    materials::EquationOfState(materials::MieGruneisen{rho0, c0, 1.49, 1.93})};
-  materials::StrengthModel elastic;
-  elastic.kind          = materials::StrengthModel::Kind::elastic;
-  elastic.shear_modulus = shear;
-  sph::SchemeParameters scheme;
-  scheme.smoothing_factor = 1.5;
-  sph::RiemannHydro<3>  hydro(scheme, eos, domain, {elastic});
-  sph::KickDriftKick<3> integrator(hydro, domain);
+  ElasticSteel3D        steel(domain);
+  sph::KickDriftKick<3> &integrator = steel.integrator;
   integrator.initialize(particles);
 
   const double c_l = std::sqrt(c0 * c0 + 4.0 * shear / (3.0 * rho0));
